@@ -1,0 +1,79 @@
+"""The ``dwbopt`` command line: analyze, solve, compare, bench."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import DwboptError, InputError
+from .output import Interrupted
+
+
+def parse_range(text: str, what: str) -> list[float]:
+    """``START:STOP:STEP`` (STOP included when on the step) or a comma list."""
+    import numpy as np
+
+    try:
+        if ":" in text:
+            parts = [float(v) for v in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if step == 0 or (stop - start) * step < 0:
+                raise InputError("command line", what, f"'{text}': the step must be non-zero "
+                                 "and lead from START to STOP")
+            n = int(np.floor((stop - start) / step + 1e-9)) + 1
+            if n > 100000:
+                raise InputError("command line", what, f"'{text}' gives {n} values; at most 100000")
+            return [start + i * step for i in range(n)]
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError("command line", what,
+                         f"'{text}' is neither START:STOP:STEP nor a comma-separated list") from None
+
+
+def _analyze(args: argparse.Namespace) -> int:
+    from .analyze_job import run_analyze
+
+    strokes = parse_range(args.stroke, "--stroke") if args.arm_angle is None else None
+    arm = parse_range(args.arm_angle, "--arm-angle") if args.arm_angle is not None else None
+    racks = parse_range(args.rack, "--rack")
+    if not racks:
+        raise InputError("command line", "--rack", "needs at least one rack stroke")
+    return run_analyze(Path(args.file), strokes, arm, racks, args.out)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="dwbopt", description="Double-wishbone suspension kinematics and hardpoint design.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    a = sub.add_parser("analyze", help="all kinematic characteristics of a fixed layout")
+    a.add_argument("file", help="layout (or solution) YAML file")
+    group = a.add_mutually_exclusive_group()
+    group.add_argument("--stroke", default="-60:60:5",
+                       help="wheel strokes in mm, START:STOP:STEP or a list (default -60:60:5)")
+    group.add_argument("--arm-angle", default=None,
+                       help="sweep the lower-arm angle θ_L in degrees instead (paper's parameter)")
+    a.add_argument("--rack", default="0", help="rack strokes in mm, a list (default 0)")
+    a.add_argument("--out", default=None, help="output folder (default results/<name>/)")
+    a.set_defaults(func=_analyze)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except DwboptError as exc:
+        print(f"dwbopt: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except (KeyboardInterrupt, Interrupted):
+        print("dwbopt: interrupted; previous results were left untouched", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
