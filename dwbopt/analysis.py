@@ -106,7 +106,10 @@ def _closed_form(params: np.ndarray, theta_l: np.ndarray, rack: np.ndarray):
 
 
 def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.ndarray):
-    """θ_L that puts the wheel centre at each stroke, by vectorised Newton; NaN where not reached."""
+    """θ_L that puts the wheel centre at each stroke, by vectorised Newton.
+
+    Returns ``(theta, converged)``; where not converged ``theta`` is the last finite iterate.
+    """
     theta = np.zeros_like(strokes, dtype=float)
     active = np.ones(len(strokes), dtype=bool)
     converged = np.zeros(len(strokes), dtype=bool)
@@ -122,11 +125,11 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
         step = np.where(np.abs(dstroke) > 1e-12, err / np.where(dstroke == 0, 1, dstroke), np.nan)
         # A step larger than ~30 deg means the stroke is beyond the arm's travel.
         step = np.clip(step, -0.5, 0.5)
-        theta[idx[~done]] -= step[~done]
-        bad = ~np.isfinite(theta[idx]) | (np.abs(theta[idx]) > np.pi / 2)
+        trial = theta[idx] - np.where(done, 0.0, step)
+        bad = ~np.isfinite(trial) | (np.abs(trial) > np.pi / 2)
+        theta[idx[~bad]] = trial[~bad]
         active[idx[bad]] = False
-    theta[~converged] = np.nan
-    return theta
+    return theta, converged
 
 
 def _loop_failure(reach: np.ndarray) -> str | None:
@@ -144,24 +147,24 @@ def analyze_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     rack = np.asarray(rack, dtype=float)
     if strokes is not None:
         strokes = np.asarray(strokes, dtype=float)
-        theta = arm_angles_for_strokes(params, strokes, rack)
+        theta, converged = arm_angles_for_strokes(params, strokes, rack)
     else:
         theta = np.radians(np.asarray(arm_angles_deg, dtype=float))
+        converged = np.ones(len(rack), dtype=bool)
     failures: list[Failure] = []
-    ok = np.isfinite(theta)
-    q = np.full((3, len(rack)), np.nan)
-    if ok.any():
-        qq, reach, _, _ = _closed_form(params, theta[ok], rack[ok])
-        q[:, ok] = qq
-        for j, i in enumerate(np.flatnonzero(ok)):
-            reason = _loop_failure(reach[:, j])
-            if reason:
-                ok[i] = False
-                failures.append(_failure(strokes, arm_angles_deg, rack, i, reason))
-    for i in np.flatnonzero(~np.isfinite(theta)):
-        failures.append(_failure(strokes, arm_angles_deg, rack, i,
-                                 "the wheel cannot reach this stroke (beyond the lower arm's travel "
-                                 "or the linkage locks on the way)"))
+    unreached = ~converged
+    # At Newton's last iterate, a loop that cannot close is told apart from a stroke
+    # beyond the arm's travel.
+    q, reach, _, _ = _closed_form(params, theta, rack)
+    ok = np.ones(len(rack), dtype=bool)
+    for i in range(len(rack)):
+        reason = _loop_failure(reach[:, i])
+        if reason is None and unreached[i]:
+            reason = ("the wheel cannot reach this stroke (beyond the lower arm's travel "
+                      "or the linkage locks on the way)")
+        if reason:
+            ok[i] = False
+            failures.append(_failure(strokes, arm_angles_deg, rack, i, reason))
     values = evaluate(params, q[:, ok], rack[ok])
     failures.sort(key=lambda f: (f.rack, f.wheel_stroke or 0, f.lower_arm_angle or 0))
     return Analysis(layout, values, q[:, ok], rack[ok], failures)

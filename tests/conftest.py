@@ -1,0 +1,35 @@
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dwbopt.layout import Layout, read_layout
+
+ROOT = Path(__file__).resolve().parent.parent
+PROBLEMS = ROOT / "problems"
+
+
+@pytest.fixture(scope="session")
+def offset() -> Layout:
+    return read_layout(PROBLEMS / "mori2014_offset.yaml")
+
+
+@pytest.fixture(scope="session")
+def zero_offset() -> Layout:
+    return read_layout(PROBLEMS / "mori2014_zero_offset.yaml")
+
+
+def perturbed(layout: Layout, seed: int, spread: float = 12.0) -> Layout:
+    """The layout with every hardpoint moved by up to ±spread mm and new static angles."""
+    rng = np.random.default_rng(seed)
+    hp = {k: v + rng.uniform(-spread, spread, 3) for k, v in layout.hardpoints.items()}
+    return Layout(f"{layout.name}-perturbed-{seed}", hp, layout.spindle_length + rng.uniform(-10, 10),
+                  rng.uniform(-0.5, 0.5), layout.static_camber + rng.uniform(-1, 1),
+                  layout.tire_radius + rng.uniform(-15, 15))
+
+
+@pytest.fixture(scope="session")
+def random_layouts(offset: Layout) -> list[Layout]:
+    return [perturbed(offset, seed) for seed in range(4)]
