@@ -44,6 +44,12 @@ def _analyze(args: argparse.Namespace) -> int:
     return run_analyze(Path(args.file), strokes, arm, racks, args.out)
 
 
+def _solve(args: argparse.Namespace) -> int:
+    from .solve_job import run_solve
+
+    return run_solve(Path(args.file), args.out)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="dwbopt", description="Double-wishbone suspension kinematics and hardpoint design.")
@@ -59,6 +65,11 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--rack", default="0", help="rack strokes in mm, a list (default 0)")
     a.add_argument("--out", default=None, help="output folder (default results/<name>/)")
     a.set_defaults(func=_analyze)
+
+    s = sub.add_parser("solve", help="find the hardpoints that meet a design problem's targets")
+    s.add_argument("file", help="problem YAML file")
+    s.add_argument("--out", default=None, help="output folder (default results/<name>/)")
+    s.set_defaults(func=_solve)
     return parser
 
 
