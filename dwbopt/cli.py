@@ -50,6 +50,18 @@ def _solve(args: argparse.Namespace) -> int:
     return run_solve(Path(args.file), args.out)
 
 
+def _compare(args: argparse.Namespace) -> int:
+    from .compare import run_compare
+
+    return run_compare([Path(f) for f in args.files], args.out)
+
+
+def _study(args: argparse.Namespace) -> int:
+    from .study import run_study
+
+    return run_study(Path(args.file), args.out)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="dwbopt", description="Double-wishbone suspension kinematics and hardpoint design.")
@@ -70,6 +82,16 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("file", help="problem YAML file")
     s.add_argument("--out", default=None, help="output folder (default results/<name>/)")
     s.set_defaults(func=_solve)
+
+    c = sub.add_parser("compare", help="layouts side by side in the paper's figures and a table")
+    c.add_argument("files", nargs="+", help="layout or solution YAML files; the first is the reference")
+    c.add_argument("--out", default=None, help="output folder (default results/comparison/)")
+    c.set_defaults(func=_compare)
+
+    st = sub.add_parser("study", help="solve a design problem and compare it with reference layouts")
+    st.add_argument("file", help="study YAML file (problems/mori2014_study.yaml)")
+    st.add_argument("--out", default=None, help="output folder (default results/<name>/)")
+    st.set_defaults(func=_study)
     return parser
 
 

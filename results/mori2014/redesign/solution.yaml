@@ -1,0 +1,21 @@
+# Solved by dwbopt from mori2014_offset_redesign.yaml: solved: optimal to the requested tolerance
+name: mori2014-offset-redesign
+description: redesign/solution.yaml
+corner:
+  hardpoints:
+    lower_rear_pivot: [325, 190, -75.396707606]
+    lower_ball_joint: [700, 10, -100]
+    lower_front_pivot: [325, -210, -104.23431562]
+    upper_rear_pivot: [485, 205, 295.000002942]
+    upper_ball_joint: [635, 55, 325]
+    upper_front_pivot: [410, -25, 298.136318423]
+    tie_rod_outer: [685, 100, -25]
+    tie_rod_inner: [365, 104.999998999, -24.383675069]
+    spindle_point: [670, 0, -1.745]
+    damper_body: [525, 60, 520]
+    damper_arm: [650, -10, -75]
+  spindle_length: 100
+  static_toe: 0
+  static_camber: -1
+  tire_radius: 285
+  tire_diameter: 628

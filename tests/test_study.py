@@ -1,0 +1,79 @@
+"""The flagship study and ``dwbopt compare``: dwbopt at least matches the paper's hand-tuned
+offset layout, and the committed results still follow from the code."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from dwbopt.cli import main
+
+from .conftest import PROBLEMS, ROOT
+
+COMMITTED = ROOT / "results" / "mori2014"
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study") / "mori2014"
+    assert main(["study", str(PROBLEMS / "mori2014_study.yaml"), "--out", str(out)]) == 0
+    return out
+
+
+def test_dwbopt_at_least_matches_the_paper_on_every_figure(study):
+    data = json.loads((study / "study.json").read_text())
+    ours, paper = data["metrics"]["offset (dwbopt)"], data["metrics"]["offset (paper)"]
+    for key in ("max_toe_change", "camber_rms_deviation", "roll_centre_shift", "swing_arm_angle_change"):
+        assert ours[key] <= paper[key], key
+    assert all(data["at_least_as_good"].values())
+    assert ours["ground_camber_60_rack_50"] < 0
+    # The paper's published figures of its own layout, as computed here.
+    assert paper["max_toe_change"] == pytest.approx(0.3046, abs=1e-4)
+    assert data["solve"]["status"] == "Solve_Succeeded"
+    assert data["solve"]["recheck_difference"] <= 1e-6
+
+
+def test_kingpin_offset_is_held_and_caster_trail_falls(study):
+    text = (study / "redesign" / "solution.yaml").read_text()
+    assert "lower_ball_joint: [700, 10, -100]" in text
+    assert "upper_ball_joint: [635, 55, 325]" in text
+    table = (study / "study.md").read_text()
+    assert "| static caster trail [mm] | 29.584 | 9.584 | 9.584 |" in table
+
+
+def test_fig16_camber_follows_steer_angle_not_rack_stroke(study):
+    spread = json.loads((study / "study.json").read_text())["camber_spread_deg"]
+    assert spread["equal_steer"] < 0.01
+    assert spread["equal_rack"] > 0.3
+
+
+def test_committed_study_results_follow_from_the_code(study):
+    fresh = json.loads((study / "study.json").read_text())
+    committed = json.loads((COMMITTED / "study.json").read_text())
+    assert fresh["solution"].keys() == committed["solution"].keys()
+    for key, value in committed["solution"].items():
+        assert fresh["solution"][key] == pytest.approx(value, abs=1e-6), key
+    for label, metrics in committed["metrics"].items():
+        for key, value in metrics.items():
+            assert fresh["metrics"][label][key] == pytest.approx(value, abs=1e-6), (label, key)
+    assert (study / "comparison.md").read_text() == (COMMITTED / "comparison.md").read_text()
+    for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png"):
+        assert (COMMITTED / name).is_file()
+
+
+def test_compare_two_layouts(tmp_path):
+    out = tmp_path / "cmp"
+    assert main(["compare", str(PROBLEMS / "mori2014_zero_offset.yaml"),
+                 str(PROBLEMS / "mori2014_offset.yaml"), "--out", str(out)]) == 0
+    text = (out / "comparison.md").read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| static caster trail"))
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert float(cells[1]) == pytest.approx(29.584, abs=1e-3)
+    assert float(cells[2]) == pytest.approx(9.584, abs=1e-3)
+    assert float(cells[3]) == pytest.approx(-20.0, abs=1e-3)
+    steer = next(line for line in text.splitlines() if "rack 50 mm, θ_L = 0" in line)
+    assert "36.102" in steer and "28.696" in steer
+    for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png",
+                 "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"):
+        assert (out / name).stat().st_size > 0
