@@ -153,15 +153,20 @@ def analyze_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
         converged = np.ones(len(rack), dtype=bool)
     failures: list[Failure] = []
     unreached = ~converged
-    # At Newton's last iterate, a loop that cannot close is told apart from a stroke
-    # beyond the arm's travel.
     q, reach, _, _ = _closed_form(params, theta, rack)
+    # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise the
+    # stroke is beyond the arm's travel (or a loop opens on the way there).
+    _, reach_design, _, _ = _closed_form(params, np.zeros(len(rack)), rack)
     ok = np.ones(len(rack), dtype=bool)
     for i in range(len(rack)):
-        reason = _loop_failure(reach[:, i])
-        if reason is None and unreached[i]:
-            reason = ("the wheel cannot reach this stroke (beyond the lower arm's travel "
-                      "or the linkage locks on the way)")
+        if not unreached[i]:
+            reason = _loop_failure(reach[:, i])
+        else:
+            reason = _loop_failure(reach_design[:, i])
+            if reason is None:
+                on_the_way = _loop_failure(reach[:, i])
+                reason = "the wheel cannot reach this stroke " + (
+                    f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
         if reason:
             ok[i] = False
             failures.append(_failure(strokes, arm_angles_deg, rack, i, reason))

@@ -10,7 +10,6 @@ import numpy as np
 from . import analysis as an
 from . import plots, tables
 from .characteristics import BY_NAME
-from .checks import check_layout
 from .layout import Layout, read_layout
 from .output import result_folder
 
@@ -88,7 +87,6 @@ def print_static(layout: Layout, static: dict[str, float], steer: dict[float, fl
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
                 racks: list[float], out: str | None) -> int:
     layout = read_layout(path)
-    check_layout(layout, str(path))
     folder = Path(out) if out else Path("results") / layout.name
     if strokes is not None:
         s, r = an.grid(np.asarray(strokes), np.asarray(racks))
@@ -112,7 +110,7 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     print(f"wrote {folder}/ ({result.n} states)")
     if result.failures:
         for f in result.failures[:10]:
-            print(f"dwbopt: cannot assemble at {f.describe()}", file=sys.stderr)
+            print(f"dwbopt: error: {path}: cannot assemble at {f.describe()}", file=sys.stderr)
         more = len(result.failures) - 10
         if more > 0:
             print(f"dwbopt: ... and {more} more states (see summary.md)", file=sys.stderr)

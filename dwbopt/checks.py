@@ -6,16 +6,23 @@ import numpy as np
 
 from .errors import InputError
 from .layout import Layout
+from .yamlio import Document
 
 MIN_LENGTH = 1.0  # mm; shorter links are typos, not designs
 
 
-def check_layout(layout: Layout, path: str | None = None, prefix: str = "corner.hardpoints") -> None:
-    """Raise an InputError for a degenerate arm axis, kingpin, tie rod or upright."""
+def check_layout(layout: Layout, path: str | None = None, prefix: str = "corner.hardpoints",
+                 doc: Document | None = None) -> None:
+    """Raise an InputError for a degenerate arm axis, kingpin, tie rod or upright.
+
+    With ``doc`` (the file the layout was read from) the message carries the point's line.
+    """
     hp = layout.hardpoints
     where = path or layout.source or layout.name
 
     def fail(field: str, message: str) -> None:
+        if doc is not None:
+            raise doc.error(tuple(prefix.split(".")) + (field,), message)
         raise InputError(where, f"{prefix}.{field}", message)
 
     for arm, front, rear, joint in (

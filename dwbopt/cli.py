@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
 from .errors import DwboptError, InputError
-from .output import Interrupted
+from .output import Interrupted, interrupt_on_sigterm
 
 
 def parse_range(text: str, what: str) -> list[float]:
@@ -117,6 +118,7 @@ def _join_negative_values(argv: list[str]) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
+    interrupt_on_sigterm()
     try:
         return args.func(args)
     except DwboptError as exc:
@@ -125,6 +127,12 @@ def main(argv: list[str] | None = None) -> int:
     except (KeyboardInterrupt, Interrupted):
         print("dwbopt: interrupted; previous results were left untouched", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug, not bad input: still one line, unless debugging
+        if os.environ.get("DWBOPT_DEBUG"):
+            raise
+        print(f"dwbopt: internal error: {type(exc).__name__}: {exc} (set DWBOPT_DEBUG=1 for the "
+              "traceback and please report it)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

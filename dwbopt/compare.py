@@ -16,7 +16,6 @@ import numpy as np
 
 from . import analysis as an
 from . import plots
-from .checks import check_layout
 from .layout import Layout, read_layout
 from .output import result_folder
 
@@ -148,7 +147,6 @@ def load(paths: list[Path]) -> list[Compared]:
     items = []
     for path in paths:
         layout = read_layout(path)
-        check_layout(layout, str(path))
         layout.source = str(path)
         items.append(study_layout(layout))
     labels = [c.label for c in items]

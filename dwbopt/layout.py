@@ -150,6 +150,9 @@ def read_layout(path: str | Path) -> Layout:
     data = schema.check_keys(doc, (), doc.data, ("corner",), ("name", "description"))
     name = schema.text(doc, ("name",), data["name"]) if "name" in data else Path(path).stem
     layout = parse_corner(doc, ("corner",), data["corner"], name)
+    from .checks import check_layout  # here, so that every layout read is a linkage
+
+    check_layout(layout, str(path), doc=doc)
     if "description" in data:
         layout.source = str(data["description"])
     else:

@@ -15,6 +15,10 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from .errors import InputError
+
+MARKER = ".dwbopt-result"
+
 
 class Interrupted(Exception):
     """Raised by SIGTERM so that the temporary folder is cleaned up like on Ctrl-C."""
@@ -24,17 +28,32 @@ def _raise_interrupted(signum, frame):  # noqa: ARG001 - signal handler signatur
     raise Interrupted()
 
 
+def interrupt_on_sigterm() -> None:
+    """Turn SIGTERM into an exception, so that it unwinds (and cleans up) like Ctrl-C."""
+    with contextlib.suppress(ValueError):  # not in the main thread: keep the default
+        signal.signal(signal.SIGTERM, _raise_interrupted)
+
+
+def check_target(target: Path) -> None:
+    """Refuse to replace anything but an earlier dwbopt result (or an empty folder)."""
+    if target.exists() and not target.is_dir():
+        raise InputError("command line", "--out", f"'{target}' is a file, not a folder")
+    if target.is_dir() and any(target.iterdir()) and not (target / MARKER).is_file():
+        raise InputError("command line", "--out", f"'{target}' exists and is not a dwbopt result "
+                         "folder; dwbopt replaces its output folder whole, so choose another")
+
+
 @contextlib.contextmanager
 def result_folder(target: str | Path) -> Iterator[Path]:
     """Yield a temporary folder; on success it replaces ``target`` atomically."""
     target = Path(target)
+    check_target(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-", dir=target.parent))
-    previous = signal.getsignal(signal.SIGTERM)
-    with contextlib.suppress(ValueError):  # not in the main thread: keep the default
-        signal.signal(signal.SIGTERM, _raise_interrupted)
     try:
         yield tmp
+        (tmp / MARKER).write_text("written by dwbopt; the folder is replaced whole on the next run\n",
+                                  encoding="utf-8")
         old = None
         if target.exists():
             old = target.parent / f".old-{target.name}-{os.getpid()}"
@@ -43,7 +62,5 @@ def result_folder(target: str | Path) -> Iterator[Path]:
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
     finally:
-        with contextlib.suppress(ValueError):
-            signal.signal(signal.SIGTERM, previous)
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)

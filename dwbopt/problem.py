@@ -210,7 +210,10 @@ def read_problem(path: str | Path) -> Problem:
         raise doc.error((), "give the start layout either as 'start: FILE' or as a 'corner:' block")
     if "start" in data:
         ref = resolve(doc, ("start",), data["start"])
-        start = read_layout(ref)
+        try:
+            start = read_layout(ref)
+        except InputError as exc:
+            raise doc.error(("start",), f"is not a valid layout file: {exc}") from None
     else:
         start = parse_corner(doc, ("corner",), data["corner"], name)
     start.name = name

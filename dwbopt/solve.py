@@ -98,6 +98,8 @@ def solve(tr: Transcription, solver: ca.Function | None = None) -> SolveResult:
     solver_seconds = time.perf_counter() - t0
     stats = solver.stats()
     status = stats.get("return_status", "unknown")
+    if status == "User_Requested_Stop":  # Ctrl-C inside IPOPT: an interrupt, not a result
+        raise KeyboardInterrupt
     x = np.asarray(sol["x"]).ravel()
     g = np.asarray(sol["g"]).ravel()
     violation = float(max(np.max(np.maximum(tr.lbg - g, 0), initial=0),
