@@ -156,14 +156,17 @@ class PaperNewton:
         return points, theta_u, theta_p
 
 
-def root_solve_state(layout: Layout, stroke: float, rack: float,
-                     guess: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def root_solve_state(layout: Layout, stroke: float | None, rack: float,
+                     guess: np.ndarray | None = None,
+                     lower_ball_joint: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Solve all 15 unknown coordinates (B_L, B_U, K, W', W) for a wheel stroke and rack.
 
     Equations: B_L keeps its distances to A_L and C_L, B_U to A_U and C_U, the kingpin its
     length, K, W' and W their distances to B_L, B_U and each other (rigid upright), K its
-    distance to the moved S_B, and Z_W − Z_W0 = stroke.  The design position (or ``guess``)
-    starts the solve, which selects the assembly branch.
+    distance to the moved S_B, and Z_W − Z_W0 = stroke.  With ``lower_ball_joint`` given
+    instead of a stroke (a state set by the lower-arm angle), B_L = that point replaces the
+    two lower-arm equations and the stroke.  The design position (or ``guess``) starts the
+    solve, which selects the assembly branch.
     """
     from scipy.optimize import fsolve
 
@@ -181,9 +184,15 @@ def root_solve_state(layout: Layout, stroke: float, rack: float,
 
     def residual(x: np.ndarray) -> np.ndarray:
         pts = x.reshape(5, 3)
-        r = [np.linalg.norm(pts[i] - p) - ell for (i, p), ell in zip(links, link_len, strict=True)]
+        if lower_ball_joint is None:
+            r = [np.linalg.norm(pts[i] - p) - ell for (i, p), ell in zip(links, link_len, strict=True)]
+        else:
+            r = list(pts[0] - lower_ball_joint)
+            r += [np.linalg.norm(pts[i] - p) - ell
+                  for (i, p), ell in zip(links[2:], link_len[2:], strict=True)]
         r += [np.linalg.norm(pts[i] - pts[j]) - ell for (i, j), ell in zip(pairs, pair_len, strict=True)]
-        r.append(pts[4][2] - w0[2] - stroke)
+        if lower_ball_joint is None:
+            r.append(pts[4][2] - w0[2] - stroke)
         return np.array(r)
 
     x0 = np.concatenate(design) if guess is None else guess
@@ -192,3 +201,70 @@ def root_solve_state(layout: Layout, stroke: float, rack: float,
         raise RuntimeError(f"root solve failed: {msg}")
     pts = x.reshape(5, 3)
     return {n: pts[i] for i, n in enumerate(names + ("wheel_centre",))} | {"_x": x}
+
+
+class BlackBoxObjective:
+    """A design problem's objective and constraint violation as a black box over the free
+    coordinates, each call a closed-form analysis of the grid (dwbopt's fast analysis).
+
+    Same targets and hard constraints as the NLP; the penalised value
+    ``objective + penalty · violation²`` is what a derivative-free method minimises.
+    Every call is logged as (seconds since creation, objective, violation).
+    """
+
+    def __init__(self, problem, penalty: float = 1e4):
+        import time
+
+        from . import analysis as an
+
+        self._an = an
+        self._time = time
+        self.problem = problem
+        self.penalty = penalty
+        self.base = problem.start.params()
+        self.index = [f.index for f in problem.free]
+        self.log: list[tuple[float, float, float]] = []
+        self.t0 = time.perf_counter()
+
+    def evaluate(self, x: np.ndarray) -> tuple[float, float]:
+        p = self.base.copy()
+        p[self.index] = x
+        layout = self.problem.start.with_params(p)
+        pr = self.problem
+        result = self._an.analyze_states(layout, pr.grid_racks, strokes=pr.grid_strokes)
+        if result.failures:
+            return float("inf"), float("inf")
+        objective = 0.0
+        for t in pr.targets:
+            objective += t.weight * float(np.sum((result[t.quantity][t.selection.indices] - t.values) ** 2))
+        violation = 0.0
+        for c in pr.constraints:
+            v = result[c.quantity][c.selection.indices]
+            if c.lower is not None:
+                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
+            if c.upper is not None:
+                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
+        return objective, violation
+
+    def __call__(self, x: np.ndarray) -> float:
+        objective, violation = self.evaluate(np.asarray(x, float))
+        self.log.append((self._time.perf_counter() - self.t0, objective, violation))
+        if not np.isfinite(objective):
+            return 1e12
+        return objective + self.penalty * violation**2
+
+    def time_to_reach(self, target: float, tol_violation: float = 1e-4) -> float | None:
+        """Seconds until a call first had objective ≤ target with violation ≤ tol."""
+        for t, objective, violation in self.log:
+            if objective <= target and violation <= tol_violation:
+                return t
+        return None
+
+    def best(self, tol_violation: float = 1e-4) -> tuple[float, float]:
+        """(objective, violation) of the best call: feasible if any was, else least violating."""
+        feasible = [(o, v) for _, o, v in self.log if v <= tol_violation]
+        if feasible:
+            return min(feasible)
+        if not self.log:
+            return float("inf"), float("inf")
+        return min(((o, v) for _, o, v in self.log), key=lambda ov: (ov[1], ov[0]))

@@ -63,6 +63,13 @@ def _study(args: argparse.Namespace) -> int:
     return run_study(Path(args.file), args.out)
 
 
+def _bench(args: argparse.Namespace) -> int:
+    from .bench import run_bench
+
+    sizes = [int(v) for v in parse_range(args.sizes, "--sizes")] if args.sizes else None
+    return run_bench(args.quick, args.out, args.states, args.budget, sizes)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="dwbopt", description="Double-wishbone suspension kinematics and hardpoint design.")
@@ -93,6 +100,15 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("file", help="study YAML file (problems/mori2014_study.yaml)")
     st.add_argument("--out", default=None, help="output folder (default results/<name>/)")
     st.set_defaults(func=_study)
+
+    b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")
+    b.add_argument("--quick", action="store_true", help="smaller sizes, under a minute")
+    b.add_argument("--states", type=int, default=None, help="forward-analysis states (default 10000)")
+    b.add_argument("--budget", type=float, default=None,
+                   help="seconds for each black-box search (default 60, quick 5)")
+    b.add_argument("--sizes", default=None, help="wheel-stroke grid sizes for the scaling run, a list")
+    b.add_argument("--out", default=None, help="output folder (default results/bench/)")
+    b.set_defaults(func=_bench)
     return parser
 
 

@@ -1,0 +1,35 @@
+"""``dwbopt bench --quick`` on a tiny size keeps working and reports what it promises.
+
+A benchmark is not a timed test: only agreement, completeness and sanity are asserted."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from dwbopt.cli import main
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_quick_bench_on_a_tiny_size(tmp_path):
+    out = tmp_path / "bench"
+    assert main(["bench", "--quick", "--states", "300", "--budget", "0.3", "--sizes", "13,25",
+                 "--out", str(out)]) == 0
+    data = json.loads((out / "bench.json").read_text())
+    f, d, s = data["forward"], data["design"], data["scaling"]
+    for key in ("dwbopt_states_per_s", "newton_states_per_s", "rootsolve_states_per_s"):
+        assert f[key] > 0
+    # All three forward methods find the same points.
+    assert f["max_point_difference_newton_mm"] <= 1e-9
+    assert f["max_point_difference_rootsolve_mm"] <= 1e-9
+    for key in ("ipopt_s", "ipopt_objective", "de_s", "de_objective", "nelder_mead_s",
+                "nelder_mead_objective"):
+        assert key in d
+    assert d["ipopt_status"] == "Solve_Succeeded"
+    # A black-box search never beats the optimum IPOPT certifies (beyond the 1e-4 tolerance).
+    assert d["de_objective"] >= d["ipopt_objective"] * 0.99 or d["de_violation"] > 0
+    assert s["points"] == [13, 25] and len(s["seconds"]) == 2 and s["exponent"] == s["exponent"]
+    for key in ("cpu", "cores", "python", "casadi"):
+        assert data["machine"][key]
+    assert "Forward analysis" in (out / "bench.md").read_text()
