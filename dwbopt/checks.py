@@ -18,7 +18,7 @@ def check_layout(layout: Layout, path: str | None = None, prefix: str = "corner.
     With ``doc`` (the file the layout was read from) the message carries the point's line.
     """
     hp = layout.hardpoints
-    where = path or layout.source or layout.name
+    where = path or layout.path or layout.name
 
     def fail(field: str, message: str) -> None:
         if doc is not None:

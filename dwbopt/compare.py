@@ -110,7 +110,7 @@ def comparison_markdown(items: list[Compared], title: str = "Layout comparison")
         cells = [f"{v:.{digits}f}" for v in vals] + [f"{v - vals[0]:+.{digits}f}" for v in vals[1:]]
         lines.append(f"| {md(label)} | " + " | ".join(cells) + " |")
     lines.append("")
-    lines += ["Files: " + ", ".join(f"{c.label} = `{c.layout.source or c.layout.name}`" for c in items),
+    lines += ["Files: " + ", ".join(f"{c.label} = `{c.layout.path or c.layout.name}`" for c in items),
               ""]
     return "\n".join(lines)
 
@@ -126,10 +126,10 @@ def comparison_figures(items: list[Compared], folder: Path) -> list[str]:
     plots.versus_stroke(datasets, "camber", folder / "fig15_camber.png",
                         "Fig. 15: camber versus wheel stroke at rack 0, 25, 50 mm",
                         racks=list(RACKS), zero_line=half_track)
-    plots.camber_versus_steer(steering, folder / "fig16_camber_vs_steer.png",
-                              "Fig. 16: camber versus tyre steer angle (θ_L = 0)")
-    plots.camber_versus_rack(steering, folder / "camber_vs_rack.png",
-                             "Camber versus rack stroke (θ_L = 0)")
+    plots.camber_versus(steering, "steer_angle", folder / "fig16_camber_vs_steer.png",
+                        "Fig. 16: camber versus tyre steer angle (θ_L = 0)")
+    plots.camber_versus(steering, "rack_stroke", folder / "camber_vs_rack.png",
+                        "Camber versus rack stroke (θ_L = 0)")
     plots.versus_stroke(rack0, "caster_trail", folder / "caster_trail.png",
                         "Caster trail versus wheel stroke (rack 0)", racks=[0.0])
     plots.versus_stroke(rack0, "roll_centre_height", folder / "roll_centre_height.png",
@@ -147,7 +147,6 @@ def load(paths: list[Path]) -> list[Compared]:
     items = []
     for path in paths:
         layout = read_layout(path)
-        layout.source = str(path)
         items.append(study_layout(layout))
     labels = [c.label for c in items]
     for i, c in enumerate(items):  # two files with one name still get told apart

@@ -8,7 +8,7 @@ degrees in files and radians inside.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -59,8 +59,8 @@ class Layout:
     static_camber: float
     tire_radius: float
     tire_diameter: float | None = None
-    source: str = ""
-    extra: dict = field(default_factory=dict)
+    description: str = ""   # written to the file
+    path: str = ""          # where it was read from (not written)
 
     def params(self) -> np.ndarray:
         """The model's parameter vector: 33 coordinates, SW, toe0 and camber0 (rad), R_T."""
@@ -74,7 +74,8 @@ class Layout:
         p = np.asarray(params, dtype=float).ravel()
         hp = {n: p[3 * i:3 * i + 3].copy() for i, n in enumerate(POINT_NAMES)}
         return Layout(name or self.name, hp, float(p[33]), math.degrees(p[34]),
-                      math.degrees(p[35]), float(p[36]), self.tire_diameter, self.source)
+                      math.degrees(p[35]), float(p[36]), self.tire_diameter, self.description,
+                      self.path)
 
     def to_dict(self) -> dict:
         corner: dict = {"hardpoints": {n: [_clean(v) for v in self.hardpoints[n]]
@@ -86,8 +87,8 @@ class Layout:
         if self.tire_diameter is not None:
             corner["tire_diameter"] = _clean(self.tire_diameter)
         out: dict = {"name": self.name}
-        if self.source:
-            out["description"] = self.source
+        if self.description:
+            out["description"] = self.description
         out["corner"] = corner
         return out
 
@@ -141,7 +142,7 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
         if dt < 2 * rt:
             raise doc.error(keypath + ("tire_diameter",),
                             f"{dt:g} mm is smaller than twice the effective radius ({2 * rt:g} mm)")
-    return Layout(name, hp, sw, toe, camber, rt, dt, str(doc.path))
+    return Layout(name, hp, sw, toe, camber, rt, dt, path=str(doc.path))
 
 
 def read_layout(path: str | Path) -> Layout:
@@ -153,8 +154,5 @@ def read_layout(path: str | Path) -> Layout:
     from .checks import check_layout  # here, so that every layout read is a linkage
 
     check_layout(layout, str(path), doc=doc)
-    if "description" in data:
-        layout.source = str(data["description"])
-    else:
-        layout.source = ""
+    layout.description = str(data.get("description", ""))
     return layout

@@ -80,25 +80,21 @@ def versus_stroke(datasets: list[Dataset], quantity: str, path: Path, title: str
     _save(fig, ax, path)
 
 
-def camber_versus_steer(datasets: list[Dataset], path: Path, title: str) -> None:
-    """Body camber against the tyre's actual steer angle at fixed wheel stroke (Fig. 16)."""
-    fig, ax = _new(title)
-    for i, (label, v) in enumerate(datasets):
-        order = np.argsort(v["steer_angle"])
-        ax.plot(v["steer_angle"][order], v["camber"][order], color=COLOURS[i % len(COLOURS)],
-                linestyle=STYLES[i % len(STYLES)], linewidth=1.4, label=label)
-    ax.set_xlabel("tyre actual steer angle [deg] (+ = outer wheel of a right turn)")
-    ax.set_ylabel("camber angle to the body [deg]")
-    _save(fig, ax, path)
+STEERING_AXES = {
+    "steer_angle": "tyre actual steer angle [deg] (+ = outer wheel of a right turn)",
+    "rack_stroke": "rack stroke [mm]",
+}
 
 
-def camber_versus_rack(datasets: list[Dataset], path: Path, title: str) -> None:
+def camber_versus(datasets: list[Dataset], along: str, path: Path, title: str) -> None:
+    """Body camber against ``along`` ("steer_angle": the paper's Fig. 16, or "rack_stroke")
+    over a steering sweep at fixed lower-arm angle or wheel stroke."""
     fig, ax = _new(title)
     for i, (label, v) in enumerate(datasets):
-        order = np.argsort(v["rack_stroke"])
-        ax.plot(v["rack_stroke"][order], v["camber"][order], color=COLOURS[i % len(COLOURS)],
+        order = np.argsort(v[along])
+        ax.plot(v[along][order], v["camber"][order], color=COLOURS[i % len(COLOURS)],
                 linestyle=STYLES[i % len(STYLES)], linewidth=1.4, label=label)
-    ax.set_xlabel("rack stroke [mm]")
+    ax.set_xlabel(STEERING_AXES[along])
     ax.set_ylabel("camber angle to the body [deg]")
     _save(fig, ax, path)
 
@@ -116,8 +112,8 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
                   "Toe change versus wheel stroke (bump steer)")
     versus_stroke(datasets, "camber", out("camber.png"),
                   "Camber versus wheel stroke", zero_line=half_track)
-    camber_versus_steer(steering, out("camber_vs_steer.png"),
-                        "Camber versus tyre steer angle (wheel stroke 0)")
+    camber_versus(steering, "steer_angle", out("camber_vs_steer.png"),
+                  "Camber versus tyre steer angle (wheel stroke 0)")
     versus_stroke(datasets, "caster_trail", out("caster_trail.png"),
                   "Caster trail versus wheel stroke")
     versus_stroke(datasets, "roll_centre_height", out("roll_centre_height.png"),

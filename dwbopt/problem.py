@@ -217,7 +217,6 @@ def read_problem(path: str | Path) -> Problem:
     else:
         start = parse_corner(doc, ("corner",), data["corner"], name)
     start.name = name
-    start.source = str(path)
     params = start.params()
 
     fixed: dict[str, float] = {}
@@ -225,7 +224,7 @@ def read_problem(path: str | Path) -> Problem:
         params[coordinate_index(point, axis)] = schema.number(doc, kp, value)
         fixed[f"{point}.{axis}"] = params[coordinate_index(point, axis)]
     start = start.with_params(params, name)
-    start.source = str(path)
+    start.path = str(path)
     check_layout(start, str(path), prefix="start (after set)")
 
     free: list[FreeCoordinate] = []

@@ -91,9 +91,9 @@ def run_study(path: Path, out: str | None) -> int:
           f"{problem.n_points} grid points) ...", flush=True)
     result = solve(tr)
     print(f"  {result.message}; {result.iterations} iterations, {result.solver_seconds:.3f} s solver")
-    reference.source = str(data["reference"])
-    paper.source = str(data["paper"])
-    result.layout.source = "redesign/solution.yaml"
+    reference.path = str(data["reference"])
+    paper.path = str(data["paper"])
+    result.layout.path = "redesign/solution.yaml"
     items = [compare.study_layout(reference, "zero offset"),
              compare.study_layout(paper, "offset (paper)"),
              compare.study_layout(result.layout, "offset (dwbopt)")]

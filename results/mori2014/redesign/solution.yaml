@@ -1,6 +1,6 @@
 # Solved by dwbopt from mori2014_offset_redesign.yaml: solved: optimal to the requested tolerance
 name: mori2014-offset-redesign
-description: redesign/solution.yaml
+description: solved by dwbopt from mori2014_offset_redesign.yaml
 corner:
   hardpoints:
     lower_rear_pivot: [325, 190, -75.396707606]
