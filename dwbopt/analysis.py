@@ -117,7 +117,7 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
-        _, reach, stroke, dstroke = _closed_form(params, theta[idx], rack[idx])
+        _, _, stroke, dstroke = _closed_form(params, theta[idx], rack[idx])
         err = stroke - strokes[idx]
         done = np.abs(err) < STROKE_TOL
         converged[idx[done]] = True
@@ -151,24 +151,24 @@ def analyze_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     else:
         theta = np.radians(np.asarray(arm_angles_deg, dtype=float))
         converged = np.ones(len(rack), dtype=bool)
-    failures: list[Failure] = []
-    unreached = ~converged
     q, reach, _, _ = _closed_form(params, theta, rack)
-    # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise the
-    # stroke is beyond the arm's travel (or a loop opens on the way there).
-    _, reach_design, _, _ = _closed_form(params, np.zeros(len(rack)), rack)
-    ok = np.ones(len(rack), dtype=bool)
-    for i in range(len(rack)):
-        if not unreached[i]:
-            reason = _loop_failure(reach[:, i])
-        else:
-            reason = _loop_failure(reach_design[:, i])
-            if reason is None:
-                on_the_way = _loop_failure(reach[:, i])
-                reason = "the wheel cannot reach this stroke " + (
-                    f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
-        if reason:
-            ok[i] = False
+    open_loop = np.any(np.abs(reach) > 1, axis=0)
+    ok = converged & ~open_loop
+    failures: list[Failure] = []
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise
+        # the stroke is beyond the arm's travel (or a loop opens on the way there).
+        _, reach_design, _, _ = _closed_form(params, np.zeros(bad.size), rack[bad])
+        for j, i in enumerate(bad):
+            if converged[i]:
+                reason = _loop_failure(reach[:, i])
+            else:
+                reason = _loop_failure(reach_design[:, j])
+                if reason is None:
+                    on_the_way = _loop_failure(reach[:, i])
+                    reason = "the wheel cannot reach this stroke " + (
+                        f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
             failures.append(_failure(strokes, arm_angles_deg, rack, i, reason))
     values = evaluate(params, q[:, ok], rack[ok])
     failures.sort(key=lambda f: (f.rack, f.wheel_stroke or 0, f.lower_arm_angle or 0))

@@ -98,9 +98,6 @@ def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX) -> dict[str, ca.SX]:
     st = km.corner_state(p, q, rack)
     tangent = state_tangent(p, q, rack)
 
-    def d_dtheta(expr: ca.SX) -> ca.SX:
-        return ca.jacobian(expr, q) @ tangent
-
     toe, camber = _toe_camber(st.spindle)
     contact = st.wheel_centre + km.contact_offset(toe, camber, km.tire_radius(p))
     x_r, y_r, z_r = contact[0], contact[1], contact[2]
@@ -121,8 +118,11 @@ def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX) -> dict[str, ca.SX]:
     out["caster_trail"] = y_r - b_u[1] - kp[1] * (z_r - b_u[2]) / kp[2]
     out["scrub_radius"] = x_r - b_u[0] - kp[0] * (z_r - b_u[2]) / kp[2]
 
-    dz_w = d_dtheta(st.wheel_centre[2])
-    out["roll_centre_height"] = x_r * d_dtheta(x_r) / d_dtheta(z_r)
+    spring = ca.norm_2(km.hardpoint(p, "damper_body") - st.damper_arm)
+    # d/dθ_L of everything that has a stroke derivative, in one forward sweep along the tangent.
+    rates = ca.jtimes(ca.vertcat(st.wheel_centre[2], x_r, z_r, camber, toe, spring), q, tangent)
+    dz_w, dx_r, dz_r, dcamber, dtoe, dspring = (rates[i] for i in range(6))
+    out["roll_centre_height"] = x_r * dx_r / dz_r
 
     # Paper's construction in the front view, in homogeneous coordinates so that parallel
     # arm lines give the limit H = −m·X_R (eq. 65-2) without a division by zero.
@@ -139,8 +139,8 @@ def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX) -> dict[str, ca.SX]:
     rc = ca.cross(line_w, ca.vertcat(1, 0, 0))
     out["roll_centre_height_paper"] = rc[1] / rc[2] - z_r
 
-    out["camber_gain"] = d_dtheta(out["camber"]) / dz_w
-    out["bump_steer"] = d_dtheta(out["toe"]) / dz_w
+    out["camber_gain"] = dcamber * DEG / dz_w
+    out["bump_steer"] = dtoe * DEG / dz_w
     out["track"] = 2 * x_r
     out["half_track"] = x_r
 
@@ -158,9 +158,8 @@ def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX) -> dict[str, ca.SX]:
     out["side_view_swing_arm_angle"] = ca.atan(
         (ic[1] - ic[2] * z_r) / (ic[0] - ic[2] * y_r)) * DEG
 
-    spring = ca.norm_2(km.hardpoint(p, "damper_body") - st.damper_arm)
     out["spring_length"] = spring
-    out["lever_ratio"] = dz_w / d_dtheta(spring)
+    out["lever_ratio"] = dz_w / dspring
     out["contact_point_x"], out["contact_point_y"], out["contact_point_z"] = x_r, y_r, z_r
 
     # Not characteristics, but reported with every state.
