@@ -141,3 +141,24 @@ def test_bad_problem_files_exit_2(tmp_path, capsys, change, message):
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1 and "p.yaml:" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_whole_points_can_be_set_and_freed(tmp_path):
+    text = """
+name: whole
+start: OFFSET
+set:
+  damper_body: [530, 60, 515]
+design:
+  upper_front_pivot: {x: [400, 420], z: [295, 315]}
+grid: {wheel_stroke: [-30, 0, 30], rack_stroke: 0}
+targets:
+  - {quantity: roll_centre_height, stroke: 0, target: 70}
+"""
+    problem = read_problem(write(tmp_path, text))
+    assert [f.name for f in problem.free] == ["upper_front_pivot.x", "upper_front_pivot.z"]
+    assert problem.start.hardpoints["damper_body"].tolist() == [530, 60, 515]
+    result = solve(transcribe(problem))
+    assert result.exit_code == 0
+    check = an.analyze_states(result.layout, np.zeros(1), strokes=np.zeros(1))
+    assert check["roll_centre_height"][0] == pytest.approx(70.0, abs=1e-4)
