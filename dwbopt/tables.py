@@ -9,9 +9,6 @@ import numpy as np
 
 from .characteristics import QUANTITIES, STATE_POINTS
 
-LEADING = ("wheel_stroke_mm", "lower_arm_angle_deg", "rack_stroke_mm")
-CLOSURES = ("upper_closure_mm", "tie_rod_closure_mm")
-
 
 def columns() -> list[tuple[str, str]]:
     """(CSV column, key in the analysis values) in file order."""
