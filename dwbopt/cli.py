@@ -13,22 +13,14 @@ from .output import Interrupted, interrupt_on_sigterm
 
 def parse_range(text: str, what: str) -> list[float]:
     """``START:STOP:STEP`` (STOP included when on the step) or a comma list."""
-    import numpy as np
+    from .schema import RangeError, range_values
 
     try:
         if ":" in text:
-            parts = [float(v) for v in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if step == 0 or (stop - start) * step < 0:
-                raise InputError("command line", what, f"'{text}': the step must be non-zero "
-                                 "and lead from START to STOP")
-            n = int(np.floor((stop - start) / step + 1e-9)) + 1
-            if n > 100000:
-                raise InputError("command line", what, f"'{text}' gives {n} values; at most 100000")
-            return [start + i * step for i in range(n)]
+            return range_values(text, "value", 100000).tolist()
         return [float(v) for v in text.split(",") if v.strip()]
+    except RangeError as exc:
+        raise InputError("command line", what, str(exc)) from None
     except ValueError:
         raise InputError("command line", what,
                          f"'{text}' is neither START:STOP:STEP nor a comma-separated list") from None

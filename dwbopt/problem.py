@@ -89,18 +89,12 @@ class Problem:
 def parse_values(doc: Document, keypath: tuple, value: object, what: str) -> np.ndarray:
     """A grid axis: ``START:STOP:STEP`` (STOP included when on the step), a list, or a number."""
     if isinstance(value, str):
-        parts = value.split(":")
         try:
-            start, stop, step = (float(v) for v in parts)
+            return schema.range_values(value, what, MAX_GRID)
+        except schema.RangeError as exc:
+            raise doc.error(keypath, str(exc)) from None
         except ValueError:
             raise doc.error(keypath, f"'{value}' is not START:STOP:STEP") from None
-        if step == 0 or (stop - start) * step < 0 or not np.isfinite([start, stop, step]).all():
-            raise doc.error(keypath, f"'{value}': the step must be non-zero and lead from START "
-                            "to STOP")
-        n = int(np.floor((stop - start) / step + 1e-9)) + 1
-        if n > MAX_GRID:
-            raise doc.error(keypath, f"'{value}' gives {n} {what}s; at most {MAX_GRID}")
-        return start + step * np.arange(n)
     if isinstance(value, list):
         if not value:
             raise doc.error(keypath, f"needs at least one {what}")
@@ -117,10 +111,8 @@ def _coordinate(doc: Document, keypath: tuple, key: object) -> tuple[str, str]:
         raise doc.error(keypath, "expected a coordinate 'point.x', 'point.y' or 'point.z'")
     point, axis = key.split(".")
     if point not in POINT_NAMES:
-        import difflib
-
-        guess = difflib.get_close_matches(point, POINT_NAMES, n=1)
-        hint = f"; did you mean '{guess[0]}.{axis}'?" if guess else ""
+        hint = schema.did_you_mean(point, POINT_NAMES)
+        hint = hint.replace("'?", f".{axis}'?")  # suggest the whole coordinate
         raise doc.error(keypath, f"'{point}' is not a hardpoint{hint}")
     if axis not in AXES:
         raise doc.error(keypath, f"'{axis}' is not an axis (x, y or z)")
@@ -190,11 +182,8 @@ def _selection(doc: Document, keypath: tuple, item: dict, strokes: np.ndarray,
 def _quantity(doc: Document, keypath: tuple, item: dict) -> str:
     name = item.get("quantity")
     if name not in QUANTITY_NAMES:
-        import difflib
-
-        guess = difflib.get_close_matches(str(name), QUANTITY_NAMES, n=1)
-        hint = f"; did you mean '{guess[0]}'?" if guess else ""
-        raise doc.error(keypath + ("quantity",), f"'{name}' is not a characteristic{hint}")
+        raise doc.error(keypath + ("quantity",), f"'{name}' is not a characteristic"
+                        f"{schema.did_you_mean(name, QUANTITY_NAMES)}")
     return name
 
 
@@ -341,11 +330,7 @@ def _solver_options(doc: Document, block: object) -> dict:
     for key, value in block.items():
         kp = ("solver", key)
         if key not in SOLVER_KEYS:
-            import difflib
-
-            guess = difflib.get_close_matches(str(key), list(SOLVER_KEYS), n=1)
-            hint = f"; did you mean '{guess[0]}'?" if guess else f"; allowed: {', '.join(SOLVER_KEYS)}"
-            raise doc.error(kp, f"unknown IPOPT option{hint}")
+            raise doc.error(kp, f"unknown IPOPT option{schema.did_you_mean(key, SOLVER_KEYS, True)}")
         kind = SOLVER_KEYS[key]
         if kind is str:
             out[key] = schema.text(doc, kp, value)

@@ -9,7 +9,37 @@ import difflib
 import math
 from typing import Any
 
+import numpy as np
+
 from .yamlio import Document
+
+
+class RangeError(ValueError):
+    """A ``START:STOP:STEP`` whose numbers do not make a range (the message says why)."""
+
+
+def range_values(text: str, what: str, limit: int) -> np.ndarray:
+    """``START:STOP:STEP`` with STOP included when on the step.
+
+    Raises RangeError for a zero, wrong-signed or non-finite step or more than ``limit``
+    values, and plain ValueError when ``text`` is not three numbers.
+    """
+    start, stop, step = (float(v) for v in text.split(":"))
+    if step == 0 or (stop - start) * step < 0 or not np.isfinite([start, stop, step]).all():
+        raise RangeError(f"'{text}': the step must be non-zero and lead from START to STOP")
+    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if n > limit:
+        raise RangeError(f"'{text}' gives {n} {what}s; at most {limit}")
+    return start + step * np.arange(n)
+
+
+def did_you_mean(name: object, choices, list_all: bool = False) -> str:
+    """"; did you mean 'x'?" for the closest choice; else the allowed list or nothing."""
+    choices = list(choices)
+    guess = difflib.get_close_matches(str(name), choices, n=1)
+    if guess:
+        return f"; did you mean '{guess[0]}'?"
+    return f"; allowed: {', '.join(choices)}" if list_all else ""
 
 
 def describe(value: Any) -> str:
@@ -35,9 +65,7 @@ def check_keys(doc: Document, keypath: tuple, mapping: Any, required: tuple[str,
     allowed = required + optional
     for key in mapping:
         if key not in allowed:
-            guess = difflib.get_close_matches(str(key), allowed, n=1)
-            hint = f"; did you mean '{guess[0]}'?" if guess else f"; allowed: {', '.join(allowed)}"
-            raise doc.error(keypath + (key,), f"unknown key{hint}")
+            raise doc.error(keypath + (key,), f"unknown key{did_you_mean(key, allowed, True)}")
     for key in required:
         if key not in mapping:
             raise doc.error(keypath, f"missing key '{key}'")
