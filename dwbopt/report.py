@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .characteristics import BY_NAME
-from .solve import RECHECK_TOL, SolveResult
+from .solve import RECHECK_TOL, SolveResult, constraint_state
 
 
 def _unit(quantity: str) -> str:
@@ -89,14 +89,8 @@ def solve_report(result: SolveResult, achieved: dict[str, np.ndarray],
         for c in problem.constraints:
             for j in c.selection.indices:
                 v = achieved[c.quantity][j]
-                tol = 1e-6 * max(1.0, abs(v))
-                if (c.lower is not None and v < c.lower - tol) or (c.upper is not None and v > c.upper + tol):
-                    status = "**violated**"
-                elif (c.lower is not None and abs(v - c.lower) <= 1e-4 * max(1.0, abs(c.lower))) or \
-                        (c.upper is not None and abs(v - c.upper) <= 1e-4 * max(1.0, abs(c.upper))):
-                    status = "active"
-                else:
-                    status = "met"
+                state, _ = constraint_state(v, c.lower, c.upper)
+                status = "**violated**" if state == "violated" else state
                 lo = "" if c.lower is None else f"{c.lower:g}"
                 hi = "" if c.upper is None else f"{c.upper:g}"
                 lines.append(f"| {c.quantity} | {_where(problem, j)} | {lo} | {hi} | {v:.6f} | "

@@ -142,6 +142,26 @@ def recheck(layout: Layout, tr: Transcription, nlp_values: dict[str, np.ndarray]
     return worst, []
 
 
+def constraint_state(value: float, lower: float | None, upper: float | None) -> tuple[str, str]:
+    """("violated" | "active" | "met", "min" | "max" | "") of a hard constraint's value.
+
+    Violated beyond 1e-6 (relative above 1), active within 1e-4 of a limit (relative above 1).
+    ``None`` or an infinite limit means no limit on that side.
+    """
+    lo = -np.inf if lower is None else lower
+    hi = np.inf if upper is None else upper
+    slack = 1e-6 * max(1.0, abs(value))
+    if np.isfinite(lo) and value < lo - slack:
+        return "violated", "min"
+    if np.isfinite(hi) and value > hi + slack:
+        return "violated", "max"
+    if np.isfinite(lo) and abs(value - lo) <= 1e-4 * max(1.0, abs(lo)):
+        return "active", "min"
+    if np.isfinite(hi) and abs(value - hi) <= 1e-4 * max(1.0, abs(hi)):
+        return "active", "max"
+    return "met", ""
+
+
 def binding(tr: Transcription, x: np.ndarray, g: np.ndarray, tol: float = 1e-6) -> list[Binding]:
     """Free coordinates at a packaging bound and hard constraints at (or beyond) their limit."""
     out: list[Binding] = []
@@ -157,13 +177,11 @@ def binding(tr: Transcription, x: np.ndarray, g: np.ndarray, tol: float = 1e-6) 
             if abs(v) > 1e-6:
                 out.append(Binding(row.label, f"not closed: residual {v:.3g} mm"))
             continue
-        scale = tol * max(1.0, abs(v))
-        if np.isfinite(lo) and v < lo - scale:
-            out.append(Binding(row.label, f"violated: {v:.6g} < min {lo:g}"))
-        elif np.isfinite(hi) and v > hi + scale:
-            out.append(Binding(row.label, f"violated: {v:.6g} > max {hi:g}"))
-        elif np.isfinite(lo) and abs(v - lo) <= 1e-4 * max(1.0, abs(lo)):
-            out.append(Binding(row.label, f"active at min {lo:g}"))
-        elif np.isfinite(hi) and abs(v - hi) <= 1e-4 * max(1.0, abs(hi)):
-            out.append(Binding(row.label, f"active at max {hi:g}"))
+        state, side = constraint_state(v, lo, hi)
+        limit = lo if side == "min" else hi
+        if state == "violated":
+            sign = "<" if side == "min" else ">"
+            out.append(Binding(row.label, f"violated: {v:.6g} {sign} {side} {limit:g}"))
+        elif state == "active":
+            out.append(Binding(row.label, f"active at {side} {limit:g}"))
     return out
