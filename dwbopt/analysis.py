@@ -193,6 +193,23 @@ def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, n
     return values
 
 
+def steering_sweep(layout: Layout, racks: list[float], arm_mode: bool) -> Analysis:
+    """Rack swept in 1 mm steps over ±max|rack| (±50 mm if all are 0) at zero wheel stroke,
+    or at θ_L = 0 with ``arm_mode``, as for the paper's Fig. 16."""
+    reach = max(abs(r) for r in racks) or 50.0
+    rack = np.arange(-reach, reach + 0.5, 1.0)
+    if arm_mode:
+        return analyze_states(layout, rack, arm_angles_deg=np.zeros_like(rack))
+    return analyze_states(layout, rack, strokes=np.zeros_like(rack))
+
+
+def design_values(layout: Layout) -> dict[str, float]:
+    """Every output at the design position (wheel stroke 0, rack 0)."""
+    a = analyze_states(layout, np.zeros(1), strokes=np.zeros(1))
+    require_assembled(a)
+    return {k: float(v[0]) for k, v in a.values.items()}
+
+
 def grid(strokes: np.ndarray, racks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """All (stroke, rack) pairs, rack-major (one block of strokes per rack stroke)."""
     s, r = np.meshgrid(np.asarray(strokes, float), np.asarray(racks, float))

@@ -19,21 +19,6 @@ STATIC_ROWS = ("caster", "kpi", "caster_trail", "scrub_radius", "roll_centre_hei
                "lever_ratio")
 
 
-def steering_sweep(layout: Layout, racks: list[float], arm_mode: bool) -> an.Analysis:
-    """Rack swept in 1 mm steps at zero wheel stroke (or θ_L = 0), as for the paper's Fig. 16."""
-    reach = max(abs(r) for r in racks) or 50.0
-    rack = np.arange(-reach, reach + 0.5, 1.0)
-    if arm_mode:
-        return an.analyze_states(layout, rack, arm_angles_deg=np.zeros_like(rack))
-    return an.analyze_states(layout, rack, strokes=np.zeros_like(rack))
-
-
-def static_values(layout: Layout) -> dict[str, float]:
-    a = an.analyze_states(layout, np.zeros(1), strokes=np.zeros(1))
-    an.require_assembled(a)
-    return {k: float(v[0]) for k, v in a.values.items()}
-
-
 def steer_at_zero_arm_angle(layout: Layout, racks: list[float]) -> dict[float, float]:
     a = an.analyze_states(layout, np.asarray(racks, float), arm_angles_deg=np.zeros(len(racks)))
     return {float(r): round(float(s), 9) + 0.0 for r, s in zip(a.rack, a["steer_angle"], strict=True)}
@@ -94,9 +79,9 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     else:
         s, r = an.grid(np.asarray(arm_angles), np.asarray(racks))
         result = an.analyze_states(layout, r, arm_angles_deg=s)
-    static = static_values(layout)
+    static = an.design_values(layout)
     steer = steer_at_zero_arm_angle(layout, racks)
-    sweep = steering_sweep(layout, racks, strokes is None)
+    sweep = an.steering_sweep(layout, racks, strokes is None)
     upright = an.upright_table(layout)
     with result_folder(folder) as tmp:
         tables.write_csv(tmp / "characteristics.csv", result.values)

@@ -36,12 +36,9 @@ def study_layout(layout: Layout, label: str | None = None) -> Compared:
     s, r = an.grid(STROKES, np.asarray(RACKS))
     sweep = an.analyze_states(layout, r, strokes=s)
     an.require_assembled(sweep)
-    rack = np.arange(-50.0, 50.5, 1.0)
-    steering = an.analyze_states(layout, rack, arm_angles_deg=np.zeros_like(rack))
+    steering = an.steering_sweep(layout, [max(RACKS)], arm_mode=True)
     an.require_assembled(steering)
-    static = {k: float(v[0]) for k, v in an.analyze_states(layout, np.zeros(1),
-                                                           strokes=np.zeros(1)).values.items()}
-    return Compared(label or layout.name, layout, sweep, steering, static)
+    return Compared(label or layout.name, layout, sweep, steering, an.design_values(layout))
 
 
 def _at_rack(c: Compared, rack: float) -> dict[str, np.ndarray]:

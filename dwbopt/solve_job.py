@@ -9,7 +9,6 @@ import numpy as np
 
 from . import analysis as an
 from . import plots, tables
-from .analyze_job import steering_sweep
 from .output import result_folder
 from .problem import Problem, read_problem
 from .report import solve_report
@@ -38,10 +37,10 @@ def write_solution(result: SolveResult, folder: Path) -> None:
     (folder / "report.md").write_text(solve_report(result, achieved, start.values), encoding="utf-8")
     racks = list(problem.racks)
     datasets = [("start", start.values)]
-    steering = [("start", steering_sweep(problem.start, racks, False).values)]
+    steering = [("start", an.steering_sweep(problem.start, racks, False).values)]
     if not solved.failures:
         datasets.append(("solution", solved.values))
-        steering.append(("solution", steering_sweep(result.layout, racks, False).values))
+        steering.append(("solution", an.steering_sweep(result.layout, racks, False).values))
     half_track = float(np.interp(0.0, start["wheel_stroke"], start["half_track"]))
     plots.standard_figures(datasets, steering, folder, half_track)
 
