@@ -69,8 +69,13 @@ class SolveResult:
     nlp_values: dict[str, np.ndarray]
     closure_residual: float
     recheck_difference: float
-    recheck_failures: list[str] = field(default_factory=list)
+    reanalysis: an.Analysis   # closed-form analysis of ``layout`` on the problem's grid
     binding: list[Binding] = field(default_factory=list)
+
+    @property
+    def recheck_failures(self) -> list[str]:
+        """Grid states at which the solved layout does not assemble in the re-analysis."""
+        return [f.describe() for f in self.reanalysis.failures]
 
     @property
     def exit_code(self) -> int:
@@ -114,32 +119,29 @@ def solve(tr: Transcription, solver: ca.Function | None = None) -> SolveResult:
     out = np.asarray(tr.values(x))
     nlp_values = {name: out[ROW[name]] for name in QUANTITY_NAMES}
     closure = float(np.abs(out[0:2]).max())
-    diff, failures = recheck(layout, tr, nlp_values)
+    reanalysis = an.analyze_states(layout, problem.grid_racks, strokes=problem.grid_strokes)
+    diff = recheck_difference(reanalysis, nlp_values)
     result = SolveResult(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                          int(stats.get("iter_count", -1)), solver_seconds,
                          time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
-                         nlp_values, closure, diff, failures)
+                         nlp_values, closure, diff, reanalysis)
     result.binding = binding(tr, x, g)
     return result
 
 
-def recheck(layout: Layout, tr: Transcription, nlp_values: dict[str, np.ndarray]):
-    """Closed-form re-analysis of the solved layout on the grid versus the NLP's values.
-
-    Returns the largest difference over all characteristics (absolute, or relative for
-    values above 1 in magnitude) and the states that do not assemble.
-    """
-    problem = tr.problem
-    result = an.analyze_states(layout, problem.grid_racks, strokes=problem.grid_strokes)
+def recheck_difference(result: an.Analysis, nlp_values: dict[str, np.ndarray]) -> float:
+    """Largest difference between the closed-form re-analysis of the solved layout and the
+    NLP's values over all characteristics (absolute, or relative for values above 1 in
+    magnitude); infinite where the re-analysis does not assemble every grid state."""
     if result.failures:
-        return float("inf"), [f.describe() for f in result.failures]
+        return float("inf")
     worst = 0.0
     for name in QUANTITY_NAMES:
         a, b = result[name], nlp_values[name]
         finite = np.isfinite(a) & np.isfinite(b)
         scale = np.maximum(1.0, np.abs(a[finite]))
         worst = max(worst, float(np.max(np.abs(a[finite] - b[finite]) / scale, initial=0.0)))
-    return worst, []
+    return worst
 
 
 def constraint_state(value: float, lower: float | None, upper: float | None) -> tuple[str, str]:

@@ -24,7 +24,7 @@ def write_solution(result: SolveResult, folder: Path) -> None:
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder)."""
     problem = result.transcription.problem
     start = grid_values(problem.start, problem)
-    solved = grid_values(result.layout, problem)
+    solved = result.reanalysis
     # Where the solved layout does not assemble in re-analysis, report the NLP's own values.
     achieved = solved.values if not solved.failures else {
         **result.nlp_values, "rack_stroke": problem.grid_racks, "wheel_stroke": problem.grid_strokes}
