@@ -45,10 +45,11 @@ def camber_spread(items: list[compare.Compared]) -> tuple[float, float]:
             float(np.max(np.ptp(np.array(by_rack), axis=0))))
 
 
-def study_markdown(name: str, items: list[compare.Compared], result, verdicts: dict[str, bool],
-                   spread: tuple[float, float]) -> str:
+def study_markdown(name: str, items: list[compare.Compared], figures: list[dict[str, float]], result,
+                   verdicts: dict[str, bool], spread: tuple[float, float]) -> str:
+    """``figures``: :func:`compare.metrics` of each of ``items`` against the first."""
     zero, paper, ours = items
-    mz, mp, mo = (compare.metrics(c, zero) for c in items)
+    mz, mp, mo = figures
     lines = [f"# {name}: the offset-caster study", "",
              f"dwbopt's layout ({ours.label}) against the paper's hand-tuned offset layout "
              f"({paper.label}), both with the kingpin 20 mm behind the wheel centre, and the "
@@ -97,20 +98,21 @@ def run_study(path: Path, out: str | None) -> int:
     items = [compare.study_layout(reference, "zero offset"),
              compare.study_layout(paper, "offset (paper)"),
              compare.study_layout(result.layout, "offset (dwbopt)")]
-    m_paper, m_ours = (compare.metrics(c, items[0]) for c in items[1:])
+    figures = [compare.metrics(c, items[0]) for c in items]
+    m_paper, m_ours = figures[1:]
     verdicts = {key: m_ours[key] <= m_paper[key] for key, _ in FIGURES}
     spread = camber_spread(items)
     with result_folder(folder) as tmp:
         (tmp / "redesign").mkdir()
         write_solution(result, tmp / "redesign")
         compare.write_comparison(items, tmp, f"{name}: zero offset, the paper's offset and dwbopt's")
-        (tmp / "study.md").write_text(study_markdown(name, items, result, verdicts, spread),
+        (tmp / "study.md").write_text(study_markdown(name, items, figures, result, verdicts, spread),
                                       encoding="utf-8")
         summary = {"solve": {"status": result.status, "iterations": result.iterations,
                              "objective": result.objective,
                              "closure_residual_mm": result.closure_residual,
                              "recheck_difference": result.recheck_difference},
-                   "metrics": {c.label: compare.metrics(c, items[0]) for c in items},
+                   "metrics": {c.label: m for c, m in zip(items, figures, strict=True)},
                    "at_least_as_good": verdicts,
                    "camber_spread_deg": {"equal_steer": spread[0], "equal_rack": spread[1]},
                    "solution": {f.name: float(result.x[j]) for j, f in enumerate(problem.free)}}
