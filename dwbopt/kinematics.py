@@ -129,7 +129,6 @@ class CornerState:
 
     lower_ball_joint: Expr
     upper_ball_joint: Expr
-    upper_ball_joint_on_upright: Expr
     tie_rod_outer: Expr
     tie_rod_inner: Expr
     spindle_point: Expr
@@ -153,8 +152,7 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     k = upright_point(p, rot, b_l, hardpoint(p, "tie_rod_outer"))
     wp = upright_point(p, rot, b_l, hardpoint(p, "spindle_point"))
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
-    b_u_upright = upright_point(p, rot, b_l, hardpoint(p, "upper_ball_joint"))
-    return CornerState(b_l, b_u, b_u_upright, k, rack_point(p, rack), wp, w, e_l,
+    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, e_l,
                        (w - wp) / spindle_length(p))
 
 

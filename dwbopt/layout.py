@@ -44,10 +44,6 @@ def coordinate_index(point: str, axis: str) -> int:
     return 3 * POINT_NAMES.index(point) + AXES.index(axis)
 
 
-def coordinate_names() -> list[str]:
-    return [f"{p}.{a}" for p in POINT_NAMES for a in AXES]
-
-
 @dataclass
 class Layout:
     """One corner: hardpoints in mm, static toe/camber in degrees, tyre radii in mm."""

@@ -52,7 +52,6 @@ class ConstraintRow:
 
     kind: str          # "closure", "stroke" or "characteristic"
     label: str
-    grid_index: int
 
 
 @dataclass
@@ -105,17 +104,16 @@ def transcribe(problem: Problem) -> Transcription:
         g_parts += [out[0, j], out[1, j], out[2, j] - strokes[j]]
         lbg += [0.0, 0.0, 0.0]
         ubg += [0.0, 0.0, 0.0]
-        rows += [ConstraintRow("closure", f"kingpin loop at {where}", j),
-                 ConstraintRow("closure", f"tie-rod loop at {where}", j),
-                 ConstraintRow("stroke", f"wheel stroke at {where}", j)]
+        rows += [ConstraintRow("closure", f"kingpin loop at {where}"),
+                 ConstraintRow("closure", f"tie-rod loop at {where}"),
+                 ConstraintRow("stroke", f"wheel stroke at {where}")]
     for c in problem.constraints:
         for j in c.selection.indices:
             g_parts.append(out[ROW[c.quantity], int(j)])
             lbg.append(-np.inf if c.lower is None else c.lower)
             ubg.append(np.inf if c.upper is None else c.upper)
             rows.append(ConstraintRow("characteristic", f"{c.quantity} at stroke "
-                                      f"{strokes[j]:g} mm, rack {problem.grid_racks[j]:g} mm",
-                                      int(j)))
+                                      f"{strokes[j]:g} mm, rack {problem.grid_racks[j]:g} mm"))
     objective = ca.MX(0)
     for t in problem.targets:
         vals = ca.horzcat(*[out[ROW[t.quantity], int(j)] for j in t.selection.indices])
