@@ -1,6 +1,14 @@
-"""User-facing error types: each renders as one line naming the file, the field and the fault."""
+"""User-facing error types: each renders as one line naming the file, the field and the fault.
+
+This module sits below every layer: the model raises :class:`LinkageError` and the problem
+layer :class:`ProblemError` without knowing about files; the file readers turn both into an
+:class:`InputError` that carries the file and the line.
+"""
 
 from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
 
 
 class DwboptError(Exception):
@@ -28,6 +36,36 @@ class InputError(DwboptError):
         return f"{where}: {self.message}"
 
 
+class LinkageError(DwboptError):
+    """A layout that describes no linkage (coincident pivots, a ball joint on its axis, ...).
+
+    ``point`` names the hardpoint at fault; the file readers add the file and its line.
+    """
+
+    exit_code = 2
+
+    def __init__(self, point: str, reason: str):
+        self.point = point
+        self.reason = reason
+        super().__init__(f"{point}: {reason}")
+
+
+class ProblemError(DwboptError):
+    """A design problem that is inconsistent (bounds, selections, targets, ...).
+
+    ``keypath`` is the field in the problem's file structure (``("design", "tie_rod_inner.z")``,
+    ``("targets", 0, "stroke")``), so that a file reader can name the line.
+    """
+
+    exit_code = 2
+
+    def __init__(self, keypath: tuple, message: str):
+        self.keypath = tuple(keypath)
+        self.message = message
+        field = ".".join(str(k) for k in self.keypath)
+        super().__init__(f"{field}: {message}" if field else message)
+
+
 class GeometryError(DwboptError):
     """A valid layout that cannot assemble or move through the requested states (exit code 1)."""
 
@@ -38,3 +76,16 @@ class SolverError(DwboptError):
     """IPOPT did not return a usable solution (exit code 1)."""
 
     exit_code = 1
+
+
+class Interrupted(Exception):
+    """Raised by SIGTERM so that temporary folders are cleaned up as on Ctrl-C."""
+
+
+def did_you_mean(name: object, choices: Iterable[str], list_all: bool = False) -> str:
+    """"; did you mean 'x'?" for the closest choice; else the allowed list or nothing."""
+    choices = list(choices)
+    guess = difflib.get_close_matches(str(name), choices, n=1)
+    if guess:
+        return f"; did you mean '{guess[0]}'?"
+    return f"; allowed: {', '.join(choices)}" if list_all else ""

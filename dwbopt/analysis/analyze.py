@@ -1,0 +1,223 @@
+"""Numerical analysis of a fixed layout: the closed-form path of the kinematic model.
+
+A wheel stroke is reached by Newton's method on θ_L, vectorised over all states, with the
+closed-form θ_U(θ_L) and θ_P(θ_L, x_rs) inside and the exact dZ_W/dθ_L from the model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import GeometryError
+from ..model.layout import Layout
+from ..problem.grid import Grid
+from .functions import mapped, output_names, upright_function
+
+STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
+MAX_NEWTON = 40
+
+
+@dataclass
+class Failure:
+    """A requested state at which the linkage cannot be assembled."""
+
+    wheel_stroke: float | None
+    lower_arm_angle: float | None
+    rack: float
+    reason: str
+
+    def describe(self) -> str:
+        if self.wheel_stroke is not None:
+            where = f"wheel stroke {self.wheel_stroke:g} mm"
+        else:
+            where = f"lower-arm angle {self.lower_arm_angle:g} deg"
+        return f"{where}, rack {self.rack:g} mm: {self.reason}"
+
+
+@dataclass
+class Analysis:
+    """States of one layout: ``values[name]`` arrays over the assembled states."""
+
+    layout: Layout
+    values: dict[str, np.ndarray]
+    q: np.ndarray
+    rack: np.ndarray
+    failures: list[Failure] = field(default_factory=list)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.values[name]
+
+    @property
+    def n(self) -> int:
+        return len(self.rack)
+
+    def at_rack(self, rack: float) -> dict[str, np.ndarray]:
+        """Every value at the states of one rack stroke."""
+        sel = np.isclose(self.rack, rack)
+        return {k: v[sel] for k, v in self.values.items()}
+
+
+def _closed_form(params: np.ndarray, theta_l: np.ndarray, rack: np.ndarray):
+    n = len(theta_l)
+    q, reach, stroke, dstroke = mapped("closed_form", n)(params, theta_l[None, :], rack[None, :])
+    return (np.asarray(q), np.asarray(reach), np.asarray(stroke).ravel(),
+            np.asarray(dstroke).ravel())
+
+
+def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.ndarray):
+    """θ_L that puts the wheel centre at each stroke, by vectorised Newton.
+
+    Returns ``(theta, converged)``; where not converged ``theta`` is the last finite iterate.
+    """
+    theta = np.zeros_like(strokes, dtype=float)
+    active = np.ones(len(strokes), dtype=bool)
+    converged = np.zeros(len(strokes), dtype=bool)
+    for _ in range(MAX_NEWTON):
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        _, _, stroke, dstroke = _closed_form(params, theta[idx], rack[idx])
+        err = stroke - strokes[idx]
+        done = np.abs(err) < STROKE_TOL
+        converged[idx[done]] = True
+        active[idx[done]] = False
+        step = np.where(np.abs(dstroke) > 1e-12, err / np.where(dstroke == 0, 1, dstroke), np.nan)
+        # A step larger than ~30 deg means the stroke is beyond the arm's travel.
+        step = np.clip(step, -0.5, 0.5)
+        trial = theta[idx] - np.where(done, 0.0, step)
+        bad = ~np.isfinite(trial) | (np.abs(trial) > np.pi / 2)
+        theta[idx[~bad]] = trial[~bad]
+        active[idx[bad]] = False
+    return theta, converged
+
+
+def _loop_failure(reach: np.ndarray) -> str | None:
+    if abs(reach[0]) > 1:
+        return "the upper arm cannot reach the lower ball joint (kingpin loop |B_U − B_L| = L)"
+    if abs(reach[1]) > 1:
+        return "the tie rod cannot reach the rack end (tie-rod loop |K − S_B| = l_T)"
+    return None
+
+
+def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
+                   arm_angles_deg: np.ndarray | None = None) -> Analysis:
+    """Characteristics at states given pairwise: rack strokes with wheel strokes (mm) or with
+    lower-arm angles θ_L (deg)."""
+    params = layout.params()
+    rack = np.asarray(rack, dtype=float)
+    if strokes is not None:
+        strokes = np.asarray(strokes, dtype=float)
+        theta, converged = arm_angles_for_strokes(params, strokes, rack)
+    else:
+        theta = np.radians(np.asarray(arm_angles_deg, dtype=float))
+        converged = np.ones(len(rack), dtype=bool)
+    q, reach, _, _ = _closed_form(params, theta, rack)
+    open_loop = np.any(np.abs(reach) > 1, axis=0)
+    ok = converged & ~open_loop
+    failures: list[Failure] = []
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise
+        # the stroke is beyond the arm's travel (or a loop opens on the way there).
+        _, reach_design, _, _ = _closed_form(params, np.zeros(bad.size), rack[bad])
+        for j, i in enumerate(bad):
+            if converged[i]:
+                reason = _loop_failure(reach[:, i])
+            else:
+                reason = _loop_failure(reach_design[:, j])
+                if reason is None:
+                    on_the_way = _loop_failure(reach[:, i])
+                    reason = "the wheel cannot reach this stroke " + (
+                        f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
+            failures.append(Failure(None if strokes is None else float(strokes[i]),
+                                    None if arm_angles_deg is None else float(arm_angles_deg[i]),
+                                    float(rack[i]), reason))
+    values = evaluate(params, q[:, ok], rack[ok])
+    failures.sort(key=lambda f: (f.rack, f.wheel_stroke or 0, f.lower_arm_angle or 0))
+    return Analysis(layout, values, q[:, ok], rack[ok], failures)
+
+
+def analyze(layout: Layout, grid: Grid) -> Analysis:
+    """Every characteristic of ``layout`` at every point of ``grid`` that assembles."""
+    if grid.by == "lower_arm_angle":
+        return analyze_points(layout, grid.point_racks, arm_angles_deg=grid.point_strokes)
+    return analyze_points(layout, grid.point_racks, strokes=grid.point_strokes)
+
+
+def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, np.ndarray]:
+    """Every output of the characteristics function for solved states ``q`` (3 × n)."""
+    names = output_names()
+    n = q.shape[1]
+    if n == 0:
+        return {name: np.zeros(0) for name in names}
+    raw = np.asarray(mapped("characteristics", n)(params, q, rack[None, :]))
+    values = {name: raw[i] for i, name in enumerate(names)}
+    values["lower_arm_angle"] = np.degrees(q[0])
+    values["rack_stroke"] = np.asarray(rack, dtype=float)
+    return values
+
+
+def steering_racks(racks: list[float]) -> np.ndarray:
+    """Rack strokes in 1 mm steps over ±max|rack| (±50 mm if all are 0)."""
+    reach = max(abs(r) for r in racks) or 50.0
+    return np.arange(-reach, reach + 0.5, 1.0)
+
+
+def steering_sweep(layout: Layout, racks: list[float], arm_mode: bool) -> Analysis:
+    """The rack swept over :func:`steering_racks` at zero wheel stroke, or at θ_L = 0 with
+    ``arm_mode``, as for the paper's Fig. 16."""
+    return analyze(layout, Grid.steering(steering_racks(racks), arm_mode))
+
+
+def design_values(layout: Layout) -> dict[str, float]:
+    """Every output at the design position (wheel stroke 0, rack 0)."""
+    a = analyze(layout, Grid([0.0], [0.0]))
+    require_assembled(a)
+    return {k: float(v[0]) for k, v in a.values.items()}
+
+
+def steer_at_zero_arm_angle(layout: Layout, racks: list[float]) -> dict[float, float]:
+    """The tyre's actual steer angle at θ_L = 0 for each rack stroke (the paper's ch. 4.2)."""
+    a = analyze(layout, Grid.steering(np.asarray(racks, float), arm_angle=True))
+    return {float(r): round(float(s), 9) + 0.0 for r, s in zip(a.rack, a["steer_angle"], strict=True)}
+
+
+def require_assembled(analysis: Analysis) -> None:
+    """Raise a GeometryError naming every state that could not be assembled."""
+    if analysis.failures:
+        first = analysis.failures[0].describe()
+        more = len(analysis.failures) - 1
+        tail = f" (and {more} more state{'s' if more > 1 else ''})" if more else ""
+        raise GeometryError(f"{analysis.layout.name}: cannot assemble at {first}{tail}")
+
+
+def upright_table(layout: Layout) -> dict[str, float]:
+    """The upright dimensions in the spindle frame (ch. 3.4.3)."""
+    names, function = upright_function()
+    vals = np.asarray(function(layout.params())).ravel()
+    return dict(zip(names, vals.tolist(), strict=True))
+
+
+@dataclass
+class LayoutAnalysis:
+    """What ``dwbopt analyze`` reports of one layout."""
+
+    layout: Layout
+    grid: Grid
+    analysis: Analysis                  # every grid point
+    design: dict[str, float]            # at the design position
+    steer_at_zero_arm: dict[float, float]
+    steering: Analysis                  # the steering sweep
+    upright: dict[str, float]
+
+
+def analyze_layout(layout: Layout, grid: Grid) -> LayoutAnalysis:
+    """Everything ``dwbopt analyze`` reports: the grid, the design position, the steer angles
+    at θ_L = 0, the steering sweep and the upright."""
+    racks = grid.racks.tolist()
+    return LayoutAnalysis(layout, grid, analyze(layout, grid), design_values(layout),
+                          steer_at_zero_arm_angle(layout, racks),
+                          steering_sweep(layout, racks, grid.by == "lower_arm_angle"),
+                          upright_table(layout))

@@ -1,0 +1,38 @@
+"""The closed-form path in its fastest form, for many states of one layout."""
+
+from __future__ import annotations
+
+import shutil
+
+import casadi as ca
+
+from ..model import kinematics as km
+from ..model.layout import Layout
+
+FORWARD_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "spindle_point",
+                  "wheel_centre")
+
+
+def compiler_available() -> bool:
+    return shutil.which("gcc") is not None
+
+
+def forward_function(layout: Layout, n: int, jit: bool = True, threads: int = 2) -> ca.Function:
+    """The closed-form path for one layout: (θ_L, x_rs) rows → the moving points.
+
+    The layout's numbers are folded into the model's expressions (so the hardpoint-only part is
+    computed once, not per state), the result is JIT-compiled when a C compiler is present,
+    and mapped over ``n`` states on ``threads`` threads.  Output: 15 × n, the points of
+    ``FORWARD_POINTS`` stacked.
+    """
+    p, _, rack = km.symbols()
+    theta_l = ca.SX.sym("theta_l")
+    q, _ = km.closed_form_angles(p, theta_l, rack)
+    st = km.corner_state(p, q, rack)
+    points = ca.vertcat(*[getattr(st, name) for name in FORWARD_POINTS])
+    folded = ca.substitute(points, p, ca.DM(layout.params()))
+    opts = {}
+    if jit and compiler_available():
+        opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O3"], "verbose": False}}
+    base = ca.Function("forward", [theta_l, rack], [folded], opts)
+    return base.map(n, "thread", threads) if threads > 1 else base.map(n)

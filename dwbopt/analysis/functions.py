@@ -1,0 +1,57 @@
+"""The symbolic model as ``casadi.Function`` objects, built once per process and cached.
+
+The same expressions serve the design NLP (:mod:`dwbopt.nlp.transcription`); here they are
+evaluated numerically, mapped over many states.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import casadi as ca
+
+from ..characteristics import corner as ch
+from ..model import kinematics as km
+
+
+@lru_cache(maxsize=1)
+def closed_form_function() -> ca.Function:
+    """(p, θ_L, x_rs) → (q, reach, s, ds/dθ_L) on the closed-form branch."""
+    p, _, rack = km.symbols()
+    theta_l = ca.SX.sym("theta_l")
+    q, reach = km.closed_form_angles(p, theta_l, rack)
+    stroke = km.wheel_stroke(p, q, rack)
+    dstroke = ca.jacobian(stroke, theta_l)
+    return ca.Function("closed_form", [p, theta_l, rack], [q, reach, stroke, dstroke],
+                       ["p", "theta_l", "rack"], ["q", "reach", "stroke", "dstroke"])
+
+
+@lru_cache(maxsize=1)
+def output_names() -> tuple[str, ...]:
+    """Names of :func:`characteristics_function`'s rows."""
+    p, q, rack = km.symbols()
+    return tuple(ch.characteristic_exprs(p, q, rack))
+
+
+@lru_cache(maxsize=1)
+def characteristics_function() -> ca.Function:
+    """(p, q, x_rs) → every characteristic, state point and closure, in ``output_names()`` order."""
+    p, q, rack = km.symbols()
+    exprs = ch.characteristic_exprs(p, q, rack)
+    return ca.Function("characteristics", [p, q, rack], [ca.vertcat(*exprs.values())],
+                       ["p", "q", "rack"], ["values"])
+
+
+@lru_cache(maxsize=1)
+def upright_function() -> tuple[tuple[str, ...], ca.Function]:
+    """(names, p → the upright dimensions of ch. 3.4.3)."""
+    p, _, _ = km.symbols()
+    exprs = ch.upright_dimensions(p)
+    return tuple(exprs), ca.Function("upright", [p], [ca.vertcat(*exprs.values())])
+
+
+@lru_cache(maxsize=64)
+def mapped(which: str, n: int) -> ca.Function:
+    """``closed_form`` or ``characteristics`` mapped over ``n`` states."""
+    base = closed_form_function() if which == "closed_form" else characteristics_function()
+    return base.map(n)

@@ -1,0 +1,1 @@
+"""Measurements and the reference methods, off the product's import path."""

@@ -1,0 +1,76 @@
+"""A design problem as a black box for derivative-free optimisers, in the bench.
+
+This is not an independent check of dwbopt: every call is dwbopt's own closed-form analysis
+(the same CasADi model as the NLP) of the layout on the problem's grid.  What the bench
+compares with it is the *search* — IPOPT with exact derivatives against derivative-free
+methods on the same model, targets and constraints.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..analysis.analyze import analyze
+from ..nlp.transcription import target_values
+from ..problem.problem import Problem
+
+
+class BlackBoxObjective:
+    """Objective and constraint violation over the free coordinates; the penalised value
+    ``objective + penalty · violation²`` is what a derivative-free method minimises.
+    Every call is logged as (seconds since creation, objective, violation).
+    """
+
+    def __init__(self, problem: Problem, penalty: float = 1e4):
+        self.problem = problem
+        self.penalty = penalty
+        self.base = problem.start.params()
+        self.index = [f.index for f in problem.free]
+        self.targets = target_values(problem)
+        self.log: list[tuple[float, float, float]] = []
+        self.t0 = time.perf_counter()
+
+    def evaluate(self, x: np.ndarray) -> tuple[float, float]:
+        p = self.base.copy()
+        p[self.index] = x
+        pr = self.problem
+        result = analyze(pr.start.with_params(p), pr.grid)
+        if result.failures:
+            return float("inf"), float("inf")
+        objective = 0.0
+        for t, values in zip(pr.targets, self.targets, strict=True):
+            idx = t.selection.indices(pr.grid)
+            objective += t.weight * float(np.sum((result[t.quantity][idx] - values) ** 2))
+        violation = 0.0
+        for c in pr.constraints:
+            v = result[c.quantity][c.selection.indices(pr.grid)]
+            if c.lower is not None:
+                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
+            if c.upper is not None:
+                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
+        return objective, violation
+
+    def __call__(self, x: np.ndarray) -> float:
+        objective, violation = self.evaluate(np.asarray(x, float))
+        self.log.append((time.perf_counter() - self.t0, objective, violation))
+        if not np.isfinite(objective):
+            return 1e12
+        return objective + self.penalty * violation**2
+
+    def time_to_reach(self, target: float, tol_violation: float = 1e-4) -> float | None:
+        """Seconds until a call first had objective ≤ target with violation ≤ tol."""
+        for t, objective, violation in self.log:
+            if objective <= target and violation <= tol_violation:
+                return t
+        return None
+
+    def best(self, tol_violation: float = 1e-4) -> tuple[float, float]:
+        """(objective, violation) of the best call: feasible if any was, else least violating."""
+        feasible = [(o, v) for _, o, v in self.log if v <= tol_violation]
+        if feasible:
+            return min(feasible)
+        if not self.log:
+            return float("inf"), float("inf")
+        return min(((o, v) for _, o, v in self.log), key=lambda ov: (ov[1], ov[0]))

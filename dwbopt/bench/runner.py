@@ -1,0 +1,336 @@
+"""``dwbopt bench``: dwbopt's speed side by side with the methods users would otherwise use.
+
+Everything is measured in one run, on the same machine, and reported as ratios:
+
+1. forward analysis over the same states: dwbopt's closed-form path (one CasADi model,
+   layout folded in, JIT-compiled when a compiler is present, mapped over the states), the
+   paper's own per-state Newton-Raphson in numpy, and a generic full-system root solve;
+2. the design solve of the flagship problem: IPOPT with exact derivatives against scipy's
+   differential evolution and Nelder-Mead on the same objective and constraints, each
+   calling dwbopt's closed-form analysis;
+3. scaling of IPOPT's solve time with the number of wheel-stroke grid points;
+4. CasADi options (SX/MX, expand, JIT, exact Hessian/limited memory) on the flagship.
+
+Benchmarks are not tests: numbers vary with the machine and its load.  Median of repeats.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import time
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from ..analysis.forward import FORWARD_POINTS, compiler_available, forward_function
+from ..analysis.functions import mapped
+from ..io.examples import example
+from ..io.layout_file import read_layout
+from ..io.problem_file import read_problem
+from ..io.result_folder import result_folder
+from ..nlp.ipopt import make_solver
+from ..nlp.solution import solve_transcription
+from ..nlp.transcription import transcribe
+from ..problem.problem import Problem
+from .baselines import PaperNewton, root_solve_state
+from .blackbox import BlackBoxObjective
+
+FLAGSHIP = "mori2014_offset_redesign.yaml"
+LAYOUT = "mori2014_offset.yaml"
+
+
+def machine() -> dict:
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
+            "casadi": ca.__version__, "numpy": np.__version__,
+            "compiler": "gcc" if compiler_available() else "none"}
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def bench_forward(n_states: int, n_newton: int, n_root: int, repeats: int = 5) -> dict:
+    layout = read_layout(example(LAYOUT))
+    rng = np.random.default_rng(1)
+    theta = rng.uniform(-0.15, 0.15, n_states)     # about ±60 mm of wheel stroke
+    rack = rng.uniform(-40.0, 40.0, n_states)
+    t0 = time.perf_counter()
+    fwd = forward_function(layout, n_states)
+    build = time.perf_counter() - t0
+    points = np.asarray(fwd(theta[None, :], rack[None, :]))
+    t_dwbopt = _median_time(lambda: fwd(theta[None, :], rack[None, :]), repeats)
+
+    # The same model through the plain CasADi VM, no folding, no JIT: what analyze uses.
+    vm = mapped("closed_form", n_states)
+    params = layout.params()
+    t_vm = _median_time(lambda: vm(params, theta[None, :], rack[None, :]), repeats)
+
+    newton = PaperNewton(layout)
+    n_newton = min(n_newton, n_states)
+
+    def run_newton():
+        out = np.empty((15, n_newton))
+        for i in range(n_newton):
+            pts, _, _ = newton.solve(theta[i], rack[i])
+            out[:, i] = np.concatenate([pts[k] for k in FORWARD_POINTS])
+        return out
+
+    t0 = time.perf_counter()
+    newton_points = run_newton()
+    t_newton = time.perf_counter() - t0
+
+    n_root = min(n_root, n_states)
+    root_points = np.empty((15, n_root))
+    t0 = time.perf_counter()
+    for i in range(n_root):
+        sol = root_solve_state(layout, None, rack[i],
+                               lower_ball_joint=newton.lower.point(theta[i]))
+        root_points[:, i] = np.concatenate([sol[k] for k in FORWARD_POINTS])
+    t_root = time.perf_counter() - t0
+
+    agree_newton = float(np.abs(points[:, :n_newton] - newton_points).max())
+    agree_root = float(np.abs(points[:, :n_root] - root_points).max())
+    rates = {"dwbopt": n_states / t_dwbopt, "vm": n_states / t_vm,
+             "newton": n_newton / t_newton, "root": n_root / t_root}
+    return {
+        "states": n_states, "newton_states": n_newton, "rootsolve_states": n_root,
+        "dwbopt_states_per_s": rates["dwbopt"], "dwbopt_vm_states_per_s": rates["vm"],
+        "newton_states_per_s": rates["newton"], "rootsolve_states_per_s": rates["root"],
+        "dwbopt_build_s": build, "jit": compiler_available(),
+        "ratio_vs_newton": rates["dwbopt"] / rates["newton"],
+        "ratio_vs_rootsolve": rates["dwbopt"] / rates["root"],
+        "max_point_difference_newton_mm": agree_newton,
+        "max_point_difference_rootsolve_mm": agree_root,
+    }
+
+
+def bench_design(budget_s: float) -> dict:
+    from scipy.optimize import differential_evolution, minimize
+
+    problem = read_problem(example(FLAGSHIP))
+    t0 = time.perf_counter()
+    tr = transcribe(problem)
+    solver = make_solver(tr)
+    build = time.perf_counter() - t0
+    result = solve_transcription(tr, solver)
+    times = [result.solver_seconds] + [solve_transcription(tr, solver).solver_seconds
+                                       for _ in range(2)]
+    ipopt_s = float(np.median(times))
+    target = 1.01 * result.objective
+    bounds = [(f.lower, f.upper) for f in problem.free]
+    x0 = np.array([f.start for f in problem.free])
+    out = {"ipopt_s": ipopt_s, "ipopt_build_s": build, "ipopt_objective": result.objective,
+           "ipopt_violation": result.violation, "ipopt_iterations": result.iterations,
+           "ipopt_status": result.status, "budget_s": budget_s, "target_objective": target}
+
+    class Budget(Exception):
+        pass
+
+    for name in ("de", "nelder_mead"):
+        box = BlackBoxObjective(problem)
+
+        def limited(x, box=box):
+            if box.log and box.log[-1][0] > budget_s:
+                raise Budget()
+            return box(x)
+
+        try:
+            if name == "de":
+                differential_evolution(limited, bounds, seed=0, maxiter=100000, tol=0, polish=False,
+                                       x0=x0)
+            else:
+                minimize(limited, x0, method="Nelder-Mead", bounds=bounds,
+                         options={"maxfev": 10**7, "xatol": 1e-10, "fatol": 1e-14})
+        except Budget:
+            pass
+        best_obj, best_viol = box.best()
+        reach = box.time_to_reach(target)
+        out[f"{name}_objective"] = best_obj
+        out[f"{name}_violation"] = best_viol
+        out[f"{name}_evaluations"] = len(box.log)
+        out[f"{name}_s"] = reach if reach is not None else box.log[-1][0]
+        out[f"{name}_reached"] = reach is not None
+        out[f"{name}_ratio"] = (reach / ipopt_s) if reach is not None else None
+        out[f"{name}_ratio_lower_bound"] = box.log[-1][0] / ipopt_s
+    return out
+
+
+def regridded_problem(problem: Problem, n_strokes: int) -> Problem:
+    """The problem on ``n_strokes`` wheel strokes evenly over ±60 mm."""
+    return problem.regrid(strokes=np.linspace(-60.0, 60.0, n_strokes))
+
+
+def bench_scaling(sizes: list[int]) -> dict:
+    flagship = read_problem(example(FLAGSHIP))
+    rows = []
+    for n in sizes:
+        problem = regridded_problem(flagship, n)
+        t0 = time.perf_counter()
+        tr = transcribe(problem)
+        solver = make_solver(tr)
+        build = time.perf_counter() - t0
+        result = solve_transcription(tr, solver)
+        rows.append({"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
+                     "iterations": result.iterations, "build_s": build, "status": result.status,
+                     "objective": result.objective})
+    pts = np.array([r["points"] for r in rows], float)
+    secs = np.array([r["seconds"] for r in rows])
+    per_iter = secs / np.array([max(1, r["iterations"]) for r in rows])
+    exponent = float(np.polyfit(np.log(pts), np.log(secs), 1)[0]) if len(rows) > 1 else math.nan
+    exponent_iter = float(np.polyfit(np.log(pts), np.log(per_iter), 1)[0]) if len(rows) > 1 else math.nan
+    return {"points": pts.astype(int).tolist(), "seconds": secs.tolist(),
+            "iterations": [r["iterations"] for r in rows], "build_s": [r["build_s"] for r in rows],
+            "status": [r["status"] for r in rows], "exponent": exponent,
+            "exponent_per_iteration": exponent_iter}
+
+
+OPTION_SETS = {
+    "SX, expand, exact Hessian (default)": {"expand": True, "opts": {}},
+    "MX, no expand, exact Hessian": {"expand": False, "opts": {}},
+    "SX, expand, limited-memory Hessian": {"expand": True,
+                                           "opts": {"ipopt.hessian_approximation": "limited-memory"}},
+    "SX, expand, JIT-compiled (gcc -O1)": {"expand": True, "jit": True, "opts": {}},
+}
+
+
+def bench_options(repeats: int = 3, jit: bool = True) -> dict:
+    problem = read_problem(example(FLAGSHIP))
+    tr = transcribe(problem)
+    out = {}
+    for name, spec in OPTION_SETS.items():
+        if spec.get("jit") and not compiler_available():
+            out[name] = {"skipped": "no C compiler"}
+            continue
+        if spec.get("jit") and not jit:
+            out[name] = {"skipped": "quick mode (compiling takes minutes)"}
+            continue
+        opts = {"expand": spec["expand"], "print_time": False, "error_on_fail": False,
+                "ipopt.tol": 1e-9, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.max_iter": 3000}
+        opts.update(spec["opts"])
+        if spec.get("jit"):
+            opts.update({"jit": True, "compiler": "shell",
+                         "jit_options": {"flags": ["-O1"], "verbose": False}})
+        t0 = time.perf_counter()
+        solver = ca.nlpsol("bench", "ipopt", tr.nlp, opts)
+        build = time.perf_counter() - t0
+        times, objective, iterations, status = [], math.nan, 0, ""
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
+            times.append(time.perf_counter() - t0)
+            stats = solver.stats()
+            objective, iterations, status = float(sol["f"]), stats["iter_count"], stats["return_status"]
+        out[name] = {"build_s": build, "solve_s": float(np.median(times)), "iterations": iterations,
+                     "objective": objective, "status": status}
+    return out
+
+
+def _fmt(v, digits: int = 3) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        if v == 0 or not math.isfinite(v):
+            return str(v)
+        return f"{v:.{digits}g}" if abs(v) < 1e4 else f"{v:,.0f}"
+    return str(v)
+
+
+def bench_markdown(data: dict) -> str:
+    m, f, d, s, o = (data[k] for k in ("machine", "forward", "design", "scaling", "options"))
+    lines = ["# dwbopt benchmark", "",
+             f"Machine: {m['cpu']}, {m['cores']} cores; Python {m['python']}, CasADi {m['casadi']}, "
+             f"numpy {m['numpy']}, C compiler: {m['compiler']}. Mode: {data['mode']}. "
+             f"Written by `dwbopt bench{' --quick' if data['mode'] == 'quick' else ''}`.", "",
+             "## Forward analysis (the paper's offset layout, random θ_L and rack states)", "",
+             "| method | states | states/s | dwbopt's speed-up | max point difference from dwbopt [mm] |",
+             "|---|---:|---:|---:|---:|",
+             f"| dwbopt closed form (CasADi, layout folded in, {'JIT' if f['jit'] else 'no JIT'}, "
+             f"2 threads) | {f['states']} | {_fmt(f['dwbopt_states_per_s'])} | 1 | — |",
+             f"| dwbopt closed form, plain CasADi VM (what `analyze` runs) | {f['states']} | "
+             f"{_fmt(f['dwbopt_vm_states_per_s'])} | "
+             f"{_fmt(f['dwbopt_states_per_s'] / f['dwbopt_vm_states_per_s'])} | 0 |",
+             f"| paper's method: Euler frames + Newton-Raphson per state (numpy) | {f['newton_states']} | "
+             f"{_fmt(f['newton_states_per_s'])} | {_fmt(f['ratio_vs_newton'])} | "
+             f"{f['max_point_difference_newton_mm']:.2g} |",
+             f"| generic root solve of all 15 point coordinates (scipy fsolve) | {f['rootsolve_states']} | "
+             f"{_fmt(f['rootsolve_states_per_s'])} | {_fmt(f['ratio_vs_rootsolve'])} | "
+             f"{f['max_point_difference_rootsolve_mm']:.2g} |", "",
+             f"dwbopt's compiled path took {f['dwbopt_build_s']:.2f} s to build (once per layout). "
+             "The slower methods are timed on a subset of the same states.", "",
+             "## Design solve (flagship: problems/mori2014_offset_redesign.yaml)", "",
+             f"Target: IPOPT's objective within 1 % ({_fmt(d['target_objective'], 5)}) with constraint "
+             f"violation ≤ 1e-4; black-box budget {d['budget_s']:g} s.", "",
+             "| method | time [s] | objective | violation | evaluations | time ratio to IPOPT |",
+             "|---|---:|---:|---:|---:|---:|",
+             f"| IPOPT, exact derivatives (solve; model build {d['ipopt_build_s']:.2f} s) | "
+             f"{d['ipopt_s']:.3f} | {_fmt(d['ipopt_objective'], 5)} | {_fmt(d['ipopt_violation'])} | "
+             f"{d['ipopt_iterations']} iterations | 1 |"]
+    for key, label in (("de", "scipy differential_evolution"), ("nelder_mead", "scipy Nelder-Mead")):
+        ratio = _fmt(d[f"{key}_ratio"]) if d[f"{key}_reached"] else \
+            f"never reached (> {_fmt(d[f'{key}_ratio_lower_bound'])})"
+        lines.append(f"| {label} | {d[f'{key}_s']:.2f} | {_fmt(d[f'{key}_objective'], 5)} | "
+                     f"{_fmt(d[f'{key}_violation'])} | {d[f'{key}_evaluations']} | {ratio} |")
+    lines += ["", "## Scaling with the grid (flagship problem, × 3 rack strokes)", "",
+              "| wheel strokes | solver time [s] | iterations | model build [s] | status |",
+              "|---:|---:|---:|---:|---|"]
+    for i, n in enumerate(s["points"]):
+        lines.append(f"| {n} | {s['seconds'][i]:.3f} | {s['iterations'][i]} | {s['build_s'][i]:.2f} | "
+                     f"{s['status'][i]} |")
+    lines += ["", f"Fitted exponent of solver time versus grid size: **{s['exponent']:.2f}** "
+              f"(per iteration: {s['exponent_per_iteration']:.2f}).", "",
+              "## CasADi options (flagship problem)", "",
+              "| option set | build [s] | solve [s] | iterations | objective | status |",
+              "|---|---:|---:|---:|---:|---|"]
+    for name, r in o.items():
+        if "skipped" in r:
+            lines.append(f"| {name} | skipped: {r['skipped']} | | | | |")
+        else:
+            lines.append(f"| {name} | {r['build_s']:.2f} | {r['solve_s']:.3f} | {r['iterations']} | "
+                         f"{_fmt(r['objective'], 6)} | {r['status']} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def run_bench(quick: bool, out: str | None, states: int | None = None, budget: float | None = None,
+              sizes: list[int] | None = None) -> int:
+    folder = Path(out) if out else Path("results") / "bench"
+    states = states or 10000
+    budget = budget if budget is not None else (5.0 if quick else 60.0)
+    sizes = sizes or ([13, 25, 49] if quick else [13, 25, 49, 97, 193, 385, 769])
+    with result_folder(folder) as tmp:
+        print(f"dwbopt bench ({'quick' if quick else 'full'}): forward analysis ...", flush=True)
+        forward = bench_forward(states, n_newton=min(states, 2000 if quick else 10000),
+                                n_root=min(states, 100 if quick else 500))
+        print(f"  dwbopt {forward['dwbopt_states_per_s']:,.0f} states/s; ×{forward['ratio_vs_newton']:.0f} "
+              f"the paper's Newton, ×{forward['ratio_vs_rootsolve']:.0f} a generic root solve", flush=True)
+        print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
+        design = bench_design(budget)
+        print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
+        scaling = bench_scaling(sizes)
+        print("dwbopt bench: CasADi options ...", flush=True)
+        options = bench_options(repeats=1 if quick else 3, jit=not quick)
+        data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
+                "design": design, "scaling": scaling, "options": options}
+        (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")
+    print(bench_markdown(data))
+    print(f"wrote {folder}/")
+    return 0

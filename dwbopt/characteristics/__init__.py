@@ -1,0 +1,1 @@
+"""Every kinematic characteristic: the catalogue of quantities and their CasADi expressions."""

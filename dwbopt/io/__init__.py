@@ -1,0 +1,2 @@
+"""Every file format: safe YAML, schema helpers, layout/problem/study files, CSV tables and
+result folders written whole or not at all."""

@@ -1,0 +1,217 @@
+"""Problem files: a start layout, coordinates set and held, free coordinates with packaging
+bounds, the grid, targets, hard constraints and IPOPT options, read into a
+:class:`~dwbopt.problem.problem.Problem`.
+
+Reading checks the file's form here (types, keys, lists, ranges) and the problem's
+consistency in the Problem itself; either way a fault names the file, the field and its line.
+Reading does no numerics: a ``{layout: FILE}`` target is read as a layout, not evaluated.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, ProblemError
+from ..model.parameters import AXES, POINT_NAMES
+from ..problem.grid import Grid
+from ..problem.problem import (
+    SOLVER_OPTIONS,
+    Constraint,
+    FreeCoordinate,
+    LayoutReference,
+    Problem,
+    Selection,
+    Target,
+    coordinate_error,
+)
+from . import schema
+from .layout_file import parse_corner, read_layout
+from .yamlio import Document, load_yaml
+
+TOP_REQUIRED = ("name", "design", "grid")
+TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description")
+MAX_GRID = 5000
+
+
+def parse_values(doc: Document, keypath: tuple, value: object, what: str) -> np.ndarray:
+    """A grid axis: ``START:STOP:STEP`` (STOP included when on the step), a list, or a number."""
+    if isinstance(value, str):
+        try:
+            return schema.range_values(value, what, MAX_GRID)
+        except schema.RangeError as exc:
+            raise doc.error(keypath, str(exc)) from None
+        except ValueError:
+            raise doc.error(keypath, f"'{value}' is not START:STOP:STEP") from None
+    if isinstance(value, list):
+        if not value:
+            raise doc.error(keypath, f"needs at least one {what}")
+        vals = np.array([schema.number(doc, keypath + (i,), v) for i, v in enumerate(value)])
+    else:
+        vals = np.array([schema.number(doc, keypath, value)])
+    if len(np.unique(vals)) != len(vals):
+        raise doc.error(keypath, f"lists a {what} twice")
+    return vals
+
+
+def _expand_points(doc: Document, keypath: tuple, mapping: object, kind: str):
+    """Yield (keypath, point, axis, value) for ``point.axis: v`` and ``point: {x: v, ...}``."""
+    if not isinstance(mapping, dict):
+        raise doc.error(keypath, f"expected a mapping of coordinates, got {schema.describe(mapping)}")
+    for key, value in mapping.items():
+        kp = keypath + (key,)
+        if isinstance(key, str) and "." not in key and key in POINT_NAMES:
+            if kind == "set" and isinstance(value, list):
+                for axis, v in zip(AXES, schema.vector3(doc, kp, value), strict=True):
+                    yield kp, key, axis, v
+                continue
+            if not isinstance(value, dict):
+                raise doc.error(kp, "a whole point takes a mapping {x: ..., y: ..., z: ...}")
+            for axis, v in value.items():
+                if axis not in AXES:
+                    raise doc.error(kp + (axis,), f"'{axis}' is not an axis (x, y or z)")
+                yield kp + (axis,), key, axis, v
+            continue
+        why = coordinate_error(key)
+        if why:
+            raise doc.error(kp, why)
+        point, axis = key.split(".")
+        yield kp, point, axis, value
+
+
+def _bounds(doc: Document, keypath: tuple, value: object) -> tuple[float, float]:
+    if not isinstance(value, list) or len(value) != 2:
+        raise doc.error(keypath, f"expected packaging bounds [min, max] in mm, got "
+                        f"{schema.describe(value)}")
+    lo, hi = (schema.number(doc, keypath + (i,), v) for i, v in enumerate(value))
+    return lo, hi
+
+
+def _selection(doc: Document, keypath: tuple, item: dict) -> Selection:
+    given = {}
+    for key in ("stroke", "rack"):
+        if key not in item:
+            continue
+        raw = item[key]
+        if isinstance(raw, list):
+            given[key] = tuple(schema.number(doc, keypath + (key, i), v) for i, v in enumerate(raw))
+        else:
+            given[key] = schema.number(doc, keypath + (key,), raw)
+    return Selection(**given)
+
+
+def resolve(doc: Document, keypath: tuple, value: object) -> Path:
+    """A file named relative to the problem file; it must exist."""
+    text = schema.text(doc, keypath, value)
+    ref = (doc.path.parent / text).resolve()
+    if not ref.is_file():
+        raise doc.error(keypath, f"file '{text}' not found (looked for {ref})")
+    return ref
+
+
+def read_layout_reference(doc: Document, keypath: tuple, value: object):
+    """The layout a file field names (relative to ``doc``), as a valid layout."""
+    ref = resolve(doc, keypath, value)
+    try:
+        return read_layout(ref)
+    except InputError as exc:
+        raise doc.error(keypath, f"is not a valid layout file: {exc}") from None
+
+
+def _target(doc: Document, keypath: tuple, value: object):
+    if isinstance(value, dict):
+        schema.check_keys(doc, keypath, value, ("layout",))
+        layout = read_layout_reference(doc, keypath + ("layout",), value["layout"])
+        return LayoutReference(layout, str(value["layout"]))
+    if isinstance(value, list):
+        return tuple(schema.number(doc, keypath + (i,), v) for i, v in enumerate(value))
+    return schema.number(doc, keypath, value)
+
+
+def _list(doc: Document, keypath: tuple, value: object) -> list:
+    if value is None:
+        return []
+    if not isinstance(value, list):
+        raise doc.error(keypath, f"expected a list, got {schema.describe(value)}")
+    return value
+
+
+def _solver_options(doc: Document, block: object) -> dict:
+    """IPOPT options from the ``solver:`` block, checked by type (names by the Problem)."""
+    if not isinstance(block, dict):
+        raise doc.error(("solver",), f"expected a mapping of IPOPT options, got {schema.describe(block)}")
+    out = {}
+    for key, value in block.items():
+        kp = ("solver", key)
+        kind = SOLVER_OPTIONS.get(key)
+        if kind is str:
+            out[key] = schema.text(doc, kp, value)
+        elif kind is int:
+            if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+                raise doc.error(kp, f"expected a whole number ≥ 0, got {schema.describe(value)}")
+            out[key] = value
+        elif kind is float:
+            out[key] = schema.number(doc, kp, value, positive=True)
+        else:
+            out[key] = value
+    return out
+
+
+def read_problem(path: str | Path) -> Problem:
+    """Read and validate a problem file into a Problem (every fault is an InputError)."""
+    path = Path(path)
+    doc = load_yaml(path)
+    data = schema.check_keys(doc, (), doc.data, TOP_REQUIRED, TOP_OPTIONAL)
+    name = schema.text(doc, ("name",), data["name"])
+    if ("start" in data) == ("corner" in data):
+        raise doc.error((), "give the start layout either as 'start: FILE' or as a 'corner:' block")
+    if "start" in data:
+        start = read_layout_reference(doc, ("start",), data["start"])
+    else:
+        start = parse_corner(doc, ("corner",), data["corner"], name)
+
+    fixed: dict[str, float] = {}
+    for kp, point, axis, value in _expand_points(doc, ("set",), data.get("set") or {}, "set"):
+        fixed[f"{point}.{axis}"] = schema.number(doc, kp, value)
+    start = start.with_coordinates(fixed).replace(name=name, source=str(path))
+
+    # A free coordinate's field is "design.point.axis" whichever form the file uses; its line
+    # is that of the key the file wrote.
+    aliases: dict[tuple, tuple] = {}
+    free: list[FreeCoordinate] = []
+    for kp, point, axis, value in _expand_points(doc, ("design",), data["design"], "design"):
+        lo, hi = _bounds(doc, kp, value)
+        free.append(FreeCoordinate(f"{point}.{axis}", lo, hi))
+        aliases.setdefault(("design", f"{point}.{axis}"), kp)
+
+    grid_block = schema.check_keys(doc, ("grid",), data["grid"], ("wheel_stroke", "rack_stroke"))
+    strokes = parse_values(doc, ("grid", "wheel_stroke"), grid_block["wheel_stroke"], "wheel stroke")
+    racks = parse_values(doc, ("grid", "rack_stroke"), grid_block["rack_stroke"], "rack stroke")
+    if len(strokes) * len(racks) > MAX_GRID:
+        raise doc.error(("grid",), f"{len(strokes) * len(racks)} grid points; at most {MAX_GRID}")
+
+    targets = []
+    for i, item in enumerate(_list(doc, ("targets",), data.get("targets"))):
+        kp = ("targets", i)
+        schema.check_keys(doc, kp, item, ("quantity", "target"), ("stroke", "rack", "weight"))
+        weight = schema.number(doc, kp + ("weight",), item.get("weight", 1.0))
+        targets.append(Target(str(item["quantity"]), _target(doc, kp + ("target",), item["target"]),
+                              _selection(doc, kp, item), weight))
+
+    constraints = []
+    for i, item in enumerate(_list(doc, ("constraints",), data.get("constraints"))):
+        kp = ("constraints", i)
+        schema.check_keys(doc, kp, item, ("quantity",), ("stroke", "rack", "min", "max"))
+        lo = schema.number(doc, kp + ("min",), item["min"]) if "min" in item else None
+        hi = schema.number(doc, kp + ("max",), item["max"]) if "max" in item else None
+        constraints.append(Constraint(str(item["quantity"]), _selection(doc, kp, item), lo, hi))
+
+    try:
+        return Problem(name, start, tuple(free), Grid(strokes, racks), tuple(targets),
+                       tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
+                       str(data.get("description", "")), str(path))
+    except ProblemError as exc:
+        if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
+            raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None
+        raise doc.error(aliases.get(exc.keypath, exc.keypath), exc.message) from None

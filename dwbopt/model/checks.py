@@ -1,0 +1,45 @@
+"""Plain-language checks that a layout describes a linkage at all (before any solve).
+
+They know nothing of files: a fault is a :class:`~dwbopt.errors.LinkageError` naming the
+hardpoint, which the file readers turn into a message with the file and its line.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import LinkageError
+from .layout import Layout
+
+MIN_LENGTH = 1.0  # mm; shorter links are typos, not designs
+
+
+def check_linkage(layout: Layout) -> None:
+    """Raise a LinkageError for a degenerate arm axis, kingpin, tie rod or upright."""
+    hp = layout.hardpoints
+    for arm, front, rear, joint in (
+        ("lower arm", "lower_front_pivot", "lower_rear_pivot", "lower_ball_joint"),
+        ("upper arm", "upper_front_pivot", "upper_rear_pivot", "upper_ball_joint"),
+    ):
+        axis = hp[rear] - hp[front]
+        length = np.linalg.norm(axis)
+        if length < MIN_LENGTH:
+            raise LinkageError(rear, f"the {arm} pivots coincide ({length:.3g} mm apart): "
+                               "the arm has no axis")
+        radius = np.linalg.norm(np.cross(hp[joint] - hp[front], axis / length))
+        if radius < MIN_LENGTH:
+            raise LinkageError(joint, f"the ball joint lies on the {arm}'s pivot axis "
+                               f"({radius:.3g} mm off it): the arm cannot lift it")
+    kingpin = hp["upper_ball_joint"] - hp["lower_ball_joint"]
+    if np.linalg.norm(kingpin) < MIN_LENGTH:
+        raise LinkageError("upper_ball_joint", "the ball joints coincide: the kingpin has no length")
+    if abs(kingpin[2]) < 0.1 * np.linalg.norm(kingpin):
+        raise LinkageError("upper_ball_joint", "the upper ball joint must lie above the lower one "
+                           "(the kingpin is within 6 deg of horizontal)")
+    if np.linalg.norm(hp["tie_rod_outer"] - hp["tie_rod_inner"]) < MIN_LENGTH:
+        raise LinkageError("tie_rod_inner", "the tie-rod ends coincide: the tie rod has no length")
+    arm = np.linalg.norm(np.cross(hp["tie_rod_outer"] - hp["lower_ball_joint"],
+                                  kingpin / np.linalg.norm(kingpin)))
+    if arm < MIN_LENGTH:
+        raise LinkageError("tie_rod_outer", "the outer tie-rod joint lies on the kingpin axis: "
+                           "the steering arm has no length")

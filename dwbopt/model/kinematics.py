@@ -1,0 +1,205 @@
+"""The symbolic kinematic model of the corner (paper, ch. 3.2-3.4), written once in CasADi.
+
+State of the corner: ``q = [θ_L, θ_U, θ_P]`` and the rack stroke ``x_rs``.
+
+* θ_L: lower arm rotation about the axis C_L→A_L (right-handed, the paper's θ_L of eq. 12;
+  for this left corner positive θ_L moves the ball joint B_L down, i.e. rebound).
+* θ_U: upper arm rotation about C_U→A_U (right-handed), zero at design.
+* θ_P: upright rotation about the kingpin B_L→B_U (right-handed), zero at design.  The
+  upright is first carried by the smallest rotation that takes the design kingpin direction
+  onto the current one, then turned by θ_P about it (same map as eqs. 23-31).
+
+Loop closures (the two equations the design NLP imposes at every grid point):
+
+* upper: |B_U − B_L|² = L²    (kingpin length L, eq. 18-20)
+* tie rod: |K − S_B|² = l_T²  (tie-rod length l_T, eqs. 32-34)
+
+both written as (|d|² − ℓ²)/(2ℓ), which is in millimetres and equals |d| − ℓ to first order.
+The rack moves S_B along X (eq. 35).  The wheel stroke is s = Z_W − Z_W0 (bump positive).
+
+For analysis the two closures are solved in closed form (circle-sphere intersections) on the
+branch continuous with the design position; the paper's Newton-Raphson (eqs. 21, 34) is kept
+only as a benchmark baseline.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from .geometry import (
+    aligning_rotation,
+    axis_rotation,
+    circle_about_axis,
+    circle_sphere_angle,
+    design_branch,
+    point_on_circle,
+    unit,
+)
+from .parameters import CORNER
+
+Expr = ca.SX | ca.MX
+
+
+def hardpoint(p: Expr, name: str) -> Expr:
+    """The design-position coordinates of a named hardpoint from the parameter vector."""
+    return CORNER.get(p, name)
+
+
+def spindle_length(p: Expr) -> Expr:
+    """SW = |W − W'|."""
+    return CORNER.get(p, "spindle_length")
+
+
+def static_toe(p: Expr) -> Expr:
+    """δ0 (rad)."""
+    return CORNER.get(p, "static_toe")
+
+
+def static_camber(p: Expr) -> Expr:
+    """γ0 (rad)."""
+    return CORNER.get(p, "static_camber")
+
+
+def tire_radius(p: Expr) -> Expr:
+    """R_T, the loaded (effective) radius."""
+    return CORNER.get(p, "tire_radius")
+
+
+def spindle_direction(toe: Expr, camber: Expr) -> Expr:
+    """Unit spindle vector s = (cos γ cos δ, −cos γ sin δ, −sin γ) (eqs. 42, 56)."""
+    return ca.vertcat(ca.cos(camber) * ca.cos(toe), -ca.cos(camber) * ca.sin(toe), -ca.sin(camber))
+
+
+def contact_offset(toe: Expr, camber: Expr, radius: Expr) -> Expr:
+    """R − W = R_T·(−sin γ cos δ, sin γ sin δ, −cos γ) (eq. 60, with the printed typo fixed)."""
+    return radius * ca.vertcat(-ca.sin(camber) * ca.cos(toe), ca.sin(camber) * ca.sin(toe),
+                               -ca.cos(camber))
+
+
+def design_wheel_centre(p: Expr) -> Expr:
+    """W0 = W'0 + SW·s(δ0, γ0) (eq. 42)."""
+    return hardpoint(p, "spindle_point") + spindle_length(p) * spindle_direction(
+        static_toe(p), static_camber(p))
+
+
+def design_contact_point(p: Expr) -> Expr:
+    return design_wheel_centre(p) + contact_offset(static_toe(p), static_camber(p), tire_radius(p))
+
+
+def kingpin_length(p: Expr) -> Expr:
+    """L = |B_U0 − B_L0|."""
+    return ca.norm_2(hardpoint(p, "upper_ball_joint") - hardpoint(p, "lower_ball_joint"))
+
+
+def tie_rod_length(p: Expr) -> Expr:
+    """l_T = |K0 − S_B0| (eq. 32)."""
+    return ca.norm_2(hardpoint(p, "tie_rod_outer") - hardpoint(p, "tie_rod_inner"))
+
+
+def lower_arm_circle(p: Expr, point: str = "lower_ball_joint"):
+    return circle_about_axis(hardpoint(p, point), hardpoint(p, "lower_front_pivot"),
+                             hardpoint(p, "lower_rear_pivot"))
+
+
+def upper_arm_circle(p: Expr):
+    return circle_about_axis(hardpoint(p, "upper_ball_joint"), hardpoint(p, "upper_front_pivot"),
+                             hardpoint(p, "upper_rear_pivot"))
+
+
+def rack_point(p: Expr, rack: Expr) -> Expr:
+    """S_B = S_B0 + [x_rs, 0, 0] (eq. 35)."""
+    return hardpoint(p, "tie_rod_inner") + ca.vertcat(rack, 0, 0)
+
+
+def upright_rotation(p: Expr, lower_ball_joint: Expr, upper_ball_joint: Expr,
+                     theta_p: Expr) -> Expr:
+    """Rotation of the upright from design: align the kingpin, then turn θ_P about it."""
+    k0 = unit(hardpoint(p, "upper_ball_joint") - hardpoint(p, "lower_ball_joint"))
+    k = unit(upper_ball_joint - lower_ball_joint)
+    return axis_rotation(k, theta_p) @ aligning_rotation(k0, k)
+
+
+def upright_point(p: Expr, rotation: Expr, lower_ball_joint: Expr, design_point: Expr) -> Expr:
+    """A point fixed in the upright, carried from design by the upright's rigid motion."""
+    return lower_ball_joint + rotation @ (design_point - hardpoint(p, "lower_ball_joint"))
+
+
+@dataclass
+class CornerState:
+    """Every moving point of the corner at one state, as CasADi expressions (mm)."""
+
+    lower_ball_joint: Expr
+    upper_ball_joint: Expr
+    tie_rod_outer: Expr
+    tie_rod_inner: Expr
+    spindle_point: Expr
+    wheel_centre: Expr
+    damper_arm: Expr
+    spindle: Expr
+
+
+def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
+    """Positions of the moving points for state angles ``q = [θ_L, θ_U, θ_P]`` and rack ``rack``.
+
+    Lower arm: B_L, E_L rotate by θ_L about C_L–A_L (eqs. 12-15, 68-69).
+    Upper arm: B_U rotates by θ_U about C_U–A_U (eqs. 16-22).
+    Upright: K, W', W carried by the upright rotation (eqs. 30-31, 39-43).
+    """
+    theta_l, theta_u, theta_p = q[0], q[1], q[2]
+    b_l = point_on_circle(*lower_arm_circle(p), theta_l)
+    e_l = point_on_circle(*lower_arm_circle(p, "damper_arm"), theta_l)
+    b_u = point_on_circle(*upper_arm_circle(p), theta_u)
+    rot = upright_rotation(p, b_l, b_u, theta_p)
+    k = upright_point(p, rot, b_l, hardpoint(p, "tie_rod_outer"))
+    wp = upright_point(p, rot, b_l, hardpoint(p, "spindle_point"))
+    w = upright_point(p, rot, b_l, design_wheel_centre(p))
+    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, e_l,
+                       (w - wp) / spindle_length(p))
+
+
+def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:
+    """[upper, tie rod] closure residuals in mm: (|d|² − ℓ²)/(2ℓ)."""
+    st = corner_state(p, q, rack)
+    kp = st.upper_ball_joint - st.lower_ball_joint
+    tr = st.tie_rod_outer - st.tie_rod_inner
+    big_l, l_t = kingpin_length(p), tie_rod_length(p)
+    return ca.vertcat((ca.dot(kp, kp) - big_l**2) / (2 * big_l),
+                      (ca.dot(tr, tr) - l_t**2) / (2 * l_t))
+
+
+def wheel_stroke(p: Expr, q: Expr, rack: Expr) -> Expr:
+    """s = Z_W − Z_W0."""
+    return corner_state(p, q, rack).wheel_centre[2] - design_wheel_centre(p)[2]
+
+
+def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
+    """θ_U and θ_P for a given θ_L and rack, in closed form, on the design branch.
+
+    Returns ``(q, reach)``: ``q = [θ_L, θ_U, θ_P]`` and the two cosine arguments; a
+    magnitude above 1 means that loop (upper arm, tie rod) cannot close at this state.
+    """
+    b_l = point_on_circle(*lower_arm_circle(p), theta_l)
+    b_l0 = hardpoint(p, "lower_ball_joint")
+    big_l = kingpin_length(p)
+    up_circle = upper_arm_circle(p)
+    sigma_u = design_branch(*up_circle, b_l0, big_l)
+    theta_u, reach_u = circle_sphere_angle(*up_circle, b_l, big_l, sigma_u)
+    b_u = point_on_circle(*up_circle, theta_u)
+
+    # K circles the current kingpin; θ_P = 0 is K carried by the aligning rotation alone.
+    k0 = hardpoint(p, "tie_rod_outer")
+    k_dir = unit(b_u - b_l)
+    k_carried = upright_point(p, upright_rotation(p, b_l, b_u, 0), b_l, k0)
+    tie_circle = circle_about_axis(k_carried, b_l, b_l + k_dir)
+    design_tie_circle = circle_about_axis(k0, b_l0, hardpoint(p, "upper_ball_joint"))
+    l_t = tie_rod_length(p)
+    sigma_p = design_branch(*design_tie_circle, hardpoint(p, "tie_rod_inner"), l_t)
+    theta_p, reach_p = circle_sphere_angle(*tie_circle, rack_point(p, rack), l_t, sigma_p)
+    return ca.vertcat(theta_l, theta_u, theta_p), ca.vertcat(reach_u, reach_p)
+
+
+def symbols():
+    """Fresh SX symbols (p, q, rack) for building model functions."""
+    return ca.SX.sym("p", CORNER.size), ca.SX.sym("q", 3), ca.SX.sym("rack")

@@ -1,0 +1,114 @@
+"""The named parameter spec: which slice of the model's parameter vector ``p`` holds what.
+
+The symbolic model reads every hardpoint and every piece of wheel data by name from one
+spec, never by position, so that a new point (a rocker pivot, the other corner of an axle)
+is one more entry here and nowhere else.
+
+Body frame O-XYZ (paper, ch. 3.1): origin on the vehicle centreline, X outboard (left),
+Y rearward, Z up, millimetres.  Angles are radians inside ``p``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Hardpoint names in file order, with the paper's symbols and what they are.
+HARDPOINTS: tuple[tuple[str, str, str], ...] = (
+    ("lower_rear_pivot", "A_L", "lower arm rear (body) pivot"),
+    ("lower_ball_joint", "B_L", "lower ball joint"),
+    ("lower_front_pivot", "C_L", "lower arm front (body) pivot"),
+    ("upper_rear_pivot", "A_U", "upper arm rear (body) pivot"),
+    ("upper_ball_joint", "B_U", "upper ball joint"),
+    ("upper_front_pivot", "C_U", "upper arm front (body) pivot"),
+    ("tie_rod_outer", "K", "outer tie-rod (knuckle-arm) ball joint"),
+    ("tie_rod_inner", "S_B", "inner tie-rod ball joint at the rack end"),
+    ("spindle_point", "W'", "spindle point, where kingpin and spindle cross"),
+    ("damper_body", "E_U", "spring/damper body mount"),
+    ("damper_arm", "E_L", "spring/damper lower-arm mount"),
+)
+POINT_NAMES: tuple[str, ...] = tuple(name for name, _, _ in HARDPOINTS)
+AXES: tuple[str, ...] = ("x", "y", "z")
+
+#: Scalar wheel data: name, the paper's symbol, unit inside ``p``.
+WHEEL_DATA: tuple[tuple[str, str, str], ...] = (
+    ("spindle_length", "SW", "mm"),
+    ("static_toe", "δ0", "rad"),
+    ("static_camber", "γ0", "rad"),
+    ("tire_radius", "R_T", "mm"),
+)
+
+
+@dataclass(frozen=True)
+class Field:
+    """One named block of the parameter vector."""
+
+    name: str
+    offset: int
+    size: int
+    symbol: str
+    unit: str
+
+    @property
+    def slice(self) -> slice:
+        return slice(self.offset, self.offset + self.size)
+
+
+class ParameterSpec:
+    """Named slices of a parameter vector: points (3 entries) and scalars (1 entry)."""
+
+    def __init__(self, fields: Sequence[tuple[str, int, str, str]]):
+        built, offset = [], 0
+        for name, size, symbol, unit in fields:
+            built.append(Field(name, offset, size, symbol, unit))
+            offset += size
+        self.fields: tuple[Field, ...] = tuple(built)
+        self.size = offset
+        self._by_name = {f.name: f for f in self.fields}
+
+    def __contains__(self, name: str) -> bool:
+        return name in self._by_name
+
+    def field(self, name: str) -> Field:
+        return self._by_name[name]
+
+    def get(self, p, name: str):
+        """The entries of ``name`` in ``p`` (a CasADi expression or a numpy array); a scalar
+        field gives its one entry."""
+        f = self._by_name[name]
+        return p[f.offset] if f.size == 1 else p[f.slice]
+
+    def index(self, coordinate: str) -> int:
+        """Index of ``point.axis`` (or of a scalar field) in the parameter vector."""
+        if "." in coordinate:
+            point, axis = coordinate.split(".")
+            return self._by_name[point].offset + AXES.index(axis)
+        f = self._by_name[coordinate]
+        if f.size != 1:
+            raise KeyError(f"{coordinate} is a point; name one axis ({coordinate}.x)")
+        return f.offset
+
+    def points(self) -> tuple[str, ...]:
+        return tuple(f.name for f in self.fields if f.size == 3)
+
+    def coordinates(self) -> tuple[str, ...]:
+        """Every ``point.axis`` name, in vector order."""
+        return tuple(f"{p}.{a}" for p in self.points() for a in AXES)
+
+    def pack(self, values: Mapping[str, object]) -> np.ndarray:
+        """A parameter vector from a value per field name (every field must be given)."""
+        p = np.empty(self.size)
+        for f in self.fields:
+            p[f.slice] = np.asarray(values[f.name], dtype=float).ravel()
+        return p
+
+    def unpack(self, p: np.ndarray) -> dict[str, np.ndarray | float]:
+        p = np.asarray(p, dtype=float).ravel()
+        return {f.name: float(p[f.offset]) if f.size == 1 else p[f.slice].copy() for f in self.fields}
+
+
+#: The corner's parameter vector: the 11 hardpoints, then the wheel data.
+CORNER = ParameterSpec([(name, 3, symbol, "mm") for name, symbol, _ in HARDPOINTS]
+                       + [(name, 1, symbol, unit) for name, symbol, unit in WHEEL_DATA])

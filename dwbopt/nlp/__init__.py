@@ -1,0 +1,1 @@
+"""Problem → NLP (transcription), IPOPT (settings, statuses, the run) and the Solution."""

@@ -1,0 +1,179 @@
+"""The design problem as one nonlinear program (simultaneous formulation).
+
+Decision variables ``x = [free hardpoint coordinates; q_1; …; q_N]``, ``q_j = [θ_L, θ_U, θ_P]``
+the state angles of grid point j.  At every grid point (wheel stroke s_j, rack x_j):
+
+* loop closures g(p, q_j, x_j) = 0 from :func:`dwbopt.model.kinematics.loop_closures`, with L
+  and l_T functions of the free hardpoints at the design position;
+* stroke definition Z_W(p, q_j, x_j) − Z_W0(p) = s_j.
+
+Characteristics, including the stroke derivatives obtained by implicit differentiation of
+the closures, come from :func:`dwbopt.characteristics.corner.characteristic_exprs` — the same
+expressions as ``analyze``.  Objective: Σ weight·Σ (value − target)².  Hard constraints:
+bounds on characteristics at their grid points.  Packaging: box bounds on the free
+coordinates.  The per-point model is one SX function, mapped over the grid and expanded.
+
+The rows of g come in named blocks (:attr:`Transcription.blocks`): ``kingpin_loop``,
+``tie_rod_loop`` and ``stroke`` (one row per grid point each, in grid order), then
+``constraints.K`` (one row per selected point of hard constraint K).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..analysis.analyze import analyze, analyze_points
+from ..characteristics.catalogue import QUANTITY_NAMES
+from ..characteristics.corner import characteristic_exprs
+from ..errors import GeometryError
+from ..model import kinematics as km
+from ..model.parameters import CORNER
+from ..problem.problem import LayoutReference, Problem
+
+#: Half-width (rad) of the box kept around each initial state angle: wide enough for the
+#: design to move (about 29°), narrow enough to keep the assembly branch.
+STATE_BOX = 0.5
+
+
+@lru_cache(maxsize=1)
+def point_function() -> ca.Function:
+    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic]."""
+    p, q, rack = km.symbols()
+    exprs = characteristic_exprs(p, q, rack)
+    out = ca.vertcat(km.loop_closures(p, q, rack), exprs["wheel_stroke"],
+                     *[exprs[name] for name in QUANTITY_NAMES])
+    return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
+
+
+#: Row of :func:`point_function`'s output for each characteristic.
+ROW = {name: 3 + i for i, name in enumerate(QUANTITY_NAMES)}
+
+
+@dataclass
+class ConstraintRow:
+    """One row of g: what it is, for reports."""
+
+    kind: str          # "closure", "stroke" or "characteristic"
+    label: str
+
+
+@dataclass
+class Transcription:
+    problem: Problem
+    nlp: dict
+    x0: np.ndarray
+    lbx: np.ndarray
+    ubx: np.ndarray
+    lbg: np.ndarray
+    ubg: np.ndarray
+    rows: list[ConstraintRow]
+    blocks: dict[str, slice]            # named row blocks of g
+    target_values: list[np.ndarray]     # each target's values at its selected points
+    n_free: int
+    values: ca.Function     # x → (n_outputs × N) per-point outputs at x
+    params: ca.Function     # x → full parameter vector p
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(free coordinates, q as 3 × N)."""
+        x = np.asarray(x, float).ravel()
+        return x[:self.n_free], x[self.n_free:].reshape(-1, 3).T
+
+    @property
+    def n_variables(self) -> int:
+        return len(self.x0)
+
+    @property
+    def n_constraints(self) -> int:
+        return len(self.lbg)
+
+
+def _where(problem: Problem) -> str:
+    return problem.source or problem.name
+
+
+def initial_states(problem: Problem) -> np.ndarray:
+    """Closed-form analysis of the start layout at every grid point (3 × N)."""
+    result = analyze(problem.start, problem.grid)
+    if result.failures:
+        raise GeometryError(f"{_where(problem)}: the start layout cannot assemble at "
+                            f"{result.failures[0].describe()}"
+                            + (f" (and {len(result.failures) - 1} more states)"
+                               if len(result.failures) > 1 else ""))
+    return result.q
+
+
+def target_values(problem: Problem) -> list[np.ndarray]:
+    """Each target's values at its selected grid points; a reference layout is analysed here."""
+    out = []
+    for i, t in enumerate(problem.targets):
+        idx = t.selection.indices(problem.grid)
+        if isinstance(t.target, LayoutReference):
+            ref = analyze_points(t.target.layout, problem.grid.point_racks[idx],
+                                 strokes=problem.grid.point_strokes[idx])
+            if ref.failures:
+                raise GeometryError(f"{_where(problem)}: targets.{i}.target.layout: layout "
+                                    f"{t.target.label or t.target.layout.name} cannot assemble at "
+                                    f"{ref.failures[0].describe()}")
+            out.append(ref[t.quantity])
+        elif isinstance(t.target, tuple):
+            out.append(np.array(t.target, dtype=float))
+        else:
+            out.append(np.full(len(idx), float(t.target)))
+    return out
+
+
+def transcribe(problem: Problem) -> Transcription:
+    """The NLP of ``problem``: variables, objective, constraint rows and bounds."""
+    grid = problem.grid
+    n_free, n = len(problem.free), grid.size
+    x = ca.MX.sym("x", n_free + 3 * n)
+    base = problem.start.params()
+    select = np.zeros((CORNER.size, n_free))
+    for j, f in enumerate(problem.free):
+        select[f.index, j] = 1.0
+        base[f.index] = 0.0
+    p = ca.DM(base) + ca.DM(select) @ x[:n_free]
+    q = ca.reshape(x[n_free:], 3, n)
+    out = point_function().map(n)(p, q, ca.DM(grid.point_racks).T)
+
+    g_parts, lbg, ubg, rows = [], [], [], []
+    blocks: dict[str, slice] = {}
+    strokes = grid.point_strokes
+    loops = (("kingpin_loop", "closure", "kingpin loop", lambda j: out[0, j]),
+             ("tie_rod_loop", "closure", "tie-rod loop", lambda j: out[1, j]),
+             ("stroke", "stroke", "wheel stroke", lambda j: out[2, j] - strokes[j]))
+    for block, kind, what, row in loops:
+        blocks[block] = slice(len(g_parts), len(g_parts) + n)
+        g_parts += [row(j) for j in range(n)]
+        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
+    lbg += [0.0] * (3 * n)
+    ubg += [0.0] * (3 * n)
+    for i, c in enumerate(problem.constraints):
+        start = len(g_parts)
+        for j in c.selection.indices(grid):
+            g_parts.append(out[ROW[c.quantity], int(j)])
+            lbg.append(-np.inf if c.lower is None else c.lower)
+            ubg.append(np.inf if c.upper is None else c.upper)
+            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
+        blocks[f"constraints.{i}"] = slice(start, len(g_parts))
+
+    targets = target_values(problem)
+    objective = ca.MX(0)
+    for t, values in zip(problem.targets, targets, strict=True):
+        idx = t.selection.indices(grid)
+        vals = ca.horzcat(*[out[ROW[t.quantity], int(j)] for j in idx])
+        objective += t.weight * ca.sumsqr(vals - ca.DM(values).T)
+
+    q0 = initial_states(problem)
+    x0 = np.concatenate([problem.start_values(), q0.T.ravel()])
+    lbx = np.concatenate([[f.lower for f in problem.free], (q0 - STATE_BOX).T.ravel()])
+    ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
+    nlp = {"x": x, "f": objective, "g": ca.vertcat(*g_parts)}
+    values = ca.Function("grid_values", [x], [out])
+    params = ca.Function("params", [x], [p])
+    return Transcription(problem, nlp, x0, lbx, ubx, np.array(lbg), np.array(ubg), rows, blocks,
+                         targets, n_free, values, params)

@@ -1,0 +1,1 @@
+"""Design problems as plain data: the stroke grid, free coordinates, targets, constraints."""

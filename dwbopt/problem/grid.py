@@ -1,0 +1,120 @@
+"""The stroke grid: wheel stroke (or lower-arm angle) × rack stroke.
+
+The one place that knows the order of the grid's points, the index of a (stroke, rack) pair
+and a point's label.  Points are rack-major: one block of strokes per rack stroke, strokes
+in the given order within each block.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: How far a requested stroke or rack value may lie from a grid value and still select it (mm).
+SELECTION_TOL = 1e-9
+
+BY = {"wheel_stroke": ("stroke", "mm"), "lower_arm_angle": ("lower-arm angle", "deg")}
+
+
+class SelectionError(ValueError):
+    """A requested value that is not on the grid; ``axis`` is "stroke" or "rack"."""
+
+    def __init__(self, axis: str, value: float, grid: np.ndarray, unit: str = "mm"):
+        self.axis, self.value = axis, value
+        shown = ", ".join(f"{a:g}" for a in grid[:12])
+        super().__init__(f"{value:g} {unit} is not on the grid's {axis} values ({shown}"
+                         f"{', ...' if len(grid) > 12 else ''})")
+
+
+def _axis(values: object, what: str) -> np.ndarray:
+    arr = np.array(values, dtype=float).ravel()
+    if arr.size == 0:
+        raise ValueError(f"a grid needs at least one {what}")
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{what} values must be finite")
+    if len(np.unique(arr)) != len(arr):
+        raise ValueError(f"a grid lists a {what} twice")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Grid:
+    """``strokes`` (mm, or degrees of θ_L when ``by="lower_arm_angle"``) × ``racks`` (mm)."""
+
+    strokes: np.ndarray
+    racks: np.ndarray
+    by: str = "wheel_stroke"
+
+    def __post_init__(self) -> None:
+        if self.by not in BY:
+            raise ValueError(f"by must be one of {', '.join(BY)}, got {self.by!r}")
+        object.__setattr__(self, "strokes", _axis(self.strokes, BY[self.by][0]))
+        object.__setattr__(self, "racks", _axis(self.racks, "rack stroke"))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Grid):
+            return NotImplemented
+        return (self.by == other.by and np.array_equal(self.strokes, other.strokes)
+                and np.array_equal(self.racks, other.racks))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    @classmethod
+    def steering(cls, racks: np.ndarray, arm_angle: bool = False) -> Grid:
+        """Racks at zero wheel stroke, or at θ_L = 0 with ``arm_angle``."""
+        return cls([0.0], racks, "lower_arm_angle" if arm_angle else "wheel_stroke")
+
+    @property
+    def size(self) -> int:
+        return len(self.strokes) * len(self.racks)
+
+    @property
+    def point_strokes(self) -> np.ndarray:
+        """The stroke (or θ_L) of every point, in point order."""
+        return np.tile(self.strokes, len(self.racks))
+
+    @property
+    def point_racks(self) -> np.ndarray:
+        """The rack stroke of every point, in point order."""
+        return np.repeat(self.racks, len(self.strokes))
+
+    def index(self, stroke_index: int, rack_index: int) -> int:
+        """The point index of the pair (``strokes[stroke_index]``, ``racks[rack_index]``)."""
+        return rack_index * len(self.strokes) + stroke_index
+
+    def label(self, j: int) -> str:
+        """E.g. "stroke 10 mm, rack 25 mm"."""
+        what, unit = BY[self.by]
+        return f"{what} {self.point_strokes[j]:g} {unit}, rack {self.point_racks[j]:g} mm"
+
+    def short_label(self, j: int) -> str:
+        """E.g. "s=10, x_rs=25", for dense tables."""
+        return f"s={self.point_strokes[j]:g}, x_rs={self.point_racks[j]:g}"
+
+    def axis_indices(self, axis: str, values: list[float] | None) -> list[int]:
+        """Indices into ``strokes`` or ``racks`` (``axis`` "stroke" or "rack") of ``values``
+        (None: all), each matched within :data:`SELECTION_TOL`; raises SelectionError."""
+        grid = self.strokes if axis == "stroke" else self.racks
+        if values is None:
+            return list(range(len(grid)))
+        out = []
+        for v in values:
+            hit = np.flatnonzero(np.isclose(grid, v, rtol=0, atol=SELECTION_TOL))
+            if hit.size == 0:
+                raise SelectionError(axis, v, grid, BY[self.by][1] if axis == "stroke" else "mm")
+            out.append(int(hit[0]))
+        return out
+
+    def select(self, strokes: list[float] | None = None,
+               racks: list[float] | None = None) -> np.ndarray:
+        """Point indices of the given stroke and rack values (None: all), rack by rack."""
+        s_idx = self.axis_indices("stroke", strokes)
+        r_idx = self.axis_indices("rack", racks)
+        return np.array([self.index(s, r) for r in r_idx for s in s_idx], dtype=int)
+
+    def regrid(self, strokes: object | None = None, racks: object | None = None) -> Grid:
+        """A new grid with the given axes replaced."""
+        return Grid(self.strokes if strokes is None else strokes,
+                    self.racks if racks is None else racks, self.by)

@@ -1,0 +1,261 @@
+"""The design problem as plain data: what may move, within which box, over which grid, to
+what end.
+
+A :class:`Problem` is built, copied and varied in Python (``problem.regrid(...)``,
+``dataclasses.replace``) and validated when it is made; it does no numerics.  A target
+given by a reference layout (:class:`LayoutReference`) stays declarative until the problem is
+transcribed (:mod:`dwbopt.nlp.transcription`).  Reading problem files is the io layer's
+business (:mod:`dwbopt.io.problem_file`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+from ..characteristics.catalogue import QUANTITY_NAMES
+from ..errors import LinkageError, ProblemError, did_you_mean
+from ..model.checks import check_linkage
+from ..model.layout import Layout
+from ..model.parameters import AXES, CORNER, POINT_NAMES
+from .grid import Grid, SelectionError
+
+#: Start values may sit this far outside their bounds (mm) and still count as inside.
+BOUND_SLACK = 1e-9
+
+#: IPOPT options a problem may set, with their types.
+SOLVER_OPTIONS = {"tol": float, "max_iter": int, "acceptable_tol": float, "constr_viol_tol": float,
+                  "hessian_approximation": str, "mu_strategy": str, "linear_solver": str,
+                  "print_level": int, "max_cpu_time": float, "nlp_scaling_method": str,
+                  "bound_push": float, "bound_frac": float}
+
+
+def coordinate_error(name: str) -> str | None:
+    """Why ``name`` is not a hardpoint coordinate ``point.axis``, or None when it is one."""
+    if not isinstance(name, str) or name.count(".") != 1:
+        return "expected a coordinate 'point.x', 'point.y' or 'point.z'"
+    point, axis = name.split(".")
+    if point not in POINT_NAMES:
+        hint = did_you_mean(point, POINT_NAMES).replace("'?", f".{axis}'?")
+        return f"'{point}' is not a hardpoint{hint}"
+    if axis not in AXES:
+        return f"'{axis}' is not an axis (x, y or z)"
+    return None
+
+
+@dataclass(frozen=True)
+class FreeCoordinate:
+    """A hardpoint coordinate ``point.axis`` that the solver may move within [lower, upper] mm."""
+
+    name: str
+    lower: float
+    upper: float
+
+    @property
+    def index(self) -> int:
+        """Its index in the model's parameter vector."""
+        return CORNER.index(self.name)
+
+
+def _values(value: float | Sequence[float] | None) -> list[float] | None:
+    if value is None:
+        return None
+    if isinstance(value, (int, float)):
+        return [float(value)]
+    return [float(v) for v in value]
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Grid points chosen by stroke and rack values; None means all.  A single number or a
+    list, as in a problem file."""
+
+    stroke: float | tuple[float, ...] | None = None
+    rack: float | tuple[float, ...] | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("stroke", "rack"):
+            v = getattr(self, key)
+            if v is not None and not isinstance(v, (int, float)):
+                object.__setattr__(self, key, tuple(float(x) for x in v))
+
+    def indices(self, grid: Grid) -> np.ndarray:
+        """Point indices on ``grid``, rack by rack, strokes in the given order."""
+        return grid.select(_values(self.stroke), _values(self.rack))
+
+    @property
+    def label(self) -> str:
+        def text(v):
+            return f"{v:g}" if isinstance(v, (int, float)) else "[" + ", ".join(f"{x:g}" for x in v) + "]"
+
+        label_s = "all strokes" if self.stroke is None else f"stroke {text(self.stroke)}"
+        label_r = "all racks" if self.rack is None else f"rack {text(self.rack)}"
+        return f"{label_s}, {label_r}"
+
+
+@dataclass(frozen=True)
+class LayoutReference:
+    """A target given as another layout's values at the same grid points."""
+
+    layout: Layout
+    label: str = ""     # how it was named (a file name), for reports
+
+    @property
+    def source(self) -> str:
+        return f"layout {self.label or self.layout.name}"
+
+
+@dataclass(frozen=True)
+class Target:
+    """A least-squares term: weight · Σ (value − target)² over the selected points."""
+
+    quantity: str
+    target: float | tuple[float, ...] | LayoutReference
+    selection: Selection = field(default_factory=Selection)
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.target, (int, float, LayoutReference)):
+            object.__setattr__(self, "target", tuple(float(v) for v in self.target))
+
+    @property
+    def source(self) -> str:
+        """How the target was given, for the report."""
+        if isinstance(self.target, LayoutReference):
+            return self.target.source
+        if isinstance(self.target, tuple):
+            return "list"
+        return f"{self.target:g}"
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A hard bound lower ≤ value ≤ upper at every selected point (None: no bound there)."""
+
+    quantity: str
+    selection: Selection = field(default_factory=Selection)
+    lower: float | None = None
+    upper: float | None = None
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A design problem.  ``start`` is the start layout with any held changes (``fixed``,
+    reported as "set and held") already applied."""
+
+    name: str
+    start: Layout
+    free: tuple[FreeCoordinate, ...]
+    grid: Grid
+    targets: tuple[Target, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    solver: Mapping[str, object] = field(default_factory=dict)
+    fixed: Mapping[str, float] = field(default_factory=dict)
+    description: str = ""
+    source: str = ""    # the problem file, if it came from one
+
+    def __post_init__(self) -> None:
+        for key in ("free", "targets", "constraints"):
+            object.__setattr__(self, key, tuple(getattr(self, key)))
+        object.__setattr__(self, "solver", MappingProxyType(dict(self.solver)))
+        object.__setattr__(self, "fixed", MappingProxyType(dict(self.fixed)))
+        self._check_start()
+        self._check_free()
+        for i, t in enumerate(self.targets):
+            self._check_target(("targets", i), t)
+        for i, c in enumerate(self.constraints):
+            self._check_constraint(("constraints", i), c)
+        if not self.targets and not self.constraints:
+            raise ProblemError((), "has neither targets nor constraints; nothing to design for")
+        self._check_solver()
+
+    # -- validation: every fault a ProblemError naming the field as a problem file would ----
+
+    def _check_start(self) -> None:
+        try:
+            check_linkage(self.start)
+        except LinkageError as exc:
+            raise ProblemError(("start (after set)", exc.point), exc.reason) from None
+
+    def _check_free(self) -> None:
+        if not self.free:
+            raise ProblemError(("design",), "frees no coordinate; nothing to design")
+        seen: set[str] = set()
+        for f in self.free:
+            kp = ("design", f.name)
+            why = coordinate_error(f.name)
+            if why:
+                raise ProblemError(kp, why)
+            if f.name in self.fixed:
+                raise ProblemError(kp, f"{f.name} is both set (held fixed) and free")
+            if f.name in seen:
+                raise ProblemError(kp, f"{f.name} is freed twice")
+            seen.add(f.name)
+            if not (np.isfinite(f.lower) and np.isfinite(f.upper)):
+                raise ProblemError(kp, "packaging bounds must be finite numbers")
+            if f.lower > f.upper:
+                raise ProblemError(kp, f"min {f.lower:g} is greater than max {f.upper:g}")
+            value0 = self.start.coordinate(f.name)
+            if not f.lower - BOUND_SLACK <= value0 <= f.upper + BOUND_SLACK:
+                raise ProblemError(kp, f"the start value {value0:g} mm lies outside the bounds "
+                                   f"[{f.lower:g}, {f.upper:g}]")
+
+    def _indices(self, keypath: tuple, selection: Selection) -> np.ndarray:
+        try:
+            return selection.indices(self.grid)
+        except SelectionError as exc:
+            given = getattr(selection, exc.axis)
+            where = keypath + (exc.axis,)
+            if isinstance(given, tuple):
+                where += (given.index(exc.value),)
+            raise ProblemError(where, str(exc)) from None
+
+    @staticmethod
+    def _check_quantity(keypath: tuple, name: str) -> None:
+        if name not in QUANTITY_NAMES:
+            raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
+                               f"{did_you_mean(name, QUANTITY_NAMES)}")
+
+    def _check_target(self, kp: tuple, t: Target) -> None:
+        self._check_quantity(kp, t.quantity)
+        n = len(self._indices(kp, t.selection))
+        if not t.weight >= 0:
+            raise ProblemError(kp + ("weight",), f"must not be negative, got {t.weight:g}")
+        if isinstance(t.target, tuple) and len(t.target) != n:
+            raise ProblemError(kp + ("target",),
+                               f"lists {len(t.target)} values for {n} selected grid points")
+
+    def _check_constraint(self, kp: tuple, c: Constraint) -> None:
+        self._check_quantity(kp, c.quantity)
+        self._indices(kp, c.selection)
+        if c.lower is None and c.upper is None:
+            raise ProblemError(kp, "needs 'min', 'max' or both")
+        if c.lower is not None and c.upper is not None and c.lower > c.upper:
+            raise ProblemError(kp, f"min {c.lower:g} is greater than max {c.upper:g}")
+
+    def _check_solver(self) -> None:
+        for key in self.solver:
+            if key not in SOLVER_OPTIONS:
+                raise ProblemError(("solver", key),
+                                   f"unknown IPOPT option{did_you_mean(key, SOLVER_OPTIONS, True)}")
+
+    # -- derived --------------------------------------------------------------------------
+
+    @property
+    def n_points(self) -> int:
+        return self.grid.size
+
+    def start_values(self) -> np.ndarray:
+        """The free coordinates' values in the start layout."""
+        return np.array([self.start.coordinate(f.name) for f in self.free])
+
+    def regrid(self, strokes: object | None = None, racks: object | None = None) -> Problem:
+        """The same problem on other stroke and/or rack values (selections must still hit)."""
+        return dataclasses.replace(self, grid=self.grid.regrid(strokes, racks))
+
+    def replace(self, **changes: object) -> Problem:
+        return dataclasses.replace(self, **changes)

@@ -1,0 +1,2 @@
+"""Reports: a renderer-neutral document rendered to markdown, the plots, and the writers of
+each command's result folder."""

@@ -1,0 +1,1 @@
+"""Runs of several solves and comparisons: the paper's offset-caster study."""
