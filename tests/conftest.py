@@ -5,20 +5,26 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dwbopt.layout import Layout, read_layout
+from dwbopt.io.examples import example
+from dwbopt.io.layout_file import read_layout
+from dwbopt.model.layout import Layout
 
-ROOT = Path(__file__).resolve().parent.parent
-PROBLEMS = ROOT / "problems"
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    return Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="session")
 def offset() -> Layout:
-    return read_layout(PROBLEMS / "mori2014_offset.yaml")
+    """The paper's hand-tuned offset-caster layout."""
+    return read_layout(example("mori2014_offset.yaml"))
 
 
 @pytest.fixture(scope="session")
 def zero_offset() -> Layout:
-    return read_layout(PROBLEMS / "mori2014_zero_offset.yaml")
+    """The paper's zero-offset reference layout."""
+    return read_layout(example("mori2014_zero_offset.yaml"))
 
 
 def perturbed(layout: Layout, seed: int, spread: float = 12.0) -> Layout:

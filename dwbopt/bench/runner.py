@@ -136,7 +136,7 @@ def bench_design(budget_s: float) -> dict:
     ipopt_s = float(np.median(times))
     target = 1.01 * result.objective
     bounds = [(f.lower, f.upper) for f in problem.free]
-    x0 = np.array([f.start for f in problem.free])
+    x0 = problem.start_values()
     out = {"ipopt_s": ipopt_s, "ipopt_build_s": build, "ipopt_objective": result.objective,
            "ipopt_violation": result.violation, "ipopt_iterations": result.iterations,
            "ipopt_status": result.status, "budget_s": budget_s, "target_objective": target}

@@ -23,7 +23,7 @@ class SelectionError(ValueError):
     def __init__(self, axis: str, value: float, grid: np.ndarray, unit: str = "mm"):
         self.axis, self.value = axis, value
         shown = ", ".join(f"{a:g}" for a in grid[:12])
-        super().__init__(f"{value:g} {unit} is not on the grid's {axis} values ({shown}"
+        super().__init__(f"{value:.10g} {unit} is not on the grid's {axis} values ({shown}"
                          f"{', ...' if len(grid) > 12 else ''})")
 
 

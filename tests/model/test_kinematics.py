@@ -7,15 +7,18 @@ import math
 import numpy as np
 import pytest
 
-from dwbopt import analysis as an
-from dwbopt.baselines import PaperNewton, root_solve_state
+from dwbopt.analysis.analyze import analyze, analyze_points
+from dwbopt.bench.baselines import PaperNewton, root_solve_state
+from dwbopt.problem.grid import Grid
+
+from ..helpers import state_point
 
 POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "spindle_point", "wheel_centre",
           "damper_arm")
 
 
 def steer_at_zero_arm_angle(layout, racks):
-    a = an.analyze_states(layout, np.asarray(racks, float), arm_angles_deg=np.zeros(len(racks)))
+    a = analyze(layout, Grid.steering(racks, arm_angle=True))
     assert not a.failures
     return a["steer_angle"]
 
@@ -36,14 +39,14 @@ def test_zero_offset_steer_angles_match_the_independent_computation(zero_offset)
 def test_static_caster_trail_and_roll_centres_match_the_brief(offset, zero_offset):
     for layout, trail, rc_kin, rc_paper in ((zero_offset, 29.6, 78.7, 94.8),
                                             (offset, 9.6, 64.6, 82.1)):
-        a = an.analyze_states(layout, np.zeros(1), strokes=np.zeros(1))
+        a = analyze_points(layout, np.zeros(1), strokes=np.zeros(1))
         assert a["caster_trail"][0] == pytest.approx(trail, abs=0.05)
         assert a["roll_centre_height"][0] == pytest.approx(rc_kin, abs=0.05)
         assert a["roll_centre_height_paper"][0] == pytest.approx(rc_paper, abs=0.05)
 
 
 def test_design_position_is_the_input(offset):
-    a = an.analyze_states(offset, np.zeros(1), strokes=np.zeros(1))
+    a = analyze_points(offset, np.zeros(1), strokes=np.zeros(1))
     np.testing.assert_allclose(a.q[:, 0], 0.0, atol=1e-12)
     for name in ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "spindle_point"):
         got = [a[f"{name}_{x}"][0] for x in "xyz"]
@@ -53,7 +56,7 @@ def test_design_position_is_the_input(offset):
 
 
 def _points(a, i):
-    return {n: np.array([a[f"{n}_{x}"][i] for x in "xyz"]) for n in POINTS}
+    return {n: state_point(a, n, i) for n in POINTS}
 
 
 def test_closed_form_agrees_with_the_papers_newton_method(offset, zero_offset, random_layouts):
@@ -61,8 +64,9 @@ def test_closed_form_agrees_with_the_papers_newton_method(offset, zero_offset, r
     arm = np.array([-8.0, -3.0, 0.0, 4.0, 9.0])
     racks = np.array([-30.0, 0.0, 40.0])
     for layout in [offset, zero_offset, *random_layouts]:
-        s, r = an.grid(arm, racks)
-        a = an.analyze_states(layout, r, arm_angles_deg=s)
+        grid = Grid(arm, racks, "lower_arm_angle")
+        s, r = grid.point_strokes, grid.point_racks
+        a = analyze(layout, grid)
         assert not a.failures
         newton = PaperNewton(layout)
         for i in range(a.n):
@@ -77,7 +81,7 @@ def test_closed_form_agrees_with_a_full_system_root_solve(offset, random_layouts
     for layout in [offset, *random_layouts[:2]]:
         strokes = np.array([-45.0, 0.0, 35.0])
         racks = np.array([20.0, -15.0, 35.0])
-        a = an.analyze_states(layout, racks, strokes=strokes)
+        a = analyze_points(layout, racks, strokes=strokes)
         assert not a.failures
         for i in range(3):
             ref = root_solve_state(layout, strokes[i], racks[i])
@@ -88,8 +92,9 @@ def test_closed_form_agrees_with_a_full_system_root_solve(offset, random_layouts
 
 def test_loop_closures_and_stroke_are_met(offset, random_layouts):
     for layout in [offset, *random_layouts]:
-        s, r = an.grid(np.arange(-60, 61, 10.0), np.array([-40.0, 0.0, 25.0, 50.0]))
-        a = an.analyze_states(layout, r, strokes=s)
+        grid = Grid(np.arange(-60, 61, 10.0), [-40.0, 0.0, 25.0, 50.0])
+        s = grid.point_strokes
+        a = analyze(layout, grid)
         assert not a.failures
         assert np.abs(a["upper_closure"]).max() <= 1e-9
         assert np.abs(a["tie_rod_closure"]).max() <= 1e-9
@@ -99,8 +104,7 @@ def test_loop_closures_and_stroke_are_met(offset, random_layouts):
 def test_rigid_bodies_keep_their_dimensions(random_layouts):
     layout = random_layouts[0]
     hp = layout.hardpoints
-    s, r = an.grid(np.array([-50.0, 20.0, 55.0]), np.array([-40.0, 10.0]))
-    a = an.analyze_states(layout, r, strokes=s)
+    a = analyze(layout, Grid([-50.0, 20.0, 55.0], [-40.0, 10.0]))
     for i in range(a.n):
         pts = _points(a, i)
         for moving, fixed in (("lower_ball_joint", "lower_rear_pivot"),
@@ -120,10 +124,10 @@ def test_rigid_bodies_keep_their_dimensions(random_layouts):
 
 
 def test_unreachable_states_are_named_not_nan(offset):
-    a = an.analyze_states(offset, np.array([0.0, 400.0]), strokes=np.array([0.0, 0.0]))
+    a = analyze_points(offset, np.array([0.0, 400.0]), strokes=np.array([0.0, 0.0]))
     assert a.n == 1
     assert len(a.failures) == 1
     text = a.failures[0].describe()
     assert "rack 400 mm" in text and "tie rod" in text
-    b = an.analyze_states(offset, np.array([0.0]), strokes=np.array([900.0]))
+    b = analyze_points(offset, np.array([0.0]), strokes=np.array([900.0]))
     assert b.n == 0 and "wheel stroke 900 mm" in b.failures[0].describe()

@@ -8,10 +8,16 @@ import json
 import pytest
 
 from dwbopt.cli import main
+from dwbopt.io.examples import examples_folder
 
-from .conftest import PROBLEMS, ROOT
+PROBLEMS = examples_folder()
 
-COMMITTED = ROOT / "results" / "mori2014"
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def committed(repo_root):
+    return repo_root / "results" / "mori2014"
 
 
 @pytest.fixture(scope="module")
@@ -48,18 +54,18 @@ def test_fig16_camber_follows_steer_angle_not_rack_stroke(study):
     assert spread["equal_rack"] > 0.3
 
 
-def test_committed_study_results_follow_from_the_code(study):
+def test_committed_study_results_follow_from_the_code(study, committed):
     fresh = json.loads((study / "study.json").read_text())
-    committed = json.loads((COMMITTED / "study.json").read_text())
-    assert fresh["solution"].keys() == committed["solution"].keys()
-    for key, value in committed["solution"].items():
+    old = json.loads((committed / "study.json").read_text())
+    assert fresh["solution"].keys() == old["solution"].keys()
+    for key, value in old["solution"].items():
         assert fresh["solution"][key] == pytest.approx(value, abs=1e-6), key
-    for label, metrics in committed["metrics"].items():
+    for label, metrics in old["metrics"].items():
         for key, value in metrics.items():
             assert fresh["metrics"][label][key] == pytest.approx(value, abs=1e-6), (label, key)
-    assert (study / "comparison.md").read_text() == (COMMITTED / "comparison.md").read_text()
+    assert (study / "comparison.md").read_text() == (committed / "comparison.md").read_text()
     for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png"):
-        assert (COMMITTED / name).is_file()
+        assert (committed / name).is_file()
 
 
 def test_compare_two_layouts(tmp_path):

@@ -6,23 +6,22 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dwbopt import analysis as an
+from dwbopt.analysis.analyze import analyze, analyze_points, evaluate
 from dwbopt.cli import main
-from dwbopt.layout import read_layout
-from dwbopt.problem import read_problem
-from dwbopt.solve import solve
-from dwbopt.transcription import transcribe
+from dwbopt.io.examples import example
+from dwbopt.io.layout_file import read_layout
+from dwbopt.io.problem_file import read_problem
+from dwbopt.nlp.solution import solve, solve_transcription
+from dwbopt.nlp.transcription import transcribe
 
-from .conftest import PROBLEMS
+from ..helpers import write_file
 
-OFFSET = PROBLEMS / "mori2014_offset.yaml"
-ZERO = PROBLEMS / "mori2014_zero_offset.yaml"
+OFFSET = example("mori2014_offset.yaml")
+ZERO = example("mori2014_zero_offset.yaml")
 
 
 def write(tmp_path, text, name="p.yaml"):
-    path = tmp_path / name
-    path.write_text(text.replace("OFFSET", str(OFFSET)).replace("ZERO", str(ZERO)))
-    return path
+    return write_file(tmp_path, text.replace("OFFSET", str(OFFSET)).replace("ZERO", str(ZERO)), name)
 
 
 RECOVERY = """
@@ -44,7 +43,7 @@ solver: {tol: 1.0e-12}
 def test_recovery_of_a_known_layout(tmp_path):
     # Targets generated from the paper's offset layout; start from the zero-offset pivots.
     problem = read_problem(write(tmp_path, RECOVERY))
-    result = solve(transcribe(problem))
+    result = solve(problem)
     assert result.success
     known = read_layout(OFFSET).hardpoints
     for f, value in zip(problem.free, result.x, strict=False):
@@ -56,16 +55,16 @@ def test_recovery_of_a_known_layout(tmp_path):
 def test_nlp_loop_closures_match_the_analysis_model(tmp_path):
     problem = read_problem(write(tmp_path, RECOVERY))
     tr = transcribe(problem)
-    result = solve(tr)
+    result = solve_transcription(tr)
     _, q = tr.split(result.x)
     params = result.layout.params()
     # The analysis model's closures at the NLP's own states are (numerically) zero ...
-    values = an.evaluate(params, q, problem.grid_racks)
+    values = evaluate(params, q, problem.grid.point_racks)
     assert np.abs(values["upper_closure"]).max() < 1e-9
     assert np.abs(values["tie_rod_closure"]).max() < 1e-9
-    assert np.abs(values["wheel_stroke"] - problem.grid_strokes).max() < 1e-9
+    assert np.abs(values["wheel_stroke"] - problem.grid.point_strokes).max() < 1e-9
     # ... and the closed-form solution of the solved layout is the NLP's state.
-    closed = an.analyze_states(result.layout, problem.grid_racks, strokes=problem.grid_strokes)
+    closed = analyze(result.layout, problem.grid)
     np.testing.assert_allclose(closed.q, q, atol=1e-9)
 
 
@@ -84,9 +83,9 @@ constraints:
   - {quantity: caster_trail, stroke: 0, rack: 0, min: 15, max: 15}
 """
     problem = read_problem(write(tmp_path, text))
-    result = solve(transcribe(problem))
-    assert result.exit_code == 0
-    check = an.analyze_states(result.layout, np.zeros(1), strokes=np.zeros(1))
+    result = solve(problem)
+    assert result.verified
+    check = analyze_points(result.layout, np.zeros(1), strokes=np.zeros(1))
     assert check["caster_trail"][0] == pytest.approx(15.0, abs=1e-6)
     assert check["roll_centre_height"][0] == pytest.approx(80.0, abs=1e-3)
 
@@ -127,7 +126,7 @@ def test_solve_command_writes_a_solution_that_analyze_accepts(tmp_path):
 def test_unquoted_range_in_a_problem_means_the_range(tmp_path):
     text = RECOVERY.replace("wheel_stroke: -40:40:40", "wheel_stroke: -20:20:5")
     problem = read_problem(write(tmp_path, text))
-    np.testing.assert_allclose(problem.strokes, np.arange(-20, 21, 5))
+    np.testing.assert_allclose(problem.grid.strokes, np.arange(-20, 21, 5))
 
 
 @pytest.mark.parametrize("change, message", [
@@ -158,7 +157,7 @@ targets:
     problem = read_problem(write(tmp_path, text))
     assert [f.name for f in problem.free] == ["upper_front_pivot.x", "upper_front_pivot.z"]
     assert problem.start.hardpoints["damper_body"].tolist() == [530, 60, 515]
-    result = solve(transcribe(problem))
-    assert result.exit_code == 0
-    check = an.analyze_states(result.layout, np.zeros(1), strokes=np.zeros(1))
+    result = solve(problem)
+    assert result.verified
+    check = analyze_points(result.layout, np.zeros(1), strokes=np.zeros(1))
     assert check["roll_centre_height"][0] == pytest.approx(70.0, abs=1e-4)

@@ -3,8 +3,6 @@ field and the fault, the documented exit code, and previous results untouched.""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import os
 import shutil
 import signal
@@ -18,11 +16,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dwbopt.cli import main
+from dwbopt.io.examples import example, examples_folder
 
-from .conftest import PROBLEMS
+from ..helpers import run_cli
 
-OFFSET = (PROBLEMS / "mori2014_offset.yaml").read_text()
+OFFSET = example("mori2014_offset.yaml").read_text()
 PROBLEM = textwrap.dedent("""\
     name: p
     start: layout.yaml
@@ -38,10 +36,8 @@ PROBLEM = textwrap.dedent("""\
 
 
 def run(args: list[str]) -> tuple[int, str]:
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        code = main(args)
-    return code, err.getvalue()
+    code, _, err = run_cli(args)
+    return code, err
 
 
 def setup(tmp: Path, layout: str = OFFSET, problem: str = PROBLEM) -> tuple[Path, Path]:
@@ -134,6 +130,7 @@ def test_error_class(tmp_path, row, command, layout, problem, code, fragment):
         assert (out / "thesis.docx").read_text() == "a user's work"
 
 
+@pytest.mark.slow
 def test_sigterm_leaves_previous_results_untouched(tmp_path):
     layout, _ = setup(tmp_path)
     out = tmp_path / "out"
@@ -157,7 +154,8 @@ def test_sigterm_leaves_previous_results_untouched(tmp_path):
 
 
 def test_an_interrupted_write_leaves_the_previous_folder(tmp_path):
-    from dwbopt.output import Interrupted, result_folder
+    from dwbopt.errors import Interrupted
+    from dwbopt.io.result_folder import result_folder
 
     target = tmp_path / "res"
     with result_folder(target) as tmp:
@@ -235,7 +233,7 @@ def test_mutated_files_fail_cleanly(tmp_path_factory, choice, target, junk):
     text = mutated if isinstance(mutated, str) else yaml.safe_dump(mutated, sort_keys=False)
     (tmp / "m.yaml").write_text(text)
     out = tmp / "out"
-    shutil.copytree(PROBLEMS, out)  # stands for earlier results; must survive unchanged
+    shutil.copytree(examples_folder(), out)  # stands for earlier results; must survive unchanged
     (out / ".dwbopt-result").write_text("x")
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     code, err = run(["analyze", str(tmp / "m.yaml"), "--stroke", "0", "--out", str(out)])

@@ -8,20 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from dwbopt import analysis as an
-from dwbopt.layout import Layout
+from dwbopt.analysis.analyze import upright_table
+from dwbopt.model.layout import Layout
+
+from ..helpers import assembled as at
+from ..helpers import state_point as point
 
 H = 1e-3  # mm, central-difference step along the wheel stroke
-
-
-def at(layout, strokes, racks):
-    a = an.analyze_states(layout, np.asarray(racks, float), strokes=np.asarray(strokes, float))
-    assert not a.failures
-    return a
-
-
-def point(a, name, i=0):
-    return np.array([a[f"{name}_{x}"][i] for x in "xyz"])
 
 
 def central(a, key):
@@ -166,7 +159,7 @@ def test_ground_camber_adds_the_body_roll(layouts):
 
 def test_upright_dimensions_in_the_spindle_frame(layouts):
     for layout in layouts:
-        up = an.upright_table(layout)
+        up = upright_table(layout)
         hp = layout.hardpoints
         assert up["wheel_centre_x"] == pytest.approx(layout.spindle_length, abs=1e-9)
         assert abs(up["wheel_centre_y"]) < 1e-9 and abs(up["wheel_centre_z"]) < 1e-9

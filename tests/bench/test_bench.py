@@ -11,6 +11,7 @@ import pytest
 from dwbopt.cli import main
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_quick_bench_on_a_tiny_size(tmp_path):
     out = tmp_path / "bench"

@@ -5,16 +5,11 @@ from __future__ import annotations
 import pytest
 
 from dwbopt.errors import InputError
-from dwbopt.layout import read_layout
-from dwbopt.yamlio import load_yaml
+from dwbopt.io.examples import example
+from dwbopt.io.layout_file import read_layout
+from dwbopt.io.yamlio import load_yaml
 
-from .conftest import PROBLEMS
-
-
-def write(tmp_path, text):
-    path = tmp_path / "f.yaml"
-    path.write_text(text)
-    return path
+from ..helpers import write_file as write
 
 
 def test_sexagesimal_looking_ranges_stay_text(tmp_path):
@@ -45,7 +40,7 @@ def test_empty_and_broken_files(tmp_path, text, message):
 
 
 def test_layout_field_errors_name_the_line(tmp_path):
-    text = (PROBLEMS / "mori2014_offset.yaml").read_text().replace("[685, 100, -25]", "[685, 100]")
+    text = example("mori2014_offset.yaml").read_text().replace("[685, 100, -25]", "[685, 100]")
     line = next(i for i, t in enumerate(text.splitlines(), 1) if "[685, 100]" in t)
     with pytest.raises(InputError) as err:
         read_layout(write(tmp_path, text))

@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 
 from dwbopt.cli import main
-from dwbopt.tables import read_csv
+from dwbopt.io.examples import examples_folder
+from dwbopt.io.tables import read_csv
 
-from .conftest import PROBLEMS
+PROBLEMS = examples_folder()
 
 REQUIRED = ("wheel_stroke_mm, lower_arm_angle_deg, rack_stroke_mm, toe_deg, steer_angle_deg, camber_deg, "
             "ground_camber_deg, caster_deg, kpi_deg, caster_trail_mm, scrub_radius_mm, "
