@@ -8,7 +8,17 @@ layer :class:`ProblemError` without knowing about files; the file readers turn b
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable
+
+_UNPRINTABLE = re.compile(r"[\x00-\x1f\x7f\ud800-\udfff]")
+
+
+def printable(text: str) -> str:
+    """``text`` on one line, with control characters (and undecodable bytes) escaped."""
+    return _UNPRINTABLE.sub(lambda m: m.group().encode("unicode_escape", "backslashreplace")
+                            .decode("ascii") if not 0xD800 <= ord(m.group()) <= 0xDFFF
+                            else f"\\x{ord(m.group()) - 0xDC00:02x}", text)
 
 
 class DwboptError(Exception):
@@ -32,8 +42,8 @@ class InputError(DwboptError):
     def __str__(self) -> str:
         where = self.path if self.line is None else f"{self.path}:{self.line}"
         if self.field:
-            return f"{where}: {self.field}: {self.message}"
-        return f"{where}: {self.message}"
+            return printable(f"{where}: {self.field}: {self.message}")
+        return printable(f"{where}: {self.message}")
 
 
 class LinkageError(DwboptError):
@@ -76,10 +86,6 @@ class SolverError(DwboptError):
     """IPOPT did not return a usable solution (exit code 1)."""
 
     exit_code = 1
-
-
-class Interrupted(Exception):
-    """Raised by SIGTERM so that temporary folders are cleaned up as on Ctrl-C."""
 
 
 def did_you_mean(name: object, choices: Iterable[str], list_all: bool = False) -> str:

@@ -13,8 +13,8 @@ import dwbopt
 PACKAGE = Path(dwbopt.__file__).resolve().parent
 
 #: Bottom to top; a module may import its own layer and those before it.
-LAYERS = ("errors", "model", "characteristics", "problem", "analysis", "nlp", "studies", "io",
-          "report", "bench", "cli")
+LAYERS = (("errors", "interrupts"), ("model",), ("characteristics",), ("problem",), ("analysis",),
+          ("nlp",), ("studies",), ("io",), ("report",), ("bench",), ("cli",))
 #: What the symbolic model must not touch: YAML, files, the file layer.
 FILE_MODULES = ("yaml", "pathlib", "os", "io", "csv", "json", "shutil", "tempfile", "dwbopt.io")
 
@@ -58,7 +58,10 @@ def graph() -> dict[str, set[str]]:
 
 def layer(module: str) -> int | None:
     parts = module.split(".")
-    return LAYERS.index(parts[1]) if len(parts) > 1 and parts[1] in LAYERS else None
+    for rank, names in enumerate(LAYERS):
+        if len(parts) > 1 and parts[1] in names:
+            return rank
+    return None
 
 
 def test_no_import_cycles():

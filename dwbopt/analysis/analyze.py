@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..characteristics.catalogue import QUANTITY_NAMES
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
@@ -52,6 +53,15 @@ class Analysis:
     @property
     def n(self) -> int:
         return len(self.rack)
+
+    def not_a_number(self) -> list[str]:
+        """Every characteristic that is NaN at some state, as "quantity at <state>"."""
+        out = []
+        for q in QUANTITY_NAMES:
+            for i in np.flatnonzero(np.isnan(self.values[q])):
+                out.append(f"{q} at wheel stroke {self.values['wheel_stroke'][i]:g} mm, "
+                           f"rack {self.rack[i]:g} mm")
+        return out
 
     def at_rack(self, rack: float) -> dict[str, np.ndarray]:
         """Every value at the states of one rack stroke."""

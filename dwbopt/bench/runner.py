@@ -21,7 +21,6 @@ import math
 import os
 import platform
 import time
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -31,7 +30,7 @@ from ..analysis.functions import mapped
 from ..io.examples import example
 from ..io.layout_file import read_layout
 from ..io.problem_file import read_problem
-from ..io.result_folder import result_folder
+from ..io.result_folder import OutputFolder
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
 from ..nlp.transcription import transcribe
@@ -309,13 +308,14 @@ def bench_markdown(data: dict) -> str:
     return "\n".join(lines)
 
 
-def run_bench(quick: bool, out: str | None, states: int | None = None, budget: float | None = None,
-              sizes: list[int] | None = None) -> int:
-    folder = Path(out) if out else Path("results") / "bench"
+def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
+              budget: float | None = None, sizes: list[int] | None = None) -> int:
+    """Every measurement, into the reserved ``output`` folder."""
+    folder = output.given
     states = states or 10000
     budget = budget if budget is not None else (5.0 if quick else 60.0)
     sizes = sizes or ([13, 25, 49] if quick else [13, 25, 49, 97, 193, 385, 769])
-    with result_folder(folder) as tmp:
+    with output.writing() as tmp:
         print(f"dwbopt bench ({'quick' if quick else 'full'}): forward analysis ...", flush=True)
         forward = bench_forward(states, n_newton=min(states, 2000 if quick else 10000),
                                 n_root=min(states, 100 if quick else 500))

@@ -9,8 +9,11 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from ..io.result_folder import result_folder
+from ..io.result_folder import OutputFolder, folder_name
 from ..io.schema import RangeError, range_values
+
+#: Default limit on the states one ``analyze`` may compute (grid and steering sweep).
+MAX_STATES = 100_000  # about 0.6 GB of memory
 
 
 def parse_range(text: str, what: str) -> list[float]:
@@ -29,26 +32,40 @@ def parse_range(text: str, what: str) -> list[float]:
 def _grid(strokes: list[float] | None, arm_angles: list[float] | None, racks: list[float]):
     from ..problem.grid import Grid
 
-    try:
-        if strokes is not None:
-            return Grid(strokes, racks)
-        return Grid(arm_angles, racks, "lower_arm_angle")
-    except ValueError as exc:
-        raise InputError("command line", "--stroke/--rack", str(exc)) from None
+    option = "--stroke" if strokes is not None else "--arm-angle"
+    for name, values in ((option, strokes if strokes is not None else arm_angles), ("--rack", racks)):
+        try:
+            Grid(values, [0.0])
+        except ValueError as exc:
+            raise InputError("command line", name, str(exc)) from None
+    if strokes is not None:
+        return Grid(strokes, racks)
+    return Grid(arm_angles, racks, "lower_arm_angle")
+
+
+def _folder(out: str | None, name: str) -> Path:
+    return Path(out) if out else Path("results") / folder_name(name)
 
 
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
-                racks: list[float], out: str | None) -> int:
-    from ..analysis.analyze import analyze_layout
+                racks: list[float], out: str | None, force: bool = False,
+                max_states: int = MAX_STATES) -> int:
+    from ..analysis.analyze import analyze_layout, steering_racks
     from ..characteristics.catalogue import BY_NAME
     from ..io.layout_file import read_layout
     from ..report.analyze import STATIC_ROWS, write_analysis
 
     layout = read_layout(path)
-    folder = Path(out) if out else Path("results") / layout.name
-    result = analyze_layout(layout, _grid(strokes, arm_angles, racks))
-    with result_folder(folder) as tmp:
-        write_analysis(result, tmp)
+    grid = _grid(strokes, arm_angles, racks)
+    states = grid.size + len(steering_racks(racks)) + len(racks) + 1
+    if states > max_states:
+        raise InputError("command line", "--stroke/--rack", f"{states:,} states to compute (grid and "
+                         f"steering sweep); at most {max_states:,} (raise it with --max-states)")
+    folder = _folder(out, layout.name)
+    with OutputFolder(folder, "analyze", (path,), force) as output:
+        result = analyze_layout(layout, grid)
+        with output.writing() as tmp:
+            write_analysis(result, tmp)
     print(f"{layout.name}: design position")
     for key in STATIC_ROWS:
         print(f"  {key:<28s} {result.design[key]:>12.4f} {BY_NAME[key].unit_text}")
@@ -62,6 +79,11 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
         if len(failures) > 10:
             print(f"dwbopt: ... and {len(failures) - 10} more states (see summary.md)", file=sys.stderr)
         return 1
+    nan = result.analysis.not_a_number()
+    if nan:
+        more = f" (and {len(nan) - 1} more)" if len(nan) > 1 else ""
+        print(f"dwbopt: error: {path}: {nan[0]} is not a number{more}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -74,21 +96,37 @@ def _report_failure(source: object, solution) -> None:
     print(f"dwbopt: error: {source}: {solution.message}{why}", file=sys.stderr)
 
 
-def run_solve(path: Path, out: str | None) -> int:
+def _progress(quiet: bool):
+    """IPOPT's iterations on stderr, when it is a terminal."""
+    if quiet or not sys.stderr.isatty():
+        return None
+
+    def show(iteration: int, objective: float, violation: float) -> None:
+        print(f"\r  iteration {iteration:4d}: objective {objective:.6g}, constraint violation "
+              f"{violation:.2g}   ", end="", file=sys.stderr, flush=True)
+
+    return show
+
+
+def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False) -> int:
     from ..io.problem_file import read_problem
     from ..nlp.solution import solve_transcription
     from ..nlp.transcription import transcribe
     from ..report.solve import write_solution
 
     problem = read_problem(path)
-    folder = Path(out) if out else Path("results") / problem.name
-    tr = transcribe(problem)
-    print(f"dwbopt solve {problem.name}: {len(problem.free)} free coordinates, "
-          f"{problem.n_points} grid points, {tr.n_variables} variables, {tr.n_constraints} "
-          "constraints; IPOPT ...", flush=True)
-    solution = solve_transcription(tr)
-    with result_folder(folder) as tmp:
-        write_solution(solution, tmp)
+    with OutputFolder(_folder(out, problem.name), "solve", (path,), force) as output:
+        folder = output.given
+        tr = transcribe(problem)
+        print(f"dwbopt solve {problem.name}: {len(problem.free)} free coordinates, "
+              f"{problem.n_points} grid points, {tr.n_variables} variables, {tr.n_constraints} "
+              "constraints; IPOPT ...", flush=True)
+        progress = _progress(quiet)
+        solution = solve_transcription(tr, progress=progress)
+        if progress:
+            print(file=sys.stderr)
+        with output.writing() as tmp:
+            write_solution(solution, tmp)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "
           f"solver, objective {solution.objective:.4g}, closure residual "
           f"{solution.closure_residual:.2g} mm, re-check {solution.recheck_difference:.2g}")
@@ -99,7 +137,7 @@ def run_solve(path: Path, out: str | None) -> int:
     return 0
 
 
-def run_compare(paths: list[Path], out: str | None) -> int:
+def run_compare(paths: list[Path], out: str | None, force: bool = False) -> int:
     from ..analysis.compare import compare
     from ..io.layout_file import read_layout
     from ..report.compare import comparison_document, write_comparison
@@ -110,16 +148,17 @@ def run_compare(paths: list[Path], out: str | None) -> int:
     # Two files with one name still get told apart.
     labels = [f"{label} ({Path(p).stem})" if labels.count(label) > 1 else label
               for label, p in zip(labels, paths, strict=True)]
-    comparison = compare(layouts, labels)
-    folder = Path(out) if out else Path("results") / "comparison"
-    with result_folder(folder) as tmp:
-        write_comparison(comparison, tmp)
+    folder = _folder(out, "comparison")
+    with OutputFolder(folder, "compare", tuple(paths), force) as output:
+        comparison = compare(layouts, labels)
+        with output.writing() as tmp:
+            write_comparison(comparison, tmp)
     print(render_markdown(comparison_document(comparison)))
     print(f"wrote {folder}/")
     return 0
 
 
-def run_study(path: Path, out: str | None) -> int:
+def run_study(path: Path, out: str | None, force: bool = False) -> int:
     from ..io.study_file import read_study
     from ..nlp.solution import solve
     from ..report.study import write_study
@@ -127,15 +166,16 @@ def run_study(path: Path, out: str | None) -> int:
 
     study = read_study(path)
     problem = study.problem
-    folder = Path(out) if out else Path("results") / study.name
-    print(f"dwbopt study {study.name}: solving {problem.name} ({len(problem.free)} free "
-          f"coordinates, {problem.n_points} grid points) ...", flush=True)
-    solution = solve(problem)
-    print(f"  {solution.message}; {solution.iterations} iterations, "
-          f"{solution.solver_seconds:.3f} s solver")
-    result = compare_with_paper(study, solution)
-    with result_folder(folder) as tmp:
-        write_study(result, tmp)
+    folder = _folder(out, study.name)
+    with OutputFolder(folder, "study", (path,), force) as output:
+        print(f"dwbopt study {study.name}: solving {problem.name} ({len(problem.free)} free "
+              f"coordinates, {problem.n_points} grid points) ...", flush=True)
+        solution = solve(problem)
+        print(f"  {solution.message}; {solution.iterations} iterations, "
+              f"{solution.solver_seconds:.3f} s solver")
+        result = compare_with_paper(study, solution)
+        with output.writing() as tmp:
+            write_study(result, tmp)
     m_paper, m_ours = result.comparison.metrics[1:]
     for key, label in FIGURES:
         print(f"  {label}: paper {m_paper[key]:.4f}, dwbopt {m_ours[key]:.4f}")
@@ -149,7 +189,20 @@ def run_study(path: Path, out: str | None) -> int:
 
 
 def run_bench(quick: bool, out: str | None, states: int | None, budget: float | None,
-              sizes: list[int] | None) -> int:
+              sizes: list[int] | None, force: bool = False) -> int:
+    import math
+
+    if states is not None and not 1 <= states <= 10_000_000:
+        raise InputError("command line", "--states", f"must be a whole number from 1 to 10,000,000, "
+                         f"got {states}")
+    if budget is not None and not (math.isfinite(budget) and 0 < budget <= 3600):
+        raise InputError("command line", "--budget", f"must be seconds above 0 and at most 3600, "
+                         f"got {budget:g}")
+    if sizes is not None and (not sizes or any(not float(n).is_integer() or not 2 <= n <= 5000
+                                               for n in sizes)):
+        raise InputError("command line", "--sizes", "must be whole numbers of wheel strokes from 2 "
+                         "to 5000")
     from ..bench.runner import run_bench as bench
 
-    return bench(quick, out, states, budget, sizes)
+    with OutputFolder(_folder(out, "bench"), "bench", (), force) as output:
+        return bench(output, quick, states, budget, sizes and [int(n) for n in sizes])

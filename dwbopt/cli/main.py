@@ -1,28 +1,26 @@
-"""The ``dwbopt`` command line: arguments, signals, exit codes; the commands are in
-:mod:`dwbopt.cli.commands`."""
+"""The ``dwbopt`` command line: arguments, signals, output streams and exit codes; the commands
+are in :mod:`dwbopt.cli.commands`.
+
+Exit codes: 0 success, 1 a solver or geometry failure (the report is still written), 2 bad
+input, 130 a stop signal (SIGINT, SIGTERM, SIGHUP).
+"""
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import logging
 import os
 import signal
 import sys
+import warnings
 from pathlib import Path
 
-from ..errors import DwboptError, InputError, Interrupted
+from .. import interrupts
+from ..errors import DwboptError, InputError, printable
+from ..io import result_folder
 from . import commands
-from .commands import parse_range
-
-
-def _raise_interrupted(signum, frame):  # noqa: ARG001 - signal handler signature
-    raise Interrupted()
-
-
-def interrupt_on_sigterm() -> None:
-    """Turn SIGTERM into an exception, so that it unwinds (and cleans up) like Ctrl-C."""
-    with contextlib.suppress(ValueError):  # not in the main thread: keep the default
-        signal.signal(signal.SIGTERM, _raise_interrupted)
+from .commands import MAX_STATES, parse_range
 
 
 def _analyze(args: argparse.Namespace) -> int:
@@ -31,24 +29,31 @@ def _analyze(args: argparse.Namespace) -> int:
     racks = parse_range(args.rack, "--rack")
     if not racks:
         raise InputError("command line", "--rack", "needs at least one rack stroke")
-    return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out)
+    if args.max_states < 1:
+        raise InputError("command line", "--max-states", f"must be at least 1, got {args.max_states}")
+    return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out, args.force,
+                                args.max_states)
 
 
 def _solve(args: argparse.Namespace) -> int:
-    return commands.run_solve(Path(args.file), args.out)
+    return commands.run_solve(Path(args.file), args.out, args.force, args.quiet)
 
 
 def _compare(args: argparse.Namespace) -> int:
-    return commands.run_compare([Path(f) for f in args.files], args.out)
+    return commands.run_compare([Path(f) for f in args.files], args.out, args.force)
 
 
 def _study(args: argparse.Namespace) -> int:
-    return commands.run_study(Path(args.file), args.out)
+    return commands.run_study(Path(args.file), args.out, args.force)
 
 
 def _bench(args: argparse.Namespace) -> int:
-    sizes = [int(v) for v in parse_range(args.sizes, "--sizes")] if args.sizes else None
-    return commands.run_bench(args.quick, args.out, args.states, args.budget, sizes)
+    sizes = parse_range(args.sizes, "--sizes") if args.sizes else None
+    return commands.run_bench(args.quick, args.out, args.states, args.budget, sizes, args.force)
+
+
+FORCE_HELP = ("replace the output folder even if it holds another command's results or results "
+              "for another input")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -64,22 +69,21 @@ def build_parser() -> argparse.ArgumentParser:
     group.add_argument("--arm-angle", default=None,
                        help="sweep the lower-arm angle θ_L in degrees instead (paper's parameter)")
     a.add_argument("--rack", default="0", help="rack strokes in mm, a list (default 0)")
-    a.add_argument("--out", default=None, help="output folder (default results/<name>/)")
+    a.add_argument("--max-states", type=int, default=MAX_STATES,
+                   help=f"refuse grids of more states than this (default {MAX_STATES:,})")
     a.set_defaults(func=_analyze)
 
     s = sub.add_parser("solve", help="find the hardpoints that meet a design problem's targets")
     s.add_argument("file", help="problem YAML file")
-    s.add_argument("--out", default=None, help="output folder (default results/<name>/)")
+    s.add_argument("--quiet", action="store_true", help="no progress on a terminal")
     s.set_defaults(func=_solve)
 
     c = sub.add_parser("compare", help="layouts side by side in the paper's figures and a table")
     c.add_argument("files", nargs="+", help="layout or solution YAML files; the first is the reference")
-    c.add_argument("--out", default=None, help="output folder (default results/comparison/)")
     c.set_defaults(func=_compare)
 
     st = sub.add_parser("study", help="solve a design problem and compare it with reference layouts")
     st.add_argument("file", help="study YAML file (problems/mori2014_study.yaml)")
-    st.add_argument("--out", default=None, help="output folder (default results/<name>/)")
     st.set_defaults(func=_study)
 
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")
@@ -88,8 +92,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--budget", type=float, default=None,
                    help="seconds for each black-box search (default 60, quick 5)")
     b.add_argument("--sizes", default=None, help="wheel-stroke grid sizes for the scaling run, a list")
-    b.add_argument("--out", default=None, help="output folder (default results/bench/)")
     b.set_defaults(func=_bench)
+
+    for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
+                       (st, "results/<name>/"), (b, "results/bench/")):
+        p.add_argument("--out", default=None, help=f"output folder (default {default})")
+        p.add_argument("--force", action="store_true", help=FORCE_HELP)
     return parser
 
 
@@ -112,25 +120,90 @@ def _join_negative_values(argv: list[str]) -> list[str]:
     return out
 
 
+class _Tolerant:
+    """An output stream whose failure (a closed pipe, a full disk) loses the text, never the
+    run: what dwbopt prints is information, its results are the files."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self.broken = False
+
+    def _fail(self) -> None:
+        self.broken = True
+        with contextlib.suppress(Exception):  # later flushes at exit must not fail either
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+
+    def write(self, text: str) -> int:
+        if not self.broken:
+            try:
+                return self._stream.write(text)
+            except (OSError, ValueError):
+                self._fail()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.broken:
+            try:
+                self._stream.flush()
+            except (OSError, ValueError):
+                self._fail()
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)
+
+
+def _say(text: str) -> None:
+    print(printable(text), file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
-    interrupt_on_sigterm()
+    """Run one command; returns its exit code."""
+    previous = {s: signal.getsignal(s) for s in interrupts.SIGNALS}
+    interrupts.install()
+    interrupts.reset()
+    result_folder.COMMITTED.clear()
+    streams = (sys.stdout, sys.stderr)
+    for stream in streams:
+        with contextlib.suppress(AttributeError, ValueError):
+            stream.reconfigure(errors="backslashreplace")  # an ASCII terminal still gets the text
+    sys.stdout, sys.stderr = _Tolerant(sys.stdout), _Tolerant(sys.stderr)
     try:
+        with warnings.catch_warnings():
+            if not os.environ.get("DWBOPT_DEBUG"):
+                # Library warnings (missing glyphs, an unwritable matplotlib cache) are not the
+                # user's to act on; dwbopt reports what matters itself.
+                warnings.simplefilter("ignore")
+                logging.getLogger("matplotlib").setLevel(logging.ERROR)
+            return _run(argv)
+    finally:
+        sys.stdout.flush()
+        sys.stdout, sys.stderr = streams
+        with contextlib.suppress(ValueError, TypeError):
+            for s, handler in previous.items():
+                signal.signal(s, handler)
+
+
+def _run(argv: list[str] | None) -> int:
+    interrupts.graceful()
+    try:
+        parser = build_parser()
+        args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
         return args.func(args)
     except DwboptError as exc:
-        print(f"dwbopt: error: {exc}", file=sys.stderr)
+        _say(f"dwbopt: error: {exc}")
         return exc.exit_code
-    except (KeyboardInterrupt, Interrupted):
-        print("dwbopt: interrupted; previous results were left untouched", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, interrupts.Interrupted):
+        if result_folder.COMMITTED:
+            _say(f"dwbopt: interrupted after writing {result_folder.COMMITTED[-1]} completely")
+        else:
+            _say("dwbopt: interrupted; previous results were left untouched")
+        return interrupts.EXIT_CODE
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        return exc.code if isinstance(exc.code, int) else 2
     except Exception as exc:  # a bug, not bad input: still one line, unless debugging
         if os.environ.get("DWBOPT_DEBUG"):
             raise
-        print(f"dwbopt: internal error: {type(exc).__name__}: {exc} (set DWBOPT_DEBUG=1 for the "
-              "traceback and please report it)", file=sys.stderr)
+        _say(f"dwbopt: internal error: {type(exc).__name__}: {exc} (set DWBOPT_DEBUG=1 for the "
+             "traceback and please report it)")
         return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -102,9 +102,19 @@ def _selection(doc: Document, keypath: tuple, item: dict) -> Selection:
 
 
 def resolve(doc: Document, keypath: tuple, value: object) -> Path:
-    """A file named relative to the problem file; it must exist."""
+    """A file named by a problem or study file: a relative name must stay inside that file's
+    folder (an absolute one is taken as given, on purpose); it must exist."""
     text = schema.text(doc, keypath, value)
-    ref = (doc.path.parent / text).resolve()
+    if "\0" in text:
+        raise doc.error(keypath, "is not a usable file name")
+    folder = doc.path.parent.resolve()
+    try:
+        ref = (folder / text).resolve()
+    except (OSError, RuntimeError) as exc:  # a symlink loop
+        raise doc.error(keypath, f"file '{text}' cannot be resolved ({exc})") from None
+    if not Path(text).is_absolute() and not ref.is_relative_to(folder):
+        raise doc.error(keypath, f"'{text}' leaves the folder of {doc.path.name}; name a file "
+                        "inside it, or give an absolute path to use one elsewhere")
     if not ref.is_file():
         raise doc.error(keypath, f"file '{text}' not found (looked for {ref})")
     return ref

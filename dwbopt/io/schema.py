@@ -43,12 +43,15 @@ def describe(value: Any) -> str:
     if value is None:
         return "nothing (empty value)"
     if isinstance(value, str):
-        return f"text {value!r}"
+        # Short: an error message must not echo a foreign file's contents.
+        return f"text {value[:40]!r}" + ("…" if len(value) > 40 else "")
     if isinstance(value, list):
         return f"a list of {len(value)}"
     if isinstance(value, dict):
         return "a mapping"
-    return repr(value)
+    if isinstance(value, int) and abs(value) > 10**15:
+        return "a whole number too large to use"
+    return repr(value)[:40]
 
 
 def check_keys(doc: Document, keypath: tuple, mapping: Any, required: tuple[str, ...],
@@ -73,7 +76,10 @@ def number(doc: Document, keypath: tuple, value: Any, *, positive: bool = False)
         if isinstance(value, str) and value.lower() in ("no", "yes", "on", "off", "y", "n"):
             hint = " (unquoted yes/no/on/off are not numbers)"
         raise doc.error(keypath, f"expected a number, got {describe(value)}{hint}")
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:
+        raise doc.error(keypath, "expected a finite number, got a whole number too large to use") from None
     if not math.isfinite(value):
         raise doc.error(keypath, f"expected a finite number, got {value}")
     if positive and value <= 0:

@@ -8,7 +8,9 @@ Duplicate keys are refused, since the last one silently winning loses a user's e
 
 from __future__ import annotations
 
+import os
 import re
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -58,11 +60,40 @@ class Document:
         return InputError(str(self.path), field, message, self.line(keypath))
 
 
-def _convert(node: yaml.Node, loader: _Loader, path: Path, keypath: tuple, lines: dict) -> Any:
+#: Limits that keep a hostile or broken file from taking the machine: its size, how many
+#: values it may expand to (aliases count each time they are used) and how deep it may nest.
+MAX_FILE_BYTES = 1 << 20
+MAX_NODES = 200_000
+MAX_DEPTH = 64
+
+
+class _Budget:
+    def __init__(self, path: Path):
+        self.path = path
+        self.nodes = 0
+
+    def spend(self, node: yaml.Node, depth: int) -> None:
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            raise InputError(str(self.path), None, f"expands to more than {MAX_NODES:,} values "
+                             "(an alias bomb?); a dwbopt file is far smaller",
+                             node.start_mark.line + 1)
+        if depth > MAX_DEPTH:
+            raise InputError(str(self.path), None, f"nests deeper than {MAX_DEPTH} levels",
+                             node.start_mark.line + 1)
+
+
+def _convert(node: yaml.Node, loader: _Loader, budget: _Budget, keypath: tuple,
+             lines: dict) -> Any:
+    budget.spend(node, len(keypath))
+    path = budget.path
     lines.setdefault(keypath, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:
+            if not isinstance(key_node, yaml.ScalarNode):
+                raise InputError(str(path), ".".join(map(str, keypath)) or None,
+                                 "mapping keys must be plain names", key_node.start_mark.line + 1)
             key = loader.construct_object(key_node, deep=True)
             if not isinstance(key, (str, int, float)):
                 raise InputError(str(path), ".".join(map(str, keypath)) or None,
@@ -72,39 +103,66 @@ def _convert(node: yaml.Node, loader: _Loader, path: Path, keypath: tuple, lines
                 raise InputError(str(path), field, "duplicate key (appears twice in this mapping)",
                                  key_node.start_mark.line + 1)
             lines[keypath + (key,)] = key_node.start_mark.line + 1
-            out[key] = _convert(value_node, loader, path, keypath + (key,), lines)
+            out[key] = _convert(value_node, loader, budget, keypath + (key,), lines)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_convert(v, loader, path, keypath + (i,), lines) for i, v in enumerate(node.value)]
+        return [_convert(v, loader, budget, keypath + (i,), lines) for i, v in enumerate(node.value)]
     return loader.construct_object(node, deep=True)
+
+
+def read_text_file(path: Path, limit: int = MAX_FILE_BYTES) -> str:
+    """The text of a regular UTF-8 file of at most ``limit`` bytes; every fault an InputError."""
+    where = str(path)
+    try:
+        info = os.stat(path)
+    except FileNotFoundError:
+        raise InputError(where, None, "file not found") from None
+    except ValueError:  # an embedded NUL
+        raise InputError(where, None, "is not a usable file name") from None
+    except OSError as exc:
+        raise InputError(where, None, f"cannot be read ({exc.strerror})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise InputError(where, None, "is a folder, not a YAML file")
+    if not stat.S_ISREG(info.st_mode):
+        raise InputError(where, None, "is not a regular file (a device, pipe or socket)")
+    if info.st_size > limit:
+        raise InputError(where, None, f"is {info.st_size:,} bytes; a dwbopt file is at most "
+                         f"{limit:,} bytes")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(limit + 1)
+    except OSError as exc:
+        raise InputError(where, None, f"cannot be read ({exc.strerror})") from None
+    if len(raw) > limit:
+        raise InputError(where, None, f"is more than {limit:,} bytes; a dwbopt file is at most "
+                         f"{limit:,} bytes")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(where, None, "is not a UTF-8 text file") from None
 
 
 def load_yaml(path: str | Path) -> Document:
     """Read ``path`` into plain Python data with line numbers; every fault is an InputError."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(str(path), None, "file not found") from None
-    except IsADirectoryError:
-        raise InputError(str(path), None, "is a folder, not a YAML file") from None
-    except UnicodeDecodeError:
-        raise InputError(str(path), None, "is not a UTF-8 text file") from None
-    except OSError as exc:
-        raise InputError(str(path), None, f"cannot be read ({exc.strerror})") from None
+    text = read_text_file(path)
     loader = _Loader(text)
     try:
         node = loader.get_single_node()
         if node is None:
             raise InputError(str(path), None, "is empty; expected a YAML mapping")
         lines: dict[tuple, int] = {}
-        data = _convert(node, loader, path, (), lines)
+        data = _convert(node, loader, _Budget(path), (), lines)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
         raise InputError(str(path), None, f"is not valid YAML ({exc.problem})", line) from None
     except yaml.YAMLError as exc:
         raise InputError(str(path), None, f"is not valid YAML ({exc})") from None
+    except RecursionError:
+        raise InputError(str(path), None, "nests too deeply to be a dwbopt file") from None
+    except (ValueError, TypeError, OverflowError) as exc:  # e.g. !!float abc
+        raise InputError(str(path), None, f"is not valid YAML (a value cannot be read: {exc})") from None
     finally:
         loader.dispose()
     if not isinstance(data, dict):

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import casadi as ca
+import numpy as np
 
+from .. import interrupts
 from .transcription import Transcription
 
 DEFAULT_OPTIONS = {"tol": 1e-8, "max_iter": 500, "print_level": 0, "sb": "yes"}
@@ -48,8 +50,57 @@ def ipopt_options(user: Mapping[str, object]) -> dict:
     return {f"ipopt.{k}": v for k, v in opts.items()}
 
 
-def make_solver(tr: Transcription, expand: bool = True) -> ca.Function:
-    """IPOPT with exact derivatives for ``tr``'s NLP."""
+class IterationMonitor(ca.Callback):
+    """Called by IPOPT after every iteration: reports (iteration, objective, largest
+    constraint violation) to ``report``, and gives a signal received meanwhile a chance to
+    stop the solve."""
+
+    def __init__(self, tr: Transcription, report: Callable[[int, float, float], None] | None):
+        ca.Callback.__init__(self)
+        self.nx, self.ng = tr.n_variables, tr.n_constraints
+        self.lbg, self.ubg = tr.lbg, tr.ubg
+        self.report = report
+        self.iteration = 0
+        self.construct("dwbopt_iterations", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:  # noqa: ARG002 - CasADi's signature
+        return "ret"
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        size = {"f": 1, "x": self.nx, "lam_x": self.nx, "g": self.ng, "lam_g": self.ng}
+        n = size.get(ca.nlpsol_out(i), 0)
+        return ca.Sparsity.dense(n, 1) if n else ca.Sparsity(0, 0)
+
+    def eval(self, arg: list) -> list:
+        g = np.asarray(arg[ca.nlpsol_out().index("g")]).ravel()
+        violation = float(max(np.max(self.lbg - g, initial=0), np.max(g - self.ubg, initial=0)))
+        f = float(arg[ca.nlpsol_out().index("f")])
+        if self.report is not None:
+            self.report(self.iteration, f, violation)
+        self.iteration += 1
+        interrupts.test_hook("ipopt-iteration")
+        return [0]
+
+
+def make_solver(tr: Transcription, expand: bool = True,
+                progress: Callable[[int, float, float], None] | None = None) -> ca.Function:
+    """IPOPT with exact derivatives for ``tr``'s NLP; ``progress(iteration, objective,
+    violation)`` is called after every iteration when given."""
     opts = {"expand": expand, "print_time": False, "error_on_fail": False}
     opts.update(ipopt_options(tr.problem.solver))
-    return ca.nlpsol("dwbopt", "ipopt", tr.nlp, opts)
+    monitor = None
+    if progress is not None or interrupts.hook_set("ipopt"):
+        monitor = IterationMonitor(tr, progress)
+        opts["iteration_callback"] = monitor
+    solver = ca.nlpsol("dwbopt", "ipopt", tr.nlp, opts)
+    solver.monitor = monitor  # CasADi holds no Python reference of its own: keep it alive
+    return solver

@@ -4,12 +4,14 @@ binds, and an independent closed-form re-check."""
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import PurePath
 
 import casadi as ca
 import numpy as np
 
+from .. import interrupts
 from ..analysis.analyze import Analysis, analyze
 from ..characteristics.catalogue import QUANTITY_NAMES
 from ..model.layout import Layout
@@ -59,8 +61,10 @@ class Solution:
 
     @property
     def verified(self) -> bool:
-        """Solved, and confirmed by the closed-form re-analysis at every grid point."""
-        return self.success and self.recheck_difference <= RECHECK_TOL and not self.recheck_failures
+        """Solved, and confirmed by the closed-form re-analysis at every grid point (every
+        characteristic a number there)."""
+        return (self.success and self.recheck_difference <= RECHECK_TOL and not self.recheck_failures
+                and not self.reanalysis.not_a_number())
 
     def free_values(self) -> dict[str, float]:
         return {f.name: float(self.x[j]) for j, f in enumerate(self.problem.free)}
@@ -71,16 +75,21 @@ def solve(problem: Problem) -> Solution:
     return solve_transcription(transcribe(problem))
 
 
-def solve_transcription(tr: Transcription, solver: ca.Function | None = None) -> Solution:
-    """Solve an NLP already built (``solver`` may be reused across solves of ``tr``)."""
+def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
+                        progress: Callable[[int, float, float], None] | None = None) -> Solution:
+    """Solve an NLP already built (``solver`` may be reused across solves of ``tr``);
+    ``progress`` is told every iteration when the solver is built here."""
     wall0 = time.perf_counter()
-    solver = solver or make_solver(tr)
+    solver = solver or make_solver(tr, progress=progress)
     t0 = time.perf_counter()
     sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
     solver_seconds = time.perf_counter() - t0
     stats = solver.stats()
     status = stats.get("return_status", "unknown")
-    if status == "User_Requested_Stop":  # Ctrl-C inside IPOPT: an interrupt, not a result
+    # A signal during the iterations reaches IPOPT as an exception in its callback or as a
+    # stop request: an interrupt, not a result.
+    interrupts.check()
+    if status == "User_Requested_Stop":
         raise KeyboardInterrupt
     x = np.asarray(sol["x"]).ravel()
     g = np.asarray(sol["g"]).ravel()

@@ -35,6 +35,9 @@ def _axis(values: object, what: str) -> np.ndarray:
         raise ValueError(f"{what} values must be finite")
     if len(np.unique(arr)) != len(arr):
         raise ValueError(f"a grid lists a {what} twice")
+    if arr.size > 1 and np.min(np.diff(np.sort(arr))) <= SELECTION_TOL:
+        raise ValueError(f"two {what} values lie within {SELECTION_TOL:g} of each other: a selection "
+                         "could not tell them apart")
     arr.setflags(write=False)
     return arr
 

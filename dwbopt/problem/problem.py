@@ -32,6 +32,38 @@ SOLVER_OPTIONS = {"tol": float, "max_iter": int, "acceptable_tol": float, "const
                   "hessian_approximation": str, "mu_strategy": str, "linear_solver": str,
                   "print_level": int, "max_cpu_time": float, "nlp_scaling_method": str,
                   "bound_push": float, "bound_frac": float}
+#: IPOPT's own limits on those options (checked before anything is built): the allowed texts,
+#: or (lowest, highest, lowest included) for numbers.
+SOLVER_LIMITS: dict[str, tuple | frozenset] = {
+    "tol": (0.0, float("inf"), False), "acceptable_tol": (0.0, float("inf"), False),
+    "constr_viol_tol": (0.0, float("inf"), False), "max_cpu_time": (0.0, float("inf"), False),
+    "bound_push": (0.0, float("inf"), False), "bound_frac": (0.0, 0.5, False),
+    "max_iter": (0, 2**31 - 1, True), "print_level": (0, 12, True),
+    "hessian_approximation": frozenset({"exact", "limited-memory"}),
+    "mu_strategy": frozenset({"monotone", "adaptive"}),
+    "nlp_scaling_method": frozenset({"none", "user-scaling", "gradient-based", "equilibration-based"}),
+    # CasADi's IPOPT ships MUMPS; the HSL solvers (ma27, ma57, ...) need a library it lacks.
+    "linear_solver": frozenset({"mumps"}),
+}
+
+
+def solver_option_error(key: str, value: object) -> str | None:
+    """Why ``value`` is not a valid IPOPT ``key``, or None."""
+    kind, limit = SOLVER_OPTIONS[key], SOLVER_LIMITS[key]
+    if kind is str:
+        if not isinstance(value, str) or value not in limit:
+            extra = " (the HSL solvers are not installed)" if key == "linear_solver" else ""
+            return f"{value!r} is not one of {', '.join(sorted(limit))}{extra}"
+        return None
+    if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+        return f"expected a whole number, got {value!r}"
+    if kind is float and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        return f"expected a number, got {value!r}"
+    lo, hi, closed = limit
+    if not ((lo <= value if closed else lo < value) and value <= hi):
+        left = "[" if closed else "("
+        return f"{value:g} is outside IPOPT's range {left}{lo:g}, {hi:g}]"
+    return None
 
 
 def coordinate_error(name: str) -> str | None:
@@ -205,6 +237,10 @@ class Problem:
                                    f"[{f.lower:g}, {f.upper:g}]")
 
     def _indices(self, keypath: tuple, selection: Selection) -> np.ndarray:
+        for axis in ("stroke", "rack"):
+            if getattr(selection, axis) == ():
+                raise ProblemError(keypath + (axis,), "an empty list selects no grid point; leave "
+                                   "the key out to select every one")
         try:
             return selection.indices(self.grid)
         except SelectionError as exc:
@@ -238,10 +274,13 @@ class Problem:
             raise ProblemError(kp, f"min {c.lower:g} is greater than max {c.upper:g}")
 
     def _check_solver(self) -> None:
-        for key in self.solver:
+        for key, value in self.solver.items():
             if key not in SOLVER_OPTIONS:
                 raise ProblemError(("solver", key),
                                    f"unknown IPOPT option{did_you_mean(key, SOLVER_OPTIONS, True)}")
+            why = solver_option_error(key, value)
+            if why:
+                raise ProblemError(("solver", key), why)
 
     # -- derived --------------------------------------------------------------------------
 

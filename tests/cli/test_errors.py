@@ -138,7 +138,8 @@ def test_sigterm_leaves_previous_results_untouched(tmp_path):
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     # A long sweep, terminated while it runs.
     proc = subprocess.Popen([sys.executable, "-m", "dwbopt", "analyze", str(layout), "--stroke",
-                             "-60:60:0.002", "--rack", "0,10,20,30,40", "--out", str(out)],
+                             "-60:60:0.002", "--rack", "0,10,20,30,40", "--max-states", "400000",
+                             "--out", str(out)],
                             stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
                             env={**os.environ, "MPLBACKEND": "Agg"})
     import time
@@ -154,7 +155,7 @@ def test_sigterm_leaves_previous_results_untouched(tmp_path):
 
 
 def test_an_interrupted_write_leaves_the_previous_folder(tmp_path):
-    from dwbopt.errors import Interrupted
+    from dwbopt.interrupts import Interrupted
     from dwbopt.io.result_folder import result_folder
 
     target = tmp_path / "res"
