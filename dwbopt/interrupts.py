@@ -3,10 +3,11 @@
 Before a command has anything to clean up (start-up, imports), a signal ends the process at
 once with one line and exit code 130.  Once the command runs (:func:`graceful`), a signal
 raises :class:`Interrupted`, a ``BaseException`` (so that no library's ``except Exception``
-swallows it), which unwinds and removes temporary folders.  The commit of a result folder
-runs with the signals held back (:func:`held`), so that it is never cut in half; a signal
-that arrives then is acted on right after.  Every signal received is also remembered
-(:func:`received`), for code that must ask after a C library (IPOPT) has swallowed one.
+swallows it), which unwinds and removes temporary folders.  Inside :func:`deferred` (the
+commit of a result folder, IPOPT's iterations) a signal is only recorded and acted on when
+the block ends, so that a commit is never cut in half and IPOPT stops at its next iteration.
+(Signals are recorded rather than blocked: a blocked signal would still reach Python through
+one of the other threads that numerical libraries start.)
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ SIGNALS = tuple(s for s in (getattr(signal, n, None) for n in ("SIGINT", "SIGTER
 EXIT_CODE = 130  # for every signal, as a shell reports Ctrl-C
 MESSAGE = "dwbopt: interrupted; previous results were left untouched\n"
 
-_state = {"received": None, "graceful": False}
+_state: dict = {"received": None, "mode": "exit"}   # mode: exit | raise | record
 
 
 class Interrupted(BaseException):  # noqa: N818 - it is an interruption, not an error
@@ -34,11 +35,13 @@ class Interrupted(BaseException):  # noqa: N818 - it is an interruption, not an 
 
 def _handler(signum: int, frame: object) -> None:  # noqa: ARG001 - signal handler signature
     _state["received"] = signum
-    if not _state["graceful"]:
+    if _state["mode"] == "exit":
         # Nothing to clean up yet: say so and stop now, whatever is being imported.
         os.write(2, MESSAGE.encode())
         os._exit(EXIT_CODE)
-    raise Interrupted(signum)
+    if _state["mode"] == "raise":
+        raise Interrupted(signum)
+    # "record": inside a C library that polls received() (IPOPT's iteration callback).
 
 
 def install() -> None:
@@ -50,7 +53,21 @@ def install() -> None:
 
 def graceful() -> None:
     """From now on a signal raises :class:`Interrupted` instead of ending the process."""
-    _state["graceful"] = True
+    _state["mode"] = "raise"
+
+
+@contextlib.contextmanager
+def deferred() -> Iterator[None]:
+    """Inside, a signal is only recorded (for code that polls :func:`received`, such as
+    IPOPT's iteration callback); on leaving, a recorded signal raises :class:`Interrupted`."""
+    mode = _state["mode"]
+    _state["mode"] = "record"
+    try:
+        yield
+    finally:
+        _state["mode"] = mode
+    if mode != "exit":
+        check()
 
 
 def received() -> int | None:
@@ -69,20 +86,6 @@ def reset() -> None:
     _state["received"] = None
 
 
-@contextlib.contextmanager
-def held() -> Iterator[None]:
-    """Hold the stop signals back for the duration; they are delivered on leaving."""
-    try:
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
-    except (AttributeError, ValueError, OSError):
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-
 def test_hook(phase: str) -> None:
     """For tests: ``DWBOPT_TEST_HOOK=phase:kill`` (or ``:term``, ``:int``) sends this process
     that signal when it reaches ``phase`` (``ipopt-iteration``, ``written``, ``commit``,
@@ -92,7 +95,3 @@ def test_hook(phase: str) -> None:
     if name == phase:
         sig = {"kill": signal.SIGKILL, "int": signal.SIGINT}.get(action, signal.SIGTERM)
         os.kill(os.getpid(), sig)
-
-
-def hook_set(prefix: str) -> bool:
-    return os.environ.get("DWBOPT_TEST_HOOK", "").startswith(prefix)

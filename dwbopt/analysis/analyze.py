@@ -59,7 +59,7 @@ class Analysis:
         out = []
         for q in QUANTITY_NAMES:
             for i in np.flatnonzero(np.isnan(self.values[q])):
-                out.append(f"{q} at wheel stroke {self.values['wheel_stroke'][i]:g} mm, "
+                out.append(f"{q} at wheel stroke {round(self.values['wheel_stroke'][i], 6) + 0.0:g} mm, "
                            f"rack {self.rack[i]:g} mm")
         return out
 

@@ -5,6 +5,7 @@ from the moment this package is imported, before the heavier imports: a signal t
 process with one line and exit code 130 (:mod:`dwbopt.interrupts`).
 """
 
+import os
 import sys
 from pathlib import Path
 
@@ -21,4 +22,16 @@ def main(argv: list[str] | None = None) -> int:
     return run(argv)
 
 
-__all__ = ["main"]
+def console() -> None:
+    """The ``dwbopt`` console command: run, flush, and leave without the interpreter's
+    shutdown, during which a signal would kill the process instead of stopping it cleanly."""
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
+
+
+__all__ = ["console", "main"]

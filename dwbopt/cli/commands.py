@@ -20,7 +20,7 @@ def parse_range(text: str, what: str) -> list[float]:
     """``START:STOP:STEP`` (STOP included when on the step) or a comma list."""
     try:
         if ":" in text:
-            return range_values(text, "value", 100000).tolist()
+            return range_values(text, "value", 10_000_000).tolist()
         return [float(v) for v in text.split(",") if v.strip()]
     except RangeError as exc:
         raise InputError("command line", what, str(exc)) from None
@@ -33,9 +33,10 @@ def _grid(strokes: list[float] | None, arm_angles: list[float] | None, racks: li
     from ..problem.grid import Grid
 
     option = "--stroke" if strokes is not None else "--arm-angle"
-    for name, values in ((option, strokes if strokes is not None else arm_angles), ("--rack", racks)):
+    for name, axes in ((option, (strokes if strokes is not None else arm_angles, [0.0])),
+                       ("--rack", ([0.0], racks))):
         try:
-            Grid(values, [0.0])
+            Grid(*axes)
         except ValueError as exc:
             raise InputError("command line", name, str(exc)) from None
     if strokes is not None:

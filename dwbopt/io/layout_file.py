@@ -47,6 +47,8 @@ def read_layout(path: str | Path) -> Layout:
     """Read and validate a layout file (``name``, ``corner``; ``description`` optional); the
     layout must describe a linkage (:func:`dwbopt.model.checks.check_linkage`)."""
     doc = load_yaml(path)
+    if "corner" not in doc.data:  # said before any key is named: it may be no layout at all
+        raise doc.error((), "is not a layout file: it has no 'corner:' block")
     data = schema.check_keys(doc, (), doc.data, ("corner",), ("name", "description"))
     name = schema.text(doc, ("name",), data["name"]) if "name" in data else Path(path).stem
     layout = parse_corner(doc, ("corner",), data["corner"], name)

@@ -11,7 +11,7 @@ The results are written into a temporary folder beside the target.  The commit i
 exchange of the two folders (Linux ``renameat2(RENAME_EXCHANGE)``), so that the target always
 holds a complete result, old or new; where the file system cannot exchange, the old folder is
 renamed aside first and the next run rolls an interrupted commit back.  The commit runs with
-the stop signals held back.  A symlinked output folder is written through: the link stays.
+the stop signals deferred.  A symlinked output folder is written through: the link stays.
 """
 
 from __future__ import annotations
@@ -237,23 +237,25 @@ class OutputFolder:
     def _commit(self, tmp: Path) -> None:
         target = self.target
         old: Path | None = None
-        with interrupts.held():
-            interrupts.test_hook("commit")
-            if not target.exists():
-                os.rename(tmp, target)
-            elif _exchange(tmp, target):
-                old = tmp               # the old result, now at the temporary name
-            else:
-                old = target.parent / f"{OLD_PREFIX}{target.name}-{tmp.name[-8:]}"
-                os.rename(target, old)
-                interrupts.test_hook("aside")
-                os.rename(tmp, target)
-            interrupts.test_hook("exchanged")
-            (target / PARTIAL).unlink()
-            self.committed = True
-            COMMITTED.append(self.given)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        try:
+            with interrupts.deferred():
+                interrupts.test_hook("commit")
+                if not target.exists():
+                    os.rename(tmp, target)
+                elif _exchange(tmp, target):
+                    old = tmp               # the old result, now at the temporary name
+                else:
+                    old = target.parent / f"{OLD_PREFIX}{target.name}-{tmp.name[-8:]}"
+                    os.rename(target, old)
+                    interrupts.test_hook("aside")
+                    os.rename(tmp, target)
+                interrupts.test_hook("exchanged")
+                (target / PARTIAL).unlink()
+                self.committed = True
+                COMMITTED.append(self.given)
+        finally:  # also when a signal deferred during the commit is raised on leaving it
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
 
 
 @contextlib.contextmanager

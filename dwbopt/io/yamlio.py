@@ -71,8 +71,12 @@ class _Budget:
     def __init__(self, path: Path):
         self.path = path
         self.nodes = 0
+        self.open: set[int] = set()   # the nodes being converted: a repeat is a recursive alias
 
     def spend(self, node: yaml.Node, depth: int) -> None:
+        if id(node) in self.open:
+            raise InputError(str(self.path), None, "an alias refers to the collection that "
+                             "contains it (a recursive alias)", node.start_mark.line + 1)
         self.nodes += 1
         if self.nodes > MAX_NODES:
             raise InputError(str(self.path), None, f"expands to more than {MAX_NODES:,} values "
@@ -86,6 +90,18 @@ class _Budget:
 def _convert(node: yaml.Node, loader: _Loader, budget: _Budget, keypath: tuple,
              lines: dict) -> Any:
     budget.spend(node, len(keypath))
+    if isinstance(node, yaml.CollectionNode):
+        budget.open.add(id(node))
+        try:
+            return _convert_collection(node, loader, budget, keypath, lines)
+        finally:
+            budget.open.discard(id(node))
+    lines.setdefault(keypath, node.start_mark.line + 1)
+    return loader.construct_object(node, deep=True)
+
+
+def _convert_collection(node: yaml.CollectionNode, loader: _Loader, budget: _Budget,
+                        keypath: tuple, lines: dict) -> Any:
     path = budget.path
     lines.setdefault(keypath, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
@@ -105,9 +121,7 @@ def _convert(node: yaml.Node, loader: _Loader, budget: _Budget, keypath: tuple,
             lines[keypath + (key,)] = key_node.start_mark.line + 1
             out[key] = _convert(value_node, loader, budget, keypath + (key,), lines)
         return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_convert(v, loader, budget, keypath + (i,), lines) for i, v in enumerate(node.value)]
-    return loader.construct_object(node, deep=True)
+    return [_convert(v, loader, budget, keypath + (i,), lines) for i, v in enumerate(node.value)]
 
 
 def read_text_file(path: Path, limit: int = MAX_FILE_BYTES) -> str:
@@ -146,8 +160,9 @@ def load_yaml(path: str | Path) -> Document:
     """Read ``path`` into plain Python data with line numbers; every fault is an InputError."""
     path = Path(path)
     text = read_text_file(path)
-    loader = _Loader(text)
+    loader = None
     try:
+        loader = _Loader(text)  # its reader refuses control characters at once
         node = loader.get_single_node()
         if node is None:
             raise InputError(str(path), None, "is empty; expected a YAML mapping")
@@ -164,7 +179,8 @@ def load_yaml(path: str | Path) -> Document:
     except (ValueError, TypeError, OverflowError) as exc:  # e.g. !!float abc
         raise InputError(str(path), None, f"is not valid YAML (a value cannot be read: {exc})") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     if not isinstance(data, dict):
         raise InputError(str(path), None, "expected a YAML mapping at the top level")
     return Document(path, data, lines)

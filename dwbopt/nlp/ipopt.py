@@ -52,8 +52,8 @@ def ipopt_options(user: Mapping[str, object]) -> dict:
 
 class IterationMonitor(ca.Callback):
     """Called by IPOPT after every iteration: reports (iteration, objective, largest
-    constraint violation) to ``report``, and gives a signal received meanwhile a chance to
-    stop the solve."""
+    constraint violation) to ``report``, and stops the solve once a signal was received
+    (the solve runs with :func:`dwbopt.interrupts.deferred`)."""
 
     def __init__(self, tr: Transcription, report: Callable[[int, float, float], None] | None):
         ca.Callback.__init__(self)
@@ -88,19 +88,18 @@ class IterationMonitor(ca.Callback):
             self.report(self.iteration, f, violation)
         self.iteration += 1
         interrupts.test_hook("ipopt-iteration")
-        return [0]
+        return [1 if interrupts.received() is not None else 0]
 
 
 def make_solver(tr: Transcription, expand: bool = True,
                 progress: Callable[[int, float, float], None] | None = None) -> ca.Function:
     """IPOPT with exact derivatives for ``tr``'s NLP; ``progress(iteration, objective,
-    violation)`` is called after every iteration when given."""
+    violation)`` is called after every iteration when given.  The iteration callback also
+    lets a signal stop the solve at the next iteration."""
     opts = {"expand": expand, "print_time": False, "error_on_fail": False}
     opts.update(ipopt_options(tr.problem.solver))
-    monitor = None
-    if progress is not None or interrupts.hook_set("ipopt"):
-        monitor = IterationMonitor(tr, progress)
-        opts["iteration_callback"] = monitor
+    monitor = IterationMonitor(tr, progress)
+    opts["iteration_callback"] = monitor
     solver = ca.nlpsol("dwbopt", "ipopt", tr.nlp, opts)
     solver.monitor = monitor  # CasADi holds no Python reference of its own: keep it alive
     return solver

@@ -82,14 +82,13 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     wall0 = time.perf_counter()
     solver = solver or make_solver(tr, progress=progress)
     t0 = time.perf_counter()
-    sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
+    # A signal during the iterations stops IPOPT at the next one and is raised on leaving.
+    with interrupts.deferred():
+        sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
     solver_seconds = time.perf_counter() - t0
     stats = solver.stats()
     status = stats.get("return_status", "unknown")
-    # A signal during the iterations reaches IPOPT as an exception in its callback or as a
-    # stop request: an interrupt, not a result.
-    interrupts.check()
-    if status == "User_Requested_Stop":
+    if status == "User_Requested_Stop":  # CasADi's own Ctrl-C check: an interrupt, not a result
         raise KeyboardInterrupt
     x = np.asarray(sol["x"]).ravel()
     g = np.asarray(sol["g"]).ravel()
