@@ -90,10 +90,16 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
 
 def _report_failure(source: object, solution) -> None:
     """One line on stderr: why a solve is not a result, and what binds."""
-    named = [f"{b.label} ({b.detail})" for b in solution.binding][:5]
-    why = f"; binding: {'; '.join(named)}" if named else ""
+    named = [f"{b.label} ({b.detail})" for b in solution.binding]
+    more = f"; and {len(named) - 5} more (see report.md)" if len(named) > 5 else ""
+    why = f"; binding: {'; '.join(named[:5])}{more}" if named else ""
     if solution.recheck_failures:
         why += f"; re-analysis: {solution.recheck_failures[0]}"
+    el = solution.elastic
+    if el is not None and el.misses:
+        worst = max(el.misses, key=lambda m: m.miss / max(1.0, abs(m.limit)))
+        why += (f"; the closest layout (closest.yaml) misses {len(el.misses)} limit point(s), "
+                f"{worst.label} by {worst.miss:.3g} {worst.unit}".rstrip())
     print(f"dwbopt: error: {source}: {solution.message}{why}", file=sys.stderr)
 
 

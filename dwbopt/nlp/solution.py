@@ -1,5 +1,10 @@
-"""Solving a design problem with IPOPT, and the Solution: the layout, the NLP's values, what
-binds, and an independent closed-form re-check."""
+"""Solving a design problem with IPOPT, and the Solution: the layout, its values, the limits
+that bind, and an independent closed-form re-check.
+
+Every value a report shows comes from one evaluation: the closed-form re-analysis of the
+solved layout (:attr:`Solution.values`), or, where that layout does not assemble at every grid
+point, the NLP's last iterate — :attr:`Solution.values_source` names which.
+"""
 
 from __future__ import annotations
 
@@ -16,7 +21,10 @@ from ..analysis.analyze import Analysis, analyze
 from ..characteristics.catalogue import QUANTITY_NAMES
 from ..model.layout import Layout
 from ..problem.problem import Problem
+from ..characteristics.catalogue import BY_NAME
+from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import STATUS_TEXT, SUCCESS, make_solver
+from .limits import Limit, limit, ranked
 from .transcription import ROW, Transcription, transcribe
 
 #: The largest difference allowed between the NLP's values and the closed-form re-analysis.
@@ -48,7 +56,38 @@ class Solution:
     closure_residual: float
     recheck_difference: float
     reanalysis: Analysis   # closed-form analysis of ``layout`` on the problem's grid
+    lam_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    lam_g: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    limits: list[Limit] = field(default_factory=list)   # bounds, then constraint rows
     binding: list[Binding] = field(default_factory=list)
+    elastic: ElasticResult | None = None   # the closest layout, when no layout is feasible
+
+    @property
+    def values(self) -> dict[str, np.ndarray]:
+        """The solution's values on the grid, from one evaluation (see the module's text)."""
+        if not self.reanalysis.failures:
+            return self.reanalysis.values
+        grid = self.problem.grid
+        return {**self.nlp_values, "rack_stroke": grid.point_racks, "wheel_stroke": grid.point_strokes}
+
+    @property
+    def values_source(self) -> str:
+        return ("the NLP's last iterate (the solved layout does not assemble everywhere)"
+                if self.reanalysis.failures else "the closed-form re-analysis of the solved layout")
+
+    def bound_limits(self) -> list[Limit]:
+        return self.limits[:len(self.problem.free)]
+
+    def constraint_limits(self, i: int) -> list[Limit]:
+        """The limits of hard constraint ``i``, one per selected grid point."""
+        block = self.transcription.blocks[f"constraints.{i}"]
+        first = self.transcription.blocks["constraints.0"].start if self.problem.constraints else 0
+        n_free = len(self.problem.free)
+        return self.limits[n_free + block.start - first:n_free + block.stop - first]
+
+    @property
+    def violated(self) -> list[Limit]:
+        return [lim for lim in self.limits if lim.state == "violated"]
 
     @property
     def problem(self) -> Problem:
@@ -92,6 +131,8 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
         raise KeyboardInterrupt
     x = np.asarray(sol["x"]).ravel()
     g = np.asarray(sol["g"]).ravel()
+    lam_x = np.asarray(sol["lam_x"]).ravel()
+    lam_g = np.asarray(sol["lam_g"]).ravel()
     violation = float(max(np.max(np.maximum(tr.lbg - g, 0), initial=0),
                           np.max(np.maximum(g - tr.ubg, 0), initial=0),
                           np.max(np.maximum(tr.lbx - x, 0), initial=0),
@@ -109,9 +150,33 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                       int(stats.get("iter_count", -1)), solver_seconds,
                       time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
-                      nlp_values, closure, diff, reanalysis)
-    result.binding = binding(tr, x, g)
+                      nlp_values, closure, diff, reanalysis, lam_x, lam_g)
+    result.limits = limits(result)
+    result.binding = binding(result, g)
+    if not result.success and status in INFEASIBLE and problem.constraints:
+        units = [BY_NAME[c.quantity].unit_text for c in problem.constraints
+                 for _ in c.selection.indices(problem.grid)]
+        result.elastic = solve_elastic(tr, units)
+    if not result.verified:  # the file must not call the last iterate a solution
+        result.layout = layout.replace(
+            description=f"not a solution: dwbopt's last iterate for {origin} ({result.message})")
     return result
+
+
+def limits(solution: Solution) -> list[Limit]:
+    """Every packaging bound and hard-constraint point, classified (:mod:`.limits`)."""
+    tr, problem = solution.transcription, solution.problem
+    f, values = solution.objective, solution.values
+    out = [limit(b.name, "bound", solution.x[j], b.lower, b.upper, solution.lam_x[j], f, "mm")
+           for j, b in enumerate(problem.free)]
+    for i, c in enumerate(problem.constraints):
+        block = tr.blocks[f"constraints.{i}"]
+        unit = BY_NAME[c.quantity].unit_text
+        for row, j in zip(range(block.start, block.stop), c.selection.indices(problem.grid),
+                          strict=True):
+            out.append(limit(tr.rows[row].label, "constraint", values[c.quantity][j], c.lower,
+                             c.upper, solution.lam_g[row], f, unit))
+    return out
 
 
 def recheck_difference(result: Analysis, nlp_values: dict[str, np.ndarray]) -> float:
@@ -129,46 +194,9 @@ def recheck_difference(result: Analysis, nlp_values: dict[str, np.ndarray]) -> f
     return worst
 
 
-def constraint_state(value: float, lower: float | None, upper: float | None) -> tuple[str, str]:
-    """("violated" | "active" | "met", "min" | "max" | "") of a hard constraint's value.
-
-    Violated beyond 1e-6 (relative above 1), active within 1e-4 of a limit (relative above 1).
-    ``None`` or an infinite limit means no limit on that side.
-    """
-    lo = -np.inf if lower is None else lower
-    hi = np.inf if upper is None else upper
-    slack = 1e-6 * max(1.0, abs(value))
-    if np.isfinite(lo) and value < lo - slack:
-        return "violated", "min"
-    if np.isfinite(hi) and value > hi + slack:
-        return "violated", "max"
-    if np.isfinite(lo) and abs(value - lo) <= 1e-4 * max(1.0, abs(lo)):
-        return "active", "min"
-    if np.isfinite(hi) and abs(value - hi) <= 1e-4 * max(1.0, abs(hi)):
-        return "active", "max"
-    return "met", ""
-
-
-def binding(tr: Transcription, x: np.ndarray, g: np.ndarray, tol: float = 1e-6) -> list[Binding]:
-    """Free coordinates at a packaging bound and hard constraints at (or beyond) their limit."""
-    out: list[Binding] = []
-    for j, f in enumerate(tr.problem.free):
-        span = max(1.0, f.upper - f.lower)
-        if x[j] <= f.lower + tol * span:
-            out.append(Binding(f"{f.name}", f"at its lower bound {f.lower:g} mm"))
-        elif x[j] >= f.upper - tol * span:
-            out.append(Binding(f"{f.name}", f"at its upper bound {f.upper:g} mm"))
-    for i, row in enumerate(tr.rows):
-        lo, hi, v = tr.lbg[i], tr.ubg[i], g[i]
-        if row.kind != "characteristic":
-            if abs(v) > 1e-6:
-                out.append(Binding(row.label, f"not closed: residual {v:.3g} mm"))
-            continue
-        state, side = constraint_state(v, lo, hi)
-        limit = lo if side == "min" else hi
-        if state == "violated":
-            sign = "<" if side == "min" else ">"
-            out.append(Binding(row.label, f"violated: {v:.6g} {sign} {side} {limit:g}"))
-        elif state == "active":
-            out.append(Binding(row.label, f"active at {side} {limit:g}"))
-    return out
+def binding(solution: Solution, g: np.ndarray) -> list[Binding]:
+    """Loops the last iterate leaves open, then every violated and active limit, ranked."""
+    tr = solution.transcription
+    out = [Binding(row.label, f"not closed: residual {g[i]:.3g} mm")
+           for i, row in enumerate(tr.rows) if row.kind != "characteristic" and abs(g[i]) > 1e-6]
+    return out + [Binding(lim.label, lim.detail) for lim in ranked(solution.limits)]

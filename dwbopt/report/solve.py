@@ -12,7 +12,8 @@ from ..analysis.analyze import Analysis, analyze, steering_sweep
 from ..characteristics.catalogue import BY_NAME
 from ..io import tables
 from ..io.layout_file import layout_yaml
-from ..nlp.solution import RECHECK_TOL, Solution, constraint_state
+from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
+from ..nlp.solution import RECHECK_TOL, Solution
 from . import plots
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 
@@ -21,22 +22,12 @@ def _unit(quantity: str) -> str:
     return BY_NAME[quantity].unit_text
 
 
-def achieved_values(solution: Solution) -> dict[str, np.ndarray]:
-    """The solution's values on the grid: the closed-form re-analysis, or the NLP's own values
-    where the solved layout does not assemble in re-analysis."""
-    solved = solution.reanalysis
-    if not solved.failures:
-        return solved.values
-    grid = solution.problem.grid
-    return {**solution.nlp_values, "rack_stroke": grid.point_racks, "wheel_stroke": grid.point_strokes}
-
-
 def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> Document:
     """The solve report; ``start_values`` are the start layout's values on the grid."""
     tr = solution.transcription
     problem = tr.problem
     grid = problem.grid
-    achieved = achieved_values(solution)
+    achieved = solution.values
     doc = Document(f"{problem.name}: design solve")
     if problem.description:
         doc.blocks.append(Paragraph(problem.description.strip()))
@@ -51,13 +42,11 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
                      f"= {grid.size} points"),
             ("NLP size", f"{tr.n_variables} variables, {tr.n_constraints} constraints"),
             ("iterations", solution.iterations),
-            ("solver time", f"{solution.solver_seconds:.3f} s"),
-            ("wall time (with model build)", f"{solution.wall_seconds:.3f} s"),
             ("objective", f"{solution.objective:.6g}"),
             ("constraint violation", f"{solution.violation:.3g}"),
             ("largest loop-closure residual", f"{solution.closure_residual:.3g} mm"),
-            ("NLP vs closed-form re-analysis",
-             f"{solution.recheck_difference:.3g} (must be ≤ {RECHECK_TOL:g})")):
+            ("NLP vs closed-form re-analysis", _recheck(solution)),
+            ("values in this report", f"from {solution.values_source}")):
         facts.add(key, value)
     doc.blocks.append(facts)
     if solution.recheck_failures:
@@ -67,11 +56,10 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
     section = doc.section("Free coordinates")
     free = Table([Column("coordinate"), Column("start", "mm", True), Column("solution", "mm", True),
                   Column("change", "mm", True), Column("bounds", "mm"), Column("")])
-    at_bound = {b.label for b in solution.binding}
-    for j, f in enumerate(problem.free):
+    for j, (f, lim) in enumerate(zip(problem.free, solution.bound_limits(), strict=True)):
         v, v0 = solution.x[j], problem.start.coordinate(f.name)
         free.add(f.name, f"{v0:.4f}", f"{v:.4f}", f"{v - v0:+.4f}", f"[{f.lower:g}, {f.upper:g}]",
-                 "**at bound**" if f.name in at_bound else "")
+                 "**at bound**" if lim.state == "active" else "")
     section.blocks.append(free)
     if problem.fixed:
         section.blocks.append(Paragraph(
@@ -104,17 +92,23 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
         hard = Table([Column("quantity"), Column("grid point"), Column("min", numeric=True),
                       Column("max", numeric=True), Column("achieved", numeric=True),
                       Column("start", numeric=True), Column("status")])
-        for c in problem.constraints:
-            for j in c.selection.indices(grid):
-                v = achieved[c.quantity][j]
-                state, _ = constraint_state(v, c.lower, c.upper)
+        for i, c in enumerate(problem.constraints):
+            for j, lim in zip(c.selection.indices(grid), solution.constraint_limits(i), strict=True):
                 hard.add(c.quantity, grid.short_label(j), "" if c.lower is None else f"{c.lower:g}",
-                         "" if c.upper is None else f"{c.upper:g}", f"{v:.6f}",
+                         "" if c.upper is None else f"{c.upper:g}", f"{lim.value:.6f}",
                          f"{start_values[c.quantity][j]:.4f}",
-                         "**violated**" if state == "violated" else state)
+                         "**violated**" if lim.state == "violated" else lim.state)
         doc.section("Hard constraints").blocks.append(hard)
 
-    binds = doc.section("What binds at the last iterate")
+    if solution.elastic is not None:
+        _elastic_section(doc, solution)
+
+    binds = doc.section("What binds")
+    binds.blocks.append(Paragraph(
+        "Violated limits first, then every active packaging bound and hard constraint, ranked by "
+        "its price: the objective's change per unit of relaxation (IPOPT's multiplier). A limit "
+        f"is active when its multiplier exceeds {MULTIPLIER_TOL:g} × max(1, |objective|) or its "
+        f"value lies within {ACTIVE_DISTANCE:g} × (box width, or the limit's size above 1) of it."))
     if solution.binding:
         binds.blocks.append(Bullets([f"{b.label}: {b.detail}" for b in solution.binding]))
     else:
@@ -123,15 +117,62 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
     return doc
 
 
+def _elastic_section(doc: Document, solution: Solution) -> None:
+    el = solution.elastic
+    section = doc.section("Closest layout (elastic mode)")
+    section.blocks.append(Paragraph(
+        "No layout inside the packaging box meets every hard constraint, so dwbopt also solved "
+        "the elastic problem: the loops and the packaging box held, the hard constraints allowed "
+        f"to be missed, their total miss (each scaled to its limit's size) minimised. IPOPT: "
+        f"{el.message} (`{el.status}`); total scaled miss {el.total_violation:.4g}. The layout is "
+        "`closest.yaml`; the misses below are from its closed-form re-analysis."))
+    if el.reanalysis.failures:
+        section.blocks.append(Paragraph("The closest layout does not assemble at every grid point: "
+                                        + el.reanalysis.failures[0].describe()))
+        return
+    misses = Table([Column("limit"), Column("side"), Column("limit value", numeric=True),
+                    Column("closest layout", numeric=True), Column("missed by", numeric=True),
+                    Column("unit")])
+    for m in sorted(el.misses, key=lambda m: -m.miss / max(1.0, abs(m.limit))):
+        misses.add(m.label, m.side, f"{m.limit:g}", f"{m.value:.6g}", f"{m.miss:.4g}", m.unit)
+    section.blocks.append(misses if el.misses else Paragraph("It misses no limit."))
+    moved = Table([Column("coordinate"), Column("start", "mm", True), Column("closest", "mm", True)])
+    for f in solution.problem.free:
+        moved.add(f.name, f"{solution.problem.start.coordinate(f.name):.4f}",
+                  f"{el.layout.coordinate(f.name):.4f}")
+    section.blocks.append(moved)
+
+
+def _recheck(solution: Solution) -> str:
+    if solution.reanalysis.failures:
+        return "not possible: the solved layout does not assemble at every grid point"
+    text = f"{solution.recheck_difference:.3g} (must be ≤ {RECHECK_TOL:g})"
+    if not solution.success:
+        text += "; IPOPT's last iterate is no solution, so the two need not agree"
+    return text
+
+
+def solution_header(solution: Solution) -> str:
+    """The first line of ``solution.yaml``: what the layout is, in plain words."""
+    problem = solution.problem
+    origin = Path(problem.source).name if problem.source else problem.name
+    if solution.verified:
+        return f"# Solved by dwbopt from {origin}: {solution.message}\n"
+    return (f"# NOT SOLVED: dwbopt's last iterate for {origin}, no solution ({solution.message}); "
+            "see report.md\n")
+
+
 def write_solution(solution: Solution, folder: Path) -> None:
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder)."""
     problem = solution.problem
     start = analyze(problem.start, problem.grid)
     solved = solution.reanalysis
-    origin = Path(problem.source).name if problem.source else problem.name
-    (folder / "solution.yaml").write_text(
-        f"# Solved by dwbopt from {origin}: {solution.message}\n" + layout_yaml(solution.layout),
-        encoding="utf-8")
+    (folder / "solution.yaml").write_text(solution_header(solution) + layout_yaml(solution.layout),
+                                          encoding="utf-8")
+    if solution.elastic is not None:
+        (folder / "closest.yaml").write_text(
+            f"# The layout closest to the hard constraints of {problem.name} (dwbopt's elastic mode; "
+            "see report.md)\n" + layout_yaml(solution.elastic.layout), encoding="utf-8")
     if not solved.failures:
         tables.write_csv(folder / "characteristics.csv", solved.values)
     tables.write_csv(folder / "start_characteristics.csv", start.values)

@@ -1,0 +1,96 @@
+"""Elastic mode: for a problem with no feasible layout, the layout closest to feasible.
+
+The hard constraints become elastic: each row gets a slack s ≥ 0 with lower − s ≤ g ≤ upper + s,
+and IPOPT minimises Σ s / max(1, |limit|), the total violation scaled to each limit's size.
+The loop closures, the stroke definitions and the packaging box stay hard: a layout that does
+not assemble, or that leaves its packaging, is no answer.  The closest layout is re-analysed
+in closed form, and every limit it still misses is reported with the miss.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from .. import interrupts
+from ..analysis.analyze import Analysis, analyze
+from ..model.layout import Layout
+from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options
+from .transcription import Transcription
+
+#: IPOPT statuses after which the elastic problem is worth solving.
+INFEASIBLE = ("Infeasible_Problem_Detected", "Restoration_Failed",
+              "Search_Direction_Becomes_Too_Small")
+
+
+@dataclass
+class Miss:
+    label: str
+    side: str          # "min" or "max"
+    limit: float
+    value: float       # in the closed-form re-analysis of the closest layout
+    unit: str
+
+    @property
+    def miss(self) -> float:
+        return self.limit - self.value if self.side == "min" else self.value - self.limit
+
+
+@dataclass
+class ElasticResult:
+    status: str
+    message: str
+    success: bool
+    total_violation: float          # the minimised Σ s / max(1, |limit|)
+    layout: Layout
+    reanalysis: Analysis
+    misses: list[Miss] = field(default_factory=list)
+
+
+def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
+    """The layout closest to meeting every hard constraint of ``tr``; ``units`` per row of the
+    hard-constraint block."""
+    first = tr.blocks["constraints.0"].start
+    g = tr.nlp["g"]
+    g_eq, g_c = g[:first], g[first:]
+    lb, ub = tr.lbg[first:], tr.ubg[first:]
+    n_c = len(lb)
+    slack = ca.MX.sym("slack", n_c)
+    scale = np.array([max(1.0, *(abs(v) for v in (lo, hi) if np.isfinite(v)))
+                      for lo, hi in zip(lb, ub, strict=True)])
+    nlp = {"x": ca.vertcat(tr.nlp["x"], slack), "f": ca.sum1(slack / ca.DM(scale)),
+           "g": ca.vertcat(g_eq, g_c + slack, g_c - slack)}
+    opts = {"expand": True, "print_time": False, "error_on_fail": False}
+    opts.update(ipopt_options(tr.problem.solver))
+    solver = ca.nlpsol("dwbopt_elastic", "ipopt", nlp, opts)
+    g0 = np.asarray(ca.Function("g_c", [tr.nlp["x"]], [g_c])(tr.x0)).ravel()
+    s0 = np.maximum(0.0, np.maximum(lb - g0, g0 - ub))
+    with interrupts.deferred():
+        sol = solver(x0=np.concatenate([tr.x0, s0]),
+                     lbx=np.concatenate([tr.lbx, np.zeros(n_c)]),
+                     ubx=np.concatenate([tr.ubx, np.full(n_c, np.inf)]),
+                     lbg=np.concatenate([tr.lbg[:first], lb, np.full(n_c, -np.inf)]),
+                     ubg=np.concatenate([tr.ubg[:first], np.full(n_c, np.inf), ub]))
+    status = solver.stats().get("return_status", "unknown")
+    x = np.asarray(sol["x"]).ravel()[:tr.n_variables]
+    problem = tr.problem
+    layout = problem.start.with_params(np.asarray(tr.params(x)).ravel(), problem.name).replace(
+        description="closest layout to the hard constraints (dwbopt's elastic mode)", source="")
+    reanalysis = analyze(layout, problem.grid)
+    result = ElasticResult(status, STATUS_TEXT.get(status, status), status in SUCCESS,
+                           float(sol["f"]), layout, reanalysis)
+    if reanalysis.failures:
+        return result
+    rows = iter(range(n_c))
+    for c in problem.constraints:
+        for j in c.selection.indices(problem.grid):
+            r = next(rows)
+            value = float(reanalysis[c.quantity][j])
+            label = tr.rows[first + r].label
+            if c.lower is not None and value < c.lower - 1e-6 * max(1.0, abs(c.lower)):
+                result.misses.append(Miss(label, "min", c.lower, value, units[r]))
+            elif c.upper is not None and value > c.upper + 1e-6 * max(1.0, abs(c.upper)):
+                result.misses.append(Miss(label, "max", c.upper, value, units[r]))
+    return result

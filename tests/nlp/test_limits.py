@@ -1,0 +1,91 @@
+"""Active limits from IPOPT's own information: a coordinate that a wider box would move is
+reported active, the same optimum reached from two starts reports the same active set, and a
+limit's price is the objective's change per unit of relaxation."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from dwbopt.model.parameters import CORNER
+from dwbopt.nlp.limits import classify
+from dwbopt.nlp.solution import solve
+from dwbopt.problem.grid import Grid
+from dwbopt.problem.problem import Constraint, FreeCoordinate, LayoutReference, Problem, Selection, Target
+
+S = Selection
+
+
+def all_free(layout, zero_offset, shift: float = 0.0) -> Problem:
+    start = layout.with_coordinates({c: layout.coordinate(c) + shift for c in CORNER.coordinates()})
+    free = [FreeCoordinate(c, layout.coordinate(c) - 5, layout.coordinate(c) + 5)
+            for c in CORNER.coordinates()]
+    return Problem("all33", start, free, Grid(range(-60, 61, 20), [0, 25]),
+                   targets=(Target("toe_change", 0.0, S(rack=0), 10),
+                            Target("camber", LayoutReference(zero_offset)),
+                            Target("roll_centre_height", 90.0, S(0, 0), 0.01),
+                            Target("caster_trail", 20.0, S(0, 0), 0.1),
+                            Target("lever_ratio", -1.0, S(0, 0), 10)),
+                   constraints=(Constraint("ground_camber", S(60, 25), upper=-0.8),),
+                   solver={"tol": 1e-8})
+
+
+def active(solution) -> set[str]:
+    return {lim.label for lim in solution.limits if lim.state == "active"}
+
+
+@pytest.fixture(scope="module")
+def solved(offset, zero_offset):
+    solution = solve(all_free(offset, zero_offset))
+    assert solution.verified
+    return solution
+
+
+@pytest.mark.slow
+def test_every_coordinate_a_wider_box_would_move_is_active(solved):
+    problem = solved.problem
+    inactive = [j for j, lim in enumerate(solved.bound_limits()) if lim.state != "active"]
+    assert len(active(solved)) > 20 and inactive  # most coordinates sit at their box edge
+    for j in inactive:
+        f = problem.free[j]
+        wider = list(problem.free)
+        wider[j] = dataclasses.replace(f, lower=f.lower - 5, upper=f.upper + 5)
+        again = solve(dataclasses.replace(problem, free=tuple(wider)))
+        assert again.x[j] == pytest.approx(solved.x[j], abs=1e-3), f.name
+        assert again.objective == pytest.approx(solved.objective, rel=1e-7), f.name
+
+
+@pytest.mark.slow
+def test_two_starts_reaching_one_optimum_report_one_active_set(solved, offset, zero_offset):
+    other = solve(all_free(offset, zero_offset, shift=0.5))
+    assert other.objective == pytest.approx(solved.objective, rel=1e-8)
+    np.testing.assert_allclose(other.x, solved.x, atol=1e-3)
+    assert active(other) == active(solved)
+
+
+@pytest.mark.slow
+def test_the_price_of_a_limit_is_the_objective_change_when_it_is_relaxed(solved):
+    problem = solved.problem
+    ranked = sorted((lim for lim in solved.bound_limits() if lim.state == "active"),
+                    key=lambda lim: -lim.price)
+    step = 1e-3
+    for lim in ranked[:3]:
+        j = next(i for i, f in enumerate(problem.free) if f.name == lim.label)
+        f = problem.free[j]
+        relaxed = list(problem.free)
+        relaxed[j] = (dataclasses.replace(f, lower=f.lower - step) if lim.side == "min"
+                      else dataclasses.replace(f, upper=f.upper + step))
+        again = solve(dataclasses.replace(problem, free=tuple(relaxed)))
+        change = (solved.objective - again.objective) / step
+        assert change == pytest.approx(lim.price, rel=0.05), lim.label
+
+
+def test_the_classification_rule():
+    # Inside by more than the distance and unpriced: met; priced or within the distance: active.
+    assert classify(0.5, 0.0, 10.0, 1e-9, 3.0, 10.0) == ("met", "")
+    assert classify(8e-4, 0.0, 10.0, 1e-9, 3.0, 10.0) == ("active", "min")
+    assert classify(0.5, 0.0, 10.0, 1e-2, 3.0, 10.0) == ("active", "min")
+    assert classify(-1e-3, 0.0, 10.0, 0.0, 3.0, 10.0) == ("violated", "min")
+    assert classify(9.99999, None, 10.0, 0.0, 3.0, 10.0) == ("active", "max")
