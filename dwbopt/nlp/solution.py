@@ -18,10 +18,9 @@ import numpy as np
 
 from .. import interrupts
 from ..analysis.analyze import Analysis, analyze
-from ..characteristics.catalogue import QUANTITY_NAMES
+from ..characteristics.catalogue import BY_NAME, QUANTITY_NAMES
 from ..model.layout import Layout
 from ..problem.problem import Problem
-from ..characteristics.catalogue import BY_NAME
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, ranked
