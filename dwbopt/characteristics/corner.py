@@ -157,8 +157,16 @@ def side_view(c: StateContext) -> dict[str, ca.SX]:
     side_u = _homogeneous_line(side(c.state.upper_ball_joint, 1), side(axis_u, 0))
     ic = ca.cross(side_l, side_u)
     y_r, z_r = c.contact[1], c.contact[2]
-    return {"side_view_ic_y": ic[0] / ic[2], "side_view_ic_z": ic[1] / ic[2],
-            "side_view_swing_arm_angle": ca.atan((ic[1] - ic[2] * z_r) / (ic[0] - ic[2] * y_r)) * DEG}
+    # Parallel lines (flat arms): the centre is at infinity along them, so Y (and Z, unless the
+    # lines are horizontal) is ±inf; horizontal lines keep their mean height as Z.  Never NaN.
+    parallel = ic[2] == 0
+    mean_height = -(side_l[2] / side_l[1] + side_u[2] / side_u[1]) / 2
+    ic_z = ca.if_else(parallel * (ic[1] == 0), mean_height, ic[1] / ic[2])
+    ic_y = ic[0] / ic[2]
+    length = ca.if_else(parallel, ca.inf, ca.sqrt((ic_y - y_r) ** 2 + (ic_z - z_r) ** 2))
+    return {"side_view_ic_y": ic_y, "side_view_ic_z": ic_z,
+            "side_view_swing_arm_angle": ca.atan((ic[1] - ic[2] * z_r) / (ic[0] - ic[2] * y_r)) * DEG,
+            "side_view_swing_arm_length": length}
 
 
 def spring(c: StateContext) -> dict[str, ca.SX]:

@@ -31,7 +31,8 @@ from .layout_file import parse_corner, read_layout
 from .yamlio import Document, load_yaml
 
 TOP_REQUIRED = ("name", "design", "grid")
-TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description")
+TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description",
+                "normalise")
 MAX_GRID = 5000
 
 
@@ -86,6 +87,26 @@ def _bounds(doc: Document, keypath: tuple, value: object) -> tuple[float, float]
                         f"{schema.describe(value)}")
     lo, hi = (schema.number(doc, keypath + (i,), v) for i, v in enumerate(value))
     return lo, hi
+
+
+def _free(doc: Document, keypath: tuple, name: str, value: object, start) -> FreeCoordinate:
+    """``[min, max]``, ``{bounds: [min, max], start: v}`` or ``{within: d, start: v}`` (±d mm
+    around the start; ``start`` optional in both, default the start layout's value)."""
+    if not isinstance(value, dict):
+        lo, hi = _bounds(doc, keypath, value)
+        return FreeCoordinate(name, lo, hi)
+    if "bounds" in value and "within" in value:
+        raise doc.error(keypath, "give either 'bounds' or 'within', not both")
+    if "bounds" not in value and "within" not in value:
+        raise doc.error(keypath, "needs 'bounds: [min, max]' or 'within: mm'")
+    schema.check_keys(doc, keypath, value, (), ("bounds", "within", "start"))
+    v0 = schema.number(doc, keypath + ("start",), value["start"]) if "start" in value else None
+    if "bounds" in value:
+        lo, hi = _bounds(doc, keypath + ("bounds",), value["bounds"])
+        return FreeCoordinate(name, lo, hi, v0)
+    within = schema.number(doc, keypath + ("within",), value["within"], positive=True)
+    centre = start.coordinate(name) if v0 is None else v0
+    return FreeCoordinate(name, centre - within, centre + within, v0)
 
 
 def _selection(doc: Document, keypath: tuple, item: dict) -> Selection:
@@ -191,8 +212,7 @@ def read_problem(path: str | Path) -> Problem:
     aliases: dict[tuple, tuple] = {}
     free: list[FreeCoordinate] = []
     for kp, point, axis, value in _expand_points(doc, ("design",), data["design"], "design"):
-        lo, hi = _bounds(doc, kp, value)
-        free.append(FreeCoordinate(f"{point}.{axis}", lo, hi))
+        free.append(_free(doc, kp, f"{point}.{axis}", value, start))
         aliases.setdefault(("design", f"{point}.{axis}"), kp)
 
     grid_block = schema.check_keys(doc, ("grid",), data["grid"], ("wheel_stroke", "rack_stroke"))
@@ -204,10 +224,12 @@ def read_problem(path: str | Path) -> Problem:
     targets = []
     for i, item in enumerate(_list(doc, ("targets",), data.get("targets"))):
         kp = ("targets", i)
-        schema.check_keys(doc, kp, item, ("quantity", "target"), ("stroke", "rack", "weight"))
+        schema.check_keys(doc, kp, item, ("quantity", "target"),
+                          ("stroke", "rack", "weight", "normalise"))
         weight = schema.number(doc, kp + ("weight",), item.get("weight", 1.0))
+        normalise = schema.text(doc, kp + ("normalise",), item["normalise"]) if "normalise" in item else None
         targets.append(Target(str(item["quantity"]), _target(doc, kp + ("target",), item["target"]),
-                              _selection(doc, kp, item), weight))
+                              _selection(doc, kp, item), weight, normalise))
 
     constraints = []
     for i, item in enumerate(_list(doc, ("constraints",), data.get("constraints"))):
@@ -218,9 +240,10 @@ def read_problem(path: str | Path) -> Problem:
         constraints.append(Constraint(str(item["quantity"]), _selection(doc, kp, item), lo, hi))
 
     try:
+        normalise = schema.text(doc, ("normalise",), data["normalise"]) if "normalise" in data else "sum"
         return Problem(name, start, tuple(free), Grid(strokes, racks), tuple(targets),
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
-                       str(data.get("description", "")), str(path))
+                       str(data.get("description", "")), str(path), normalise)
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None

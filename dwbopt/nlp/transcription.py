@@ -9,7 +9,8 @@ the state angles of grid point j.  At every grid point (wheel stroke s_j, rack x
 
 Characteristics, including the stroke derivatives obtained by implicit differentiation of
 the closures, come from :func:`dwbopt.characteristics.corner.characteristic_exprs` — the same
-expressions as ``analyze``.  Objective: Σ weight·Σ (value − target)².  Hard constraints:
+expressions as ``analyze``.  Objective: Σ weight·Σ (value − target)² (or the mean over the
+target's points, with ``normalise: mean``).  Hard constraints:
 bounds on characteristics at their grid points.  Packaging: box bounds on the free
 coordinates.  The per-point model is one SX function, mapped over the grid and expanded.
 
@@ -166,7 +167,7 @@ def transcribe(problem: Problem) -> Transcription:
     for t, values in zip(problem.targets, targets, strict=True):
         idx = t.selection.indices(grid)
         vals = ca.horzcat(*[out[ROW[t.quantity], int(j)] for j in idx])
-        objective += t.weight * ca.sumsqr(vals - ca.DM(values).T)
+        objective += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
 
     q0 = initial_states(problem)
     x0 = np.concatenate([problem.start_values(), q0.T.ravel()])

@@ -93,8 +93,9 @@ class Grid:
         return f"{what} {self.point_strokes[j]:g} {unit}, rack {self.point_racks[j]:g} mm"
 
     def short_label(self, j: int) -> str:
-        """E.g. "s=10, x_rs=25", for dense tables."""
-        return f"s={self.point_strokes[j]:g}, x_rs={self.point_racks[j]:g}"
+        """E.g. "stroke 10, rack 25" (mm), for dense tables."""
+        what = BY[self.by][0]
+        return f"{what} {self.point_strokes[j]:g}, rack {self.point_racks[j]:g}"
 
     def axis_indices(self, axis: str, values: list[float] | None) -> list[int]:
         """Indices into ``strokes`` or ``racks`` (``axis`` "stroke" or "rack") of ``values``

@@ -24,6 +24,9 @@ from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER, POINT_NAMES
 from .grid import Grid, SelectionError
 
+#: How a target's squared deviations are summed over its points (see Target).
+NORMALISE = ("sum", "mean")
+
 #: Start values may sit this far outside their bounds (mm) and still count as inside.
 BOUND_SLACK = 1e-9
 
@@ -81,11 +84,18 @@ def coordinate_error(name: str) -> str | None:
 
 @dataclass(frozen=True)
 class FreeCoordinate:
-    """A hardpoint coordinate ``point.axis`` that the solver may move within [lower, upper] mm."""
+    """A hardpoint coordinate ``point.axis`` that the solver may move within [lower, upper] mm,
+    starting from ``start`` (None: its value in the start layout)."""
 
     name: str
     lower: float
     upper: float
+    start: float | None = None
+
+    @classmethod
+    def around(cls, name: str, start: float, within: float) -> FreeCoordinate:
+        """Free within ±``within`` mm of ``start``, starting there."""
+        return cls(name, start - within, start + within, start)
 
     @property
     def index(self) -> int:
@@ -143,16 +153,24 @@ class LayoutReference:
 
 @dataclass(frozen=True)
 class Target:
-    """A least-squares term: weight · Σ (value − target)² over the selected points."""
+    """A least-squares term over the selected points: weight · Σ (value − target)² with
+    ``normalise="sum"``, weight · mean (value − target)² with ``"mean"`` (so that the balance
+    between targets does not move with the grid spacing); None takes the problem's."""
 
     quantity: str
     target: float | tuple[float, ...] | LayoutReference
     selection: Selection = field(default_factory=Selection)
     weight: float = 1.0
+    normalise: str | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.target, (int, float, LayoutReference)):
             object.__setattr__(self, "target", tuple(float(v) for v in self.target))
+
+    def factor(self, n_points: int, default: str) -> float:
+        """What multiplies Σ (value − target)² in the objective."""
+        mode = self.normalise or default
+        return self.weight / n_points if mode == "mean" else self.weight
 
     @property
     def source(self) -> str:
@@ -189,10 +207,17 @@ class Problem:
     fixed: Mapping[str, float] = field(default_factory=dict)
     description: str = ""
     source: str = ""    # the problem file, if it came from one
+    normalise: str = "sum"   # the targets' default: "sum" or "mean" (see Target)
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
             object.__setattr__(self, key, tuple(getattr(self, key)))
+        # A free coordinate's own start value moves the start layout (it is not "set and held").
+        starts = {f.name: f.start for f in self.free if f.start is not None and coordinate_error(f.name) is None}
+        if starts:
+            object.__setattr__(self, "start", self.start.with_coordinates(starts))
+        if self.normalise not in NORMALISE:
+            raise ProblemError(("normalise",), f"'{self.normalise}' is not one of {', '.join(NORMALISE)}")
         object.__setattr__(self, "solver", MappingProxyType(dict(self.solver)))
         object.__setattr__(self, "fixed", MappingProxyType(dict(self.fixed)))
         self._check_start()
@@ -258,6 +283,8 @@ class Problem:
 
     def _check_target(self, kp: tuple, t: Target) -> None:
         self._check_quantity(kp, t.quantity)
+        if t.normalise is not None and t.normalise not in NORMALISE:
+            raise ProblemError(kp + ("normalise",), f"'{t.normalise}' is not one of {', '.join(NORMALISE)}")
         n = len(self._indices(kp, t.selection))
         if not t.weight >= 0:
             raise ProblemError(kp + ("weight",), f"must not be negative, got {t.weight:g}")

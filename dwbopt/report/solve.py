@@ -80,12 +80,14 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
             u = _unit(t.quantity)
             summary.add(t.quantity, f"{t.selection.label} ({len(idx)})", t.source, f"{t.weight:g}",
                         f"{np.sqrt(np.mean(dev**2)):.4g} {u}", f"{np.max(np.abs(dev)):.4g} {u}",
-                        f"{np.sqrt(np.mean(dev0**2)):.4g} {u}", f"{t.weight * np.sum(dev**2):.4g}")
+                        f"{np.sqrt(np.mean(dev0**2)):.4g} {u}",
+                        f"{t.factor(len(idx), problem.normalise) * np.sum(dev**2):.4g}")
             for k, j in enumerate(idx):
                 points.add(t.quantity, grid.short_label(j), f"{values[k]:.4f}",
                            f"{achieved[t.quantity][j]:.4f}", f"{start_values[t.quantity][j]:.4f}")
         section.blocks += [Paragraph("Each term is weight × Σ (achieved − target)² over its grid "
-                                     "points."), summary,
+                                     "points (`sum`), or weight × the mean (`mean`): "
+                                     f"{_normalise_text(problem)}."), summary,
                            Paragraph("Requested versus achieved at each point:"), points]
 
     if problem.constraints:
@@ -115,6 +117,11 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
         binds.blocks.append(Paragraph("Nothing: no free coordinate at a bound, no hard constraint "
                                       "active."))
     return doc
+
+
+def _normalise_text(problem) -> str:
+    modes = {t.normalise or problem.normalise for t in problem.targets}
+    return "every term here is a " + " or a ".join(sorted(modes))
 
 
 def _elastic_section(doc: Document, solution: Solution) -> None:

@@ -140,6 +140,23 @@ def test_roll_centre_definitions_coincide_for_a_planar_linkage():
         assert a["roll_centre_height"][0] == pytest.approx(a["roll_centre_height_paper"][0], abs=1e-8)
 
 
+def test_flat_arms_put_the_side_view_centre_at_infinity_never_nan():
+    # Both arm axes parallel to Y: horizontal, parallel lines in side view.
+    a = at(planar_layout(299.0), [-20.0, 0.0, 20.0], [0.0, 0.0, 0.0])
+    assert np.isneginf(a["side_view_ic_y"]).all() and np.isposinf(a["side_view_swing_arm_length"]).all()
+    heights = (a["lower_ball_joint_z"] + a["upper_ball_joint_z"]) / 2
+    np.testing.assert_allclose(a["side_view_ic_z"], heights, atol=1e-9)
+    np.testing.assert_allclose(a["side_view_swing_arm_angle"], 0.0, atol=1e-12)
+
+
+def test_swing_arm_length_is_the_distance_to_the_side_view_centre(layouts):
+    for layout in layouts:
+        a = at(layout, [0.0, 30.0], [0.0, 20.0])
+        length = np.hypot(a["side_view_ic_y"] - a["contact_point_y"],
+                          a["side_view_ic_z"] - a["contact_point_z"])
+        np.testing.assert_allclose(a["side_view_swing_arm_length"], length, rtol=1e-12)
+
+
 def test_parallel_arm_lines_give_the_limit_not_a_division_by_zero():
     # Front-view lines B_L-B'_L and B_U-B'_U both have slope -10/375 here (eq. 65-2).
     a = at(planar_layout(299.0), [0.0], [0.0])

@@ -49,7 +49,7 @@ def test_every_file_agrees_on_each_value_and_status(infeasible):
     assert len(rows) == 4 and all(r[-1] == "**violated**" for r in rows)
     binds = report.split("## What binds", 1)[1]
     for quantity, where, _, _, achieved, _, _ in rows:
-        s = float(where.split(",")[0].split("=")[1].split()[0])
+        s = float(where.split(",")[0].split()[1])
         column = {"caster_trail": "caster_trail_mm", "scrub_radius": "scrub_radius_mm"}[quantity]
         csv_value = float(table[column][list(table["wheel_stroke_mm"].round(6)).index(s)])
         assert float(achieved) == pytest.approx(csv_value, abs=1e-6)

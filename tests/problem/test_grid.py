@@ -18,7 +18,7 @@ def test_points_are_rack_major():
             j = grid.index(s, r)
             assert (grid.point_strokes[j], grid.point_racks[j]) == (grid.strokes[s], grid.racks[r])
     assert grid.label(4) == "stroke 0 mm, rack 25 mm"
-    assert grid.short_label(4) == "s=0, x_rs=25"
+    assert grid.short_label(4) == "stroke 0, rack 25"
     assert Grid.steering([0, 10], arm_angle=True).label(1) == "lower-arm angle 0 deg, rack 10 mm"
 
 
