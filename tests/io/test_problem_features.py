@@ -9,7 +9,6 @@ import pytest
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
 from dwbopt.nlp.solution import solve
-from dwbopt.problem.grid import Grid
 from dwbopt.problem.problem import FreeCoordinate
 
 from ..helpers import write_file
