@@ -42,7 +42,8 @@ class BlackBoxObjective:
         objective = 0.0
         for t, values in zip(pr.targets, self.targets, strict=True):
             idx = t.selection.indices(pr.grid)
-            objective += t.factor(len(idx), pr.normalise) * float(np.sum((result[t.quantity][idx] - values) ** 2))
+            deviation = result[t.quantity][idx] - values
+            objective += t.factor(len(idx), pr.normalise) * float(np.sum(deviation**2))
         violation = 0.0
         for c in pr.constraints:
             v = result[c.quantity][c.selection.indices(pr.grid)]

@@ -213,7 +213,8 @@ class Problem:
         for key in ("free", "targets", "constraints"):
             object.__setattr__(self, key, tuple(getattr(self, key)))
         # A free coordinate's own start value moves the start layout (it is not "set and held").
-        starts = {f.name: f.start for f in self.free if f.start is not None and coordinate_error(f.name) is None}
+        starts = {f.name: f.start for f in self.free
+                  if f.start is not None and coordinate_error(f.name) is None}
         if starts:
             object.__setattr__(self, "start", self.start.with_coordinates(starts))
         if self.normalise not in NORMALISE:

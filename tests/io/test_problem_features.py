@@ -36,7 +36,8 @@ def test_free_coordinates_with_their_own_start_and_relative_bounds(tmp_path):
     assert problem.start.coordinate("lower_rear_pivot.z") == -80
     assert problem.start.coordinate("upper_front_pivot.z") == 305
     assert problem.start_values().tolist() == [-20, 305, -80] and not problem.fixed
-    assert FreeCoordinate.around("tie_rod_inner.z", -20, 3) == FreeCoordinate("tie_rod_inner.z", -23, -17, -20)
+    assert FreeCoordinate.around("tie_rod_inner.z", -20, 3) == \
+        FreeCoordinate("tie_rod_inner.z", -23, -17, -20)
 
 
 @pytest.mark.parametrize("old, new, fragment", [
