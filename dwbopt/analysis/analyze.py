@@ -169,16 +169,42 @@ def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, n
     return values
 
 
-def steering_racks(racks: list[float]) -> np.ndarray:
-    """Rack strokes in 1 mm steps over ±max|rack| (±50 mm if all are 0)."""
-    reach = max(abs(r) for r in racks) or 50.0
-    return np.arange(-reach, reach + 0.5, 1.0)
+#: Where a layout's own steering travel ends, when nothing else says: at this steer angle, at
+#: the rack stroke where the tie rod can no longer reach, or at the search's end.
+LOCK_ANGLE_DEG = 40.0
+TRAVEL_SEARCH_MM = 150.0
+
+
+def steering_travel(layout: Layout) -> tuple[float, float]:
+    """The rack strokes (mm, 1 mm steps) on either side of 0, at zero wheel stroke, over which
+    the linkage assembles and the wheel steers at most :data:`LOCK_ANGLE_DEG`."""
+    racks = np.arange(-TRAVEL_SEARCH_MM, TRAVEL_SEARCH_MM + 0.5, 1.0)
+    a = analyze(layout, Grid.steering(racks))
+    ok = np.zeros(len(racks), dtype=bool)
+    ok[np.searchsorted(racks, a.rack)] = np.abs(a["steer_angle"]) <= LOCK_ANGLE_DEG
+    centre = int(np.flatnonzero(racks == 0)[0])
+    lo = hi = centre
+    while lo > 0 and ok[lo - 1]:
+        lo -= 1
+    while hi < len(racks) - 1 and ok[hi + 1]:
+        hi += 1
+    return float(racks[lo]), float(racks[hi])
+
+
+def steering_racks(racks: list[float], layout: Layout | None = None) -> np.ndarray:
+    """Rack strokes in 1 mm steps over ±max|rack| of the grid; with every rack 0, over the
+    layout's own travel (:func:`steering_travel`, ±50 mm when no layout is given)."""
+    reach = max(abs(r) for r in racks)
+    if reach:
+        return np.arange(-reach, reach + 0.5, 1.0)
+    lo, hi = steering_travel(layout) if layout is not None else (-50.0, 50.0)
+    return np.arange(lo, hi + 0.5, 1.0)
 
 
 def steering_sweep(layout: Layout, racks: list[float], arm_mode: bool) -> Analysis:
     """The rack swept over :func:`steering_racks` at zero wheel stroke, or at θ_L = 0 with
     ``arm_mode``, as for the paper's Fig. 16."""
-    return analyze(layout, Grid.steering(steering_racks(racks), arm_mode))
+    return analyze(layout, Grid.steering(steering_racks(racks, layout), arm_mode))
 
 
 def design_values(layout: Layout) -> dict[str, float]:

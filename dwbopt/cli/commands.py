@@ -51,14 +51,16 @@ def _folder(out: str | None, name: str) -> Path:
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
                 racks: list[float], out: str | None, force: bool = False,
                 max_states: int = MAX_STATES) -> int:
-    from ..analysis.analyze import analyze_layout, steering_racks
+    from ..analysis.analyze import TRAVEL_SEARCH_MM, analyze_layout, steering_racks
     from ..characteristics.catalogue import BY_NAME
     from ..io.layout_file import read_layout
     from ..report.analyze import STATIC_ROWS, write_analysis
 
     layout = read_layout(path)
     grid = _grid(strokes, arm_angles, racks)
-    states = grid.size + len(steering_racks(racks)) + len(racks) + 1
+    # The steering sweep: the grid's rack range, or at most the travel search's 2 × 301 states.
+    steering = len(steering_racks(racks)) if any(racks) else 2 * (2 * int(TRAVEL_SEARCH_MM) + 1)
+    states = grid.size + steering + len(racks) + 1
     if states > max_states:
         raise InputError("command line", "--stroke/--rack", f"{states:,} states to compute (grid and "
                          f"steering sweep); at most {max_states:,} (raise it with --max-states)")

@@ -190,7 +190,9 @@ class OutputFolder:
     def _recorded_inputs(self, marker: dict) -> tuple[Path, ...]:
         """The inputs a marker names, relative to the folder (so that a moved or freshly
         cloned tree of results and problems keeps matching)."""
-        return tuple(Path(os.path.normpath(self.target / str(p))) for p in marker.get("inputs") or [])
+        here = os.path.abspath(self.target)
+        return tuple(Path(os.path.normpath(os.path.join(here, str(p))))
+                     for p in marker.get("inputs") or [])
 
     def _recover(self) -> None:
         """Finish or roll back what a killed run left (we hold the lock: no run is writing)."""
@@ -227,7 +229,7 @@ class OutputFolder:
             interrupts.check()  # a signal swallowed by a library still stops the commit
             (tmp / MARKER).write_text(json.dumps(
                 {"command": self.command, "dwbopt": __version__,
-                 "inputs": [os.path.relpath(p, target) for p in self.inputs]}) + "\n",
+                 "inputs": [os.path.relpath(p, os.path.abspath(target)) for p in self.inputs]}) + "\n",
                 encoding="utf-8")
             self._commit(tmp)
         finally:

@@ -2,11 +2,14 @@
 
 Each figure takes a list of datasets ``(label, values)``, ``values`` being an analysis'
 arrays; one colour per dataset, one line style per rack stroke, the same axes for all.
+Legends stand outside the axes, so that they never cover a curve; axis labels say which sign
+is which; a solve's targets and limits are drawn on the quantities they constrain (:class:`Mark`).
 Figures are built on ``matplotlib.figure.Figure`` (no pyplot state, no display needed).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -18,15 +21,38 @@ COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#555555")
 STYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1)))
 Dataset = tuple[str, dict[str, np.ndarray]]
 
+#: Which way is positive, for the axis labels.
+SIGN_HINTS = {
+    "toe": "toe-in +", "toe_change": "toe-in +", "steer_angle": "toe-in +",
+    "camber": "top outward +", "ground_camber": "top outward +",
+    "caster": "top rearward +", "kpi": "top inboard +",
+    "caster_trail": "contact behind the kingpin +", "scrub_radius": "contact outboard of the kingpin +",
+    "roll_centre_height": "above the ground +", "roll_centre_height_paper": "above the ground +",
+    "side_view_swing_arm_angle": "centre behind and above +",
+    "lever_ratio": "negative: the spring shortens in bump",
+}
 
-def _axis_label(name: str) -> str:
+
+@dataclass(frozen=True)
+class Mark:
+    """A target or a hard limit of a solve, drawn on its quantity's figure."""
+
+    quantity: str
+    kind: str                   # "target", "min" or "max"
+    strokes: np.ndarray
+    racks: np.ndarray
+    values: np.ndarray
+
+
+def axis_label(name: str) -> str:
     q = BY_NAME.get(name)
     unit = "" if q is None or q.unit == "-" else f" [{q.unit}]"
-    return name.replace("_", " ") + unit
+    hint = f" ({SIGN_HINTS[name]})" if name in SIGN_HINTS else ""
+    return name.replace("_", " ") + unit + hint
 
 
 def _new(title: str) -> tuple[Figure, object]:
-    fig = Figure(figsize=(6.4, 4.8), dpi=110)
+    fig = Figure(figsize=(9.0, 4.8), dpi=110, layout="constrained")
     ax = fig.add_subplot(1, 1, 1)
     ax.set_title(title)
     ax.grid(True, color="#dddddd", linewidth=0.6)
@@ -40,32 +66,57 @@ def _racks(datasets: list[Dataset]) -> list[float]:
     return sorted(racks)
 
 
-def _save(fig: Figure, ax, path: Path, legend: bool = True) -> None:
-    if legend:
-        ax.legend(fontsize=8, frameon=False)
-    fig.tight_layout()
+def _save(fig: Figure, ax, path: Path) -> None:
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:  # beside the axes, never over a curve; the layout makes room for it
+        fig.legend(handles, labels, fontsize=8, frameon=False, loc="outside right upper")
     fig.savefig(path)
 
 
+def _marks(ax, marks: list[Mark], quantity: str, racks: list[float], offset) -> None:
+    style = {"target": ("x", "target"), "min": (">", "lower limit"), "max": ("<", "upper limit")}
+    for kind, (marker, label) in style.items():
+        xs, ys = [], []
+        for m in marks:
+            if m.quantity != quantity or m.kind != kind:
+                continue
+            keep = np.isin(np.round(m.racks, 9), np.round(racks, 9))
+            xs += list(m.values[keep] - offset(m.racks[keep]))
+            ys += list(m.strokes[keep])
+        if xs:
+            ax.plot(xs, ys, linestyle="none", marker=marker, color="black", markersize=6,
+                    label=label)
+
+
 def versus_stroke(datasets: list[Dataset], quantity: str, path: Path, title: str,
-                  racks: list[float] | None = None, zero_line: float | None = None) -> None:
+                  racks: list[float] | None = None, zero_line: float | None = None,
+                  relative: bool = False, marks: list[Mark] = ()) -> Figure:
     """``quantity`` (horizontal) against wheel stroke (vertical), one line per rack stroke.
 
     ``zero_line``: a half track; draws the paper's "camber angle zero line to the ground",
-    body camber = −atan(s/(t/2)).
+    body camber = −atan(s/(t/2)).  ``relative``: each curve from its own value at zero
+    stroke (bump steer at a rack stroke, apart from the steer angle that rack gives).
     """
     fig, ax = _new(title)
     racks = _racks(datasets) if racks is None else racks
+    first_offsets: dict[float, float] = {}
     for i, (label, v) in enumerate(datasets):
         for j, rack in enumerate(racks):
             sel = np.isclose(v["rack_stroke"], rack)
             if not sel.any():
                 continue
             order = np.argsort(v["wheel_stroke"][sel])
+            s, q = v["wheel_stroke"][sel][order], v[quantity][sel][order]
             name = label if len(racks) == 1 else f"{label}, rack {rack:g} mm"
-            ax.plot(v[quantity][sel][order], v["wheel_stroke"][sel][order],
-                    color=COLOURS[i % len(COLOURS)], linestyle=STYLES[j % len(STYLES)],
+            if relative:
+                at_zero = float(np.interp(0.0, s, q))
+                first_offsets.setdefault(rack, at_zero)
+                q = q - at_zero
+                name += f" (from {round(at_zero, 2) + 0.0:+.2f} at stroke 0)"
+            ax.plot(q, s, color=COLOURS[i % len(COLOURS)], linestyle=STYLES[j % len(STYLES)],
                     linewidth=1.4, label=name)
+    _marks(ax, list(marks), quantity, racks,
+           lambda r: np.array([first_offsets.get(float(x), 0.0) for x in r]) if relative else 0.0)
     if zero_line is not None:
         lo, hi = ax.get_ylim()
         left, right = ax.get_xlim()
@@ -75,14 +126,18 @@ def versus_stroke(datasets: list[Dataset], quantity: str, path: Path, title: str
         ax.set_ylim(lo, hi)
         ax.set_xlim(min(left, -1.0), max(right, 1.0))
     ax.axhline(0, color="#888888", linewidth=0.6)
-    ax.set_xlabel(_axis_label(quantity))
+    xlabel = axis_label(quantity)
+    if relative:
+        xlabel = xlabel.replace(" [", " from stroke 0 [", 1)
+    ax.set_xlabel(xlabel)
     ax.set_ylabel("wheel stroke [mm] (bump +)")
     _save(fig, ax, path)
+    return fig
 
 
 STEERING_AXES = {
-    "steer_angle": "tyre actual steer angle [deg] (+ = outer wheel of a right turn)",
-    "rack_stroke": "rack stroke [mm]",
+    "steer_angle": "tyre actual steer angle [deg] (toe-in +: a right turn for the left wheel)",
+    "rack_stroke": "rack stroke [mm] (inner tie-rod joint towards +X)",
 }
 
 
@@ -95,12 +150,12 @@ def camber_versus(datasets: list[Dataset], along: str, path: Path, title: str) -
         ax.plot(v[along][order], v["camber"][order], color=COLOURS[i % len(COLOURS)],
                 linestyle=STYLES[i % len(STYLES)], linewidth=1.4, label=label)
     ax.set_xlabel(STEERING_AXES[along])
-    ax.set_ylabel("camber angle to the body [deg]")
+    ax.set_ylabel("camber angle to the body [deg] (top outward +)")
     _save(fig, ax, path)
 
 
 def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: Path,
-                     half_track: float) -> list[str]:
+                     half_track: float, marks: list[Mark] = ()) -> list[str]:
     """The figures a chassis engineer looks at first; returns the file names written."""
     written = []
 
@@ -108,14 +163,22 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
         written.append(name)
         return folder / name
 
+    several_racks = len(_racks(datasets)) > 1
     versus_stroke(datasets, "toe_change", out("toe_change.png"),
-                  "Toe change versus wheel stroke (bump steer)")
+                  "Bump steer: toe change versus wheel stroke"
+                  + ("\n(each rack from its own toe at stroke 0)" if several_racks else ""),
+                  relative=several_racks, marks=marks)
     versus_stroke(datasets, "camber", out("camber.png"),
-                  "Camber versus wheel stroke", zero_line=half_track)
+                  "Camber versus wheel stroke", zero_line=half_track, marks=marks)
     camber_versus(steering, "steer_angle", out("camber_vs_steer.png"),
                   "Camber versus tyre steer angle (wheel stroke 0)")
     versus_stroke(datasets, "caster_trail", out("caster_trail.png"),
-                  "Caster trail versus wheel stroke")
+                  "Caster trail versus wheel stroke", marks=marks)
     versus_stroke(datasets, "roll_centre_height", out("roll_centre_height.png"),
-                  "Kinematic roll-centre height versus wheel stroke")
+                  "Kinematic roll-centre height versus wheel stroke", marks=marks)
+    shown = {"toe_change", "camber", "caster_trail", "roll_centre_height"}
+    for quantity in sorted({m.quantity for m in marks} - shown):
+        name = f"{quantity}.png"
+        versus_stroke(datasets, quantity, out(name),
+                      f"{quantity.replace('_', ' ').capitalize()} versus wheel stroke", marks=marks)
     return written

@@ -188,6 +188,24 @@ def write_solution(solution: Solution, folder: Path) -> None:
     _figures(solution, start, folder)
 
 
+def marks(solution: Solution) -> list[plots.Mark]:
+    """The problem's targets and hard limits, for the figures."""
+    problem, tr = solution.problem, solution.transcription
+    grid = problem.grid
+    out = []
+    for t, values in zip(problem.targets, tr.target_values, strict=True):
+        idx = t.selection.indices(grid)
+        out.append(plots.Mark(t.quantity, "target", grid.point_strokes[idx], grid.point_racks[idx],
+                              np.asarray(values, float)))
+    for c in problem.constraints:
+        idx = c.selection.indices(grid)
+        for kind, value in (("min", c.lower), ("max", c.upper)):
+            if value is not None:
+                out.append(plots.Mark(c.quantity, kind, grid.point_strokes[idx],
+                                      grid.point_racks[idx], np.full(len(idx), value)))
+    return out
+
+
 def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     problem = solution.problem
     racks = problem.grid.racks.tolist()
@@ -197,4 +215,4 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
         datasets.append(("solution", solution.reanalysis.values))
         steering.append(("solution", steering_sweep(solution.layout, racks, False).values))
     half_track = float(np.interp(0.0, start["wheel_stroke"], start["half_track"]))
-    plots.standard_figures(datasets, steering, folder, half_track)
+    plots.standard_figures(datasets, steering, folder, half_track, marks(solution))

@@ -74,6 +74,20 @@ def test_analyze_of_a_solution_does_not_replace_the_solve(tmp_path, files):
     assert not (out / "report.md").exists() and (out / "summary.md").exists()
 
 
+def test_relative_paths_match_their_own_results_again(tmp_path, files, monkeypatch):
+    # The README's own commands: relative input and output, run twice (and from a fresh
+    # clone, whose committed results were written elsewhere).
+    monkeypatch.chdir(tmp_path)
+    for _ in range(2):
+        assert run_cli(["analyze", "layout.yaml", "--stroke", "0", "--out", "results/r"])[0] == 0
+    moved = tmp_path / "clone"
+    moved.mkdir()
+    (tmp_path / "layout.yaml").rename(moved / "layout.yaml")
+    (tmp_path / "results").rename(moved / "results")
+    monkeypatch.chdir(moved)
+    assert run_cli(["analyze", "layout.yaml", "--stroke", "0", "--out", "results/r"])[0] == 0
+
+
 def test_same_command_same_input_replaces_another_input_does_not(tmp_path, files):
     layout, _ = files
     out = tmp_path / "res"
