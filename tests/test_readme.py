@@ -25,3 +25,11 @@ def test_readme_python_block_runs(block):
                          timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip()
+
+
+def test_the_weight_table_is_the_catalogue():
+    from dwbopt.characteristics.catalogue import QUANTITIES
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    for q in QUANTITIES:
+        assert f"| `{q.name}` | {q.unit} | {q.typical:g} | {1 / q.typical**2:g} |" in text, q.name
