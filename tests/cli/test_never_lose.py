@@ -134,16 +134,22 @@ def test_a_signal_during_start_up_and_imports_is_a_clean_stop(tmp_path, files, d
     assert not (tmp_path / "res").exists() and leftovers(tmp_path) == []
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("phase, complete", [("written", "old"), ("commit", "new"),
-                                             ("exchanged", "new")])
-def test_a_signal_in_the_commit_window_completes_or_leaves_the_commit(tmp_path, files, phase, complete):
-    layout, _ = files
+def rerun_with_hook(tmp_path: Path, layout: Path, hook: str):
+    """An earlier result in ``res``, then a run over it stopped by the test hook ``hook``:
+    (the folder, the earlier result's files, the stopped run)."""
     out = tmp_path / "res"
     assert run_cli(["analyze", str(layout), "--stroke", "0", "--out", str(out)])[0] == 0
     old = snapshot(out)
     r = dwbopt("analyze", str(layout), "--stroke", "0,10", "--out", str(out),
-               env={"DWBOPT_TEST_HOOK": f"{phase}:term"})
+               env={"DWBOPT_TEST_HOOK": hook})
+    return out, old, r
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("phase, complete", [("written", "old"), ("commit", "new"),
+                                             ("exchanged", "new")])
+def test_a_signal_in_the_commit_window_completes_or_leaves_the_commit(tmp_path, files, phase, complete):
+    out, old, r = rerun_with_hook(tmp_path, files[0], f"{phase}:term")
     assert r.returncode == 130, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
     if complete == "old":
@@ -157,12 +163,8 @@ def test_a_signal_in_the_commit_window_completes_or_leaves_the_commit(tmp_path, 
 @pytest.mark.slow
 @pytest.mark.parametrize("phase", ["written", "commit", "exchanged"])
 def test_a_killed_commit_leaves_old_or_new_and_the_next_run_cleans_up(tmp_path, files, phase):
-    layout, _ = files
-    out = tmp_path / "res"
-    assert run_cli(["analyze", str(layout), "--stroke", "0", "--out", str(out)])[0] == 0
-    old = snapshot(out)
-    r = dwbopt("analyze", str(layout), "--stroke", "0,10", "--out", str(out),
-               env={"DWBOPT_TEST_HOOK": f"{phase}:kill"})
+    layout = files[0]
+    out, old, r = rerun_with_hook(tmp_path, layout, f"{phase}:kill")
     assert r.returncode == -signal.SIGKILL
     now = snapshot(out)
     assert now == old or ("characteristics.csv" in now and len(now) == len(old))
