@@ -41,6 +41,7 @@ _API = {
     "design_values": "dwbopt.analysis.analyze",
     "steering_sweep": "dwbopt.analysis.analyze",
     "compare": "dwbopt.analysis.compare",
+    "sensitivity": "dwbopt.analysis.sensitivity",
     "Comparison": "dwbopt.analysis.compare",
     "transcribe": "dwbopt.nlp.transcription",
     "solve": "dwbopt.nlp.solution",

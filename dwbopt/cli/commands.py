@@ -90,6 +90,36 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     return 0
 
 
+def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
+                    quantities: list[str] | None, out: str | None, force: bool = False) -> int:
+    from ..analysis.sensitivity import sensitivity
+    from ..characteristics.catalogue import QUANTITY_NAMES
+    from ..errors import did_you_mean
+    from ..io.layout_file import read_layout
+    from ..report.sensitivity import write_sensitivity
+
+    for name in quantities or []:
+        if name not in QUANTITY_NAMES:
+            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
+                             f"{did_you_mean(name, QUANTITY_NAMES)}")
+    layout = read_layout(path)
+    grid = _grid(strokes, None, racks)
+    if grid.size > 1000:
+        raise InputError("command line", "--stroke/--rack", f"{grid.size} states; sensitivities "
+                         "are for a few states (at most 1000)")
+    with OutputFolder(_folder(out, f"{layout.name}-sensitivity"), "sensitivity", (path,),
+                      force) as output:
+        result = sensitivity(layout, grid, quantities)
+        with output.writing() as tmp:
+            write_sensitivity(result, tmp)
+    for k, name in enumerate(result.quantities):
+        top = ", ".join(f"{p} {v:+.3g}" for p, v in result.ranked(k, 0, 3))
+        print(f"  {name:<28s} {top}")
+    print(f"wrote {output.given}/ ({result.grid.size} states × {len(result.quantities)} quantities × "
+          f"{len(result.parameters)} parameters)")
+    return 0
+
+
 def _report_failure(source: object, solution) -> None:
     """One line on stderr: why a solve is not a result, and what binds."""
     named = [f"{b.label} ({b.detail})" for b in solution.binding]

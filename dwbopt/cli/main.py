@@ -47,6 +47,12 @@ def _study(args: argparse.Namespace) -> int:
     return commands.run_study(Path(args.file), args.out, args.force)
 
 
+def _sensitivity(args: argparse.Namespace) -> int:
+    quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
+    return commands.run_sensitivity(Path(args.file), parse_range(args.stroke, "--stroke"),
+                                    parse_range(args.rack, "--rack"), quantities, args.out, args.force)
+
+
 def _bench(args: argparse.Namespace) -> int:
     sizes = parse_range(args.sizes, "--sizes") if args.sizes else None
     return commands.run_bench(args.quick, args.out, args.states, args.budget, sizes, args.force)
@@ -86,6 +92,15 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("file", help="study YAML file (problems/mori2014_study.yaml)")
     st.set_defaults(func=_study)
 
+    se = sub.add_parser("sensitivity", help="exact derivatives of every characteristic with "
+                        "respect to every hardpoint coordinate")
+    se.add_argument("file", help="layout (or solution) YAML file")
+    se.add_argument("--stroke", default="0", help="wheel strokes in mm, a list or START:STOP:STEP "
+                    "(default 0)")
+    se.add_argument("--rack", default="0", help="rack strokes in mm (default 0)")
+    se.add_argument("--quantities", default=None, help="a comma list (default: all)")
+    se.set_defaults(func=_sensitivity)
+
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")
     b.add_argument("--quick", action="store_true", help="smaller sizes, under a minute")
     b.add_argument("--states", type=int, default=None, help="forward-analysis states (default 10000)")
@@ -95,13 +110,14 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_bench)
 
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
-                       (st, "results/<name>/"), (b, "results/bench/")):
+                       (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
+                       (b, "results/bench/")):
         p.add_argument("--out", default=None, help=f"output folder (default {default})")
         p.add_argument("--force", action="store_true", help=FORCE_HELP)
     return parser
 
 
-VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack")
+VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack")  # values that may start with '-' 
 
 
 def _join_negative_values(argv: list[str]) -> list[str]:

@@ -182,3 +182,22 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
         versus_stroke(datasets, quantity, out(name),
                       f"{quantity.replace('_', ' ').capitalize()} versus wheel stroke", marks=marks)
     return written
+
+
+def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path, title: str,
+             colour_label: str) -> Figure:
+    """A quantities × parameters map, diverging around 0, clipped at the 95th percentile of
+    the magnitudes (so that one huge entry does not wash out the rest)."""
+    finite = np.where(np.isfinite(matrix), matrix, 0.0)
+    scale = float(np.percentile(np.abs(finite), 95)) or 1.0
+    fig = Figure(figsize=(max(8.0, 0.28 * len(columns) + 3), max(4.0, 0.3 * len(rows) + 2)), dpi=110,
+                 layout="constrained")
+    ax = fig.add_subplot(1, 1, 1)
+    image = ax.imshow(np.clip(finite, -scale, scale), cmap="RdBu_r", vmin=-scale, vmax=scale,
+                      aspect="auto")
+    ax.set_xticks(range(len(columns)), columns, rotation=90, fontsize=7)
+    ax.set_yticks(range(len(rows)), rows, fontsize=8)
+    ax.set_title(title)
+    fig.colorbar(image, ax=ax, label=colour_label)
+    fig.savefig(path)
+    return fig

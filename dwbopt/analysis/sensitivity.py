@@ -1,0 +1,100 @@
+"""Exact sensitivities: the derivative of every characteristic with respect to every hardpoint
+coordinate and wheel datum, at states of fixed wheel stroke and rack stroke.
+
+A state is the solution q(p) of h(p, q) = [loop closures; Z_W − Z_W0 − s] = 0 for the given
+stroke s and rack.  By the implicit function theorem dq/dp = −(∂h/∂q)⁻¹ ∂h/∂p, so for a
+characteristic c(p, q)
+
+    dc/dp = ∂c/∂p + ∂c/∂q · dq/dp,
+
+all from the same CasADi model as the analysis (the derivative characteristics, themselves
+implicit derivatives along the stroke, are differentiated through exactly): no finite
+differences.  Angles in the parameter vector are radians; the sensitivities to static toe and
+camber are given per degree.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..characteristics.catalogue import BY_NAME, QUANTITY_NAMES
+from ..characteristics.corner import characteristic_exprs
+from ..model import kinematics as km
+from ..model.layout import Layout
+from ..model.parameters import AXES, CORNER
+from ..problem.grid import Grid
+from .analyze import analyze, require_assembled
+
+
+def parameter_names() -> list[str]:
+    """Every entry of the parameter vector: ``point.axis`` and the wheel data."""
+    return [f"{f.name}.{a}" if f.size == 3 else f.name for f in CORNER.fields
+            for a in (AXES if f.size == 3 else ("",))]
+
+
+def parameter_units() -> list[str]:
+    """The unit each sensitivity is "per": mm for lengths, deg for the static angles."""
+    return ["deg" if f.unit == "rad" else "mm" for f in CORNER.fields for _ in range(f.size)]
+
+
+@lru_cache(maxsize=1)
+def sensitivity_function() -> ca.Function:
+    """(p, q, x_rs) → (the characteristics, their total derivatives d/dp with the wheel stroke
+    and rack held), in ``QUANTITY_NAMES`` order."""
+    p, q, rack = km.symbols()
+    exprs = characteristic_exprs(p, q, rack)
+    values = ca.vertcat(*[exprs[name] for name in QUANTITY_NAMES])
+    state = ca.vertcat(km.loop_closures(p, q, rack), km.wheel_stroke(p, q, rack))
+    dq_dp = -ca.solve(ca.jacobian(state, q), ca.jacobian(state, p))
+    total = ca.jacobian(values, p) + ca.jacobian(values, q) @ dq_dp
+    return ca.Function("sensitivity", [p, q, rack], [values, total], ["p", "q", "rack"],
+                       ["values", "dvalues_dp"])
+
+
+@dataclass
+class Sensitivity:
+    """``d[k, i, j]``: d quantity k / d parameter j at state i (per mm, or per deg)."""
+
+    layout: Layout
+    grid: Grid
+    quantities: list[str]
+    parameters: list[str]
+    units: list[str]          # per parameter: "mm" or "deg"
+    values: np.ndarray        # quantity × state
+    d: np.ndarray             # quantity × state × parameter
+
+    def unit(self, k: int, j: int) -> str:
+        """E.g. "deg/mm" for d camber / d coordinate."""
+        q = BY_NAME[self.quantities[k]].unit_text or "1"
+        return f"{q}/{self.units[j]}"
+
+    def ranked(self, k: int, i: int, top: int = 5) -> list[tuple[str, float]]:
+        """The ``top`` largest influences on quantity k at state i (finite ones only)."""
+        row = self.d[k, i]
+        order = [j for j in np.argsort(-np.abs(row)) if np.isfinite(row[j])][:top]
+        return [(self.parameters[j], float(row[j])) for j in order]
+
+
+def sensitivity(layout: Layout, grid: Grid | None = None,
+                quantities: list[str] | None = None) -> Sensitivity:
+    """Exact sensitivities at every point of ``grid`` (default: the design position)."""
+    grid = grid or Grid([0.0], [0.0])
+    analysis = analyze(layout, grid)
+    require_assembled(analysis)
+    names = list(quantities or QUANTITY_NAMES)
+    rows = [QUANTITY_NAMES.index(n) for n in names]
+    f = sensitivity_function()
+    values = np.empty((len(names), grid.size))
+    d = np.empty((len(names), grid.size, CORNER.size))
+    per_degree = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units()])
+    params = layout.params()
+    for i in range(grid.size):
+        v, dv = f(params, analysis.q[:, i], analysis.rack[i])
+        values[:, i] = np.asarray(v).ravel()[rows]
+        d[:, i, :] = np.asarray(dv)[rows] * per_degree
+    return Sensitivity(layout, grid, names, parameter_names(), parameter_units(), values, d)
