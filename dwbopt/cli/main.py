@@ -117,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack")  # values that may start with '-' 
+VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack")  # values that may start with '-'
 
 
 def _join_negative_values(argv: list[str]) -> list[str]:
