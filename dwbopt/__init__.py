@@ -43,7 +43,7 @@ _API = {
     "compare": "dwbopt.analysis.compare",
     "sensitivity": "dwbopt.analysis.sensitivity",
     "Comparison": "dwbopt.analysis.compare",
-    "transcribe": "dwbopt.nlp.transcription",
+    "transcribe": "dwbopt.nlp.structured",
     "solve": "dwbopt.nlp.solution",
     "Solution": "dwbopt.nlp.solution",
     "Study": "dwbopt.studies.offset_caster",

@@ -8,7 +8,9 @@ Everything is measured in one run, on the same machine, and reported as ratios:
 2. the design solve of the flagship problem: IPOPT with exact derivatives against scipy's
    differential evolution and Nelder-Mead on the same objective and constraints, each
    calling dwbopt's closed-form analysis;
-3. scaling of IPOPT's solve time with the number of wheel-stroke grid points;
+3. scaling of build and solve time with the number of wheel-stroke grid points, dwbopt's
+   structured construction beside the expanded baseline; multistart throughput with one
+   built solver;
 4. CasADi options (SX/MX, expand, JIT, exact Hessian/limited memory) on the flagship.
 
 Benchmarks are not tests: numbers vary with the machine and its load.  Median of repeats.
@@ -33,7 +35,8 @@ from ..io.problem_file import read_problem
 from ..io.result_folder import OutputFolder
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
-from ..nlp.transcription import transcribe
+from ..nlp.structured import transcribe
+from ..nlp.transcription import transcribe_expanded
 from ..problem.problem import Problem
 from .baselines import PaperNewton, root_solve_state
 from .blackbox import BlackBoxObjective
@@ -177,19 +180,31 @@ def regridded_problem(problem: Problem, n_strokes: int) -> Problem:
     return problem.regrid(strokes=np.linspace(-60.0, 60.0, n_strokes))
 
 
-def bench_scaling(sizes: list[int]) -> dict:
+def _timed_solve(construct, problem: Problem) -> tuple[float, object]:
+    t0 = time.perf_counter()
+    tr = construct(problem)
+    solver = make_solver(tr)
+    build = time.perf_counter() - t0
+    return build, solve_transcription(tr, solver)
+
+
+def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
+    """Build and solve time of the structured construction and of the expanded baseline (up
+    to ``expanded_up_to`` wheel strokes, beyond which it takes minutes) per grid size."""
     flagship = read_problem(example(FLAGSHIP))
     rows = []
     for n in sizes:
         problem = regridded_problem(flagship, n)
-        t0 = time.perf_counter()
-        tr = transcribe(problem)
-        solver = make_solver(tr)
-        build = time.perf_counter() - t0
-        result = solve_transcription(tr, solver)
-        rows.append({"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
-                     "iterations": result.iterations, "build_s": build, "status": result.status,
-                     "objective": result.objective})
+        build, result = _timed_solve(transcribe, problem)
+        row = {"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
+               "iterations": result.iterations, "build_s": build, "status": result.status,
+               "objective": result.objective}
+        if n <= expanded_up_to:
+            build_e, result_e = _timed_solve(transcribe_expanded, problem)
+            row.update({"expanded_build_s": build_e, "expanded_seconds": result_e.solver_seconds,
+                        "expanded_objective": result_e.objective,
+                        "expanded_iterations": result_e.iterations})
+        rows.append(row)
     pts = np.array([r["points"] for r in rows], float)
     secs = np.array([r["seconds"] for r in rows])
     per_iter = secs / np.array([max(1, r["iterations"]) for r in rows])
@@ -197,8 +212,40 @@ def bench_scaling(sizes: list[int]) -> dict:
     exponent_iter = float(np.polyfit(np.log(pts), np.log(per_iter), 1)[0]) if len(rows) > 1 else math.nan
     return {"points": pts.astype(int).tolist(), "seconds": secs.tolist(),
             "iterations": [r["iterations"] for r in rows], "build_s": [r["build_s"] for r in rows],
-            "status": [r["status"] for r in rows], "exponent": exponent,
-            "exponent_per_iteration": exponent_iter}
+            "status": [r["status"] for r in rows], "objective": [r["objective"] for r in rows],
+            "expanded_build_s": [r.get("expanded_build_s") for r in rows],
+            "expanded_seconds": [r.get("expanded_seconds") for r in rows],
+            "expanded_objective": [r.get("expanded_objective") for r in rows],
+            "expanded_iterations": [r.get("expanded_iterations") for r in rows],
+            "exponent": exponent, "exponent_per_iteration": exponent_iter}
+
+
+def bench_multistart(n_starts: int, seed: int = 0) -> dict:
+    """Flagship solves per second from scrambled-Sobol starts inside the packaging box, with
+    one built solver (the structured construction's parameters make that possible)."""
+    import dataclasses
+
+    from scipy.stats import qmc
+
+    problem = read_problem(example(FLAGSHIP))
+    t0 = time.perf_counter()
+    tr = transcribe(problem)
+    solver = make_solver(tr)
+    build = time.perf_counter() - t0
+    lo, hi = tr.lbx[:tr.n_free], tr.ubx[:tr.n_free]
+    starts = qmc.scale(qmc.Sobol(tr.n_free, scramble=True, seed=seed).random(n_starts), lo, hi)
+    objectives, converged = [], 0
+    t0 = time.perf_counter()
+    for start in starts:
+        x0 = tr.x0.copy()
+        x0[:tr.n_free] = start
+        result = solve_transcription(dataclasses.replace(tr, x0=x0), solver)
+        objectives.append(result.objective)
+        converged += result.success
+    seconds = time.perf_counter() - t0
+    return {"starts": n_starts, "seconds": seconds, "solves_per_s": n_starts / seconds,
+            "build_s": build, "converged": converged,
+            "best_objective": float(min(objectives)), "worst_objective": float(max(objectives))}
 
 
 OPTION_SETS = {
@@ -212,7 +259,7 @@ OPTION_SETS = {
 
 def bench_options(repeats: int = 3, jit: bool = True) -> dict:
     problem = read_problem(example(FLAGSHIP))
-    tr = transcribe(problem)
+    tr = transcribe_expanded(problem)
     out = {}
     for name, spec in OPTION_SETS.items():
         if spec.get("jit") and not compiler_available():
@@ -288,13 +335,27 @@ def bench_markdown(data: dict) -> str:
         lines.append(f"| {label} | {d[f'{key}_s']:.2f} | {_fmt(d[f'{key}_objective'], 5)} | "
                      f"{_fmt(d[f'{key}_violation'])} | {d[f'{key}_evaluations']} | {ratio} |")
     lines += ["", "## Scaling with the grid (flagship problem, × 3 rack strokes)", "",
-              "| wheel strokes | solver time [s] | iterations | model build [s] | status |",
-              "|---:|---:|---:|---:|---|"]
+              "Structured construction (dwbopt's: per-point derivative blocks assembled by index "
+              "gathers) beside the expanded baseline (the whole NLP expanded and differentiated by "
+              "CasADi), in one run.", "",
+              "| wheel strokes | build [s] | solve [s] | iterations | baseline build [s] | "
+              "baseline solve [s] | build speed-up | same optimum | status |",
+              "|---:|---:|---:|---:|---:|---:|---:|---|---|"]
     for i, n in enumerate(s["points"]):
-        lines.append(f"| {n} | {s['seconds'][i]:.3f} | {s['iterations'][i]} | {s['build_s'][i]:.2f} | "
-                     f"{s['status'][i]} |")
+        eb, es, eo = s["expanded_build_s"][i], s["expanded_seconds"][i], s["expanded_objective"][i]
+        base = (f"{eb:.2f} | {es:.3f} | ×{eb / s['build_s'][i]:.0f} | "
+                f"{'yes' if abs(eo - s['objective'][i]) <= 1e-9 * max(1, abs(eo)) else 'no'}"
+                if eb is not None else "— | — | — | —")
+        lines.append(f"| {n} | {s['build_s'][i]:.2f} | {s['seconds'][i]:.3f} | {s['iterations'][i]} | "
+                     f"{base} | {s['status'][i]} |")
+    ms = data["multistart"]
     lines += ["", f"Fitted exponent of solver time versus grid size: **{s['exponent']:.2f}** "
               f"(per iteration: {s['exponent_per_iteration']:.2f}).", "",
+              "## Multistart with one built solver (flagship problem)", "",
+              f"{ms['starts']} scrambled-Sobol starts inside the packaging box: "
+              f"**{ms['solves_per_s']:.1f} solves per second** on one core ({ms['seconds']:.2f} s, "
+              f"solver built once in {ms['build_s']:.2f} s); {ms['converged']} converged, objectives "
+              f"{ms['best_objective']:.6g} to {ms['worst_objective']:.6g}.", "",
               "## CasADi options (flagship problem)", "",
               "| option set | build [s] | solve [s] | iterations | objective | status |",
               "|---|---:|---:|---:|---:|---|"]
@@ -325,10 +386,12 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         design = bench_design(budget)
         print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
         scaling = bench_scaling(sizes)
+        print("dwbopt bench: multistart with one built solver ...", flush=True)
+        multistart = bench_multistart(16 if quick else 128)
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "design": design, "scaling": scaling, "options": options}
+                "design": design, "scaling": scaling, "multistart": multistart, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")
     print(bench_markdown(data))

@@ -150,7 +150,7 @@ def _progress(quiet: bool):
 def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False) -> int:
     from ..io.problem_file import read_problem
     from ..nlp.solution import solve_transcription
-    from ..nlp.transcription import transcribe
+    from ..nlp.structured import transcribe
     from ..report.solve import write_solution
 
     problem = read_problem(path)

@@ -62,17 +62,22 @@ def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
                       for lo, hi in zip(lb, ub, strict=True)])
     nlp = {"x": ca.vertcat(tr.nlp["x"], slack), "f": ca.sum1(slack / ca.DM(scale)),
            "g": ca.vertcat(g_eq, g_c + slack, g_c - slack)}
+    has_p = "p" in tr.nlp
+    if has_p:
+        nlp["p"] = tr.nlp["p"]
+    p_arg = {"p": tr.p0} if has_p else {}
     opts = {"expand": True, "print_time": False, "error_on_fail": False}
     opts.update(ipopt_options(tr.problem.solver))
     solver = ca.nlpsol("dwbopt_elastic", "ipopt", nlp, opts)
-    g0 = np.asarray(ca.Function("g_c", [tr.nlp["x"]], [g_c])(tr.x0)).ravel()
+    inputs = [tr.nlp["x"]] + ([tr.nlp["p"]] if has_p else [])
+    g0 = np.asarray(ca.Function("g_c", inputs, [g_c])(tr.x0, *([tr.p0] if has_p else []))).ravel()
     s0 = np.maximum(0.0, np.maximum(lb - g0, g0 - ub))
     with interrupts.deferred():
         sol = solver(x0=np.concatenate([tr.x0, s0]),
                      lbx=np.concatenate([tr.lbx, np.zeros(n_c)]),
                      ubx=np.concatenate([tr.ubx, np.full(n_c, np.inf)]),
                      lbg=np.concatenate([tr.lbg[:first], lb, np.full(n_c, -np.inf)]),
-                     ubg=np.concatenate([tr.ubg[:first], np.full(n_c, np.inf), ub]))
+                     ubg=np.concatenate([tr.ubg[:first], np.full(n_c, np.inf), ub]), **p_arg)
     status = solver.stats().get("return_status", "unknown")
     x = np.asarray(sol["x"]).ravel()[:tr.n_variables]
     problem = tr.problem

@@ -97,6 +97,8 @@ def make_solver(tr: Transcription, expand: bool = True,
     violation)`` is called after every iteration when given.  The iteration callback also
     lets a signal stop the solve at the next iteration."""
     opts = {"expand": expand, "print_time": False, "error_on_fail": False}
+    if tr.derivatives:  # structured: the derivatives come ready, nothing to expand
+        opts.update({"expand": False, **tr.derivatives})
     opts.update(ipopt_options(tr.problem.solver))
     monitor = IterationMonitor(tr, progress)
     opts["iteration_callback"] = monitor

@@ -24,7 +24,8 @@ from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, ranked
-from .transcription import ROW, Transcription, transcribe
+from .structured import transcribe
+from .transcription import ROW, Transcription
 
 #: The largest difference allowed between the NLP's values and the closed-form re-analysis.
 RECHECK_TOL = 1e-6
@@ -122,7 +123,8 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     t0 = time.perf_counter()
     # A signal during the iterations stops IPOPT at the next one and is raised on leaving.
     with interrupts.deferred():
-        sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
+        sol = solver(x0=tr.x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg,
+                     **({"p": tr.p0} if tr.p0 is not None else {}))
     solver_seconds = time.perf_counter() - t0
     stats = solver.stats()
     status = stats.get("return_status", "unknown")

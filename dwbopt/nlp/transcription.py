@@ -77,6 +77,8 @@ class Transcription:
     n_free: int
     values: ca.Function     # x → (n_outputs × N) per-point outputs at x
     params: ca.Function     # x → full parameter vector p
+    p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
+    derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as 3 × N)."""
@@ -127,11 +129,9 @@ def target_values(problem: Problem) -> list[np.ndarray]:
     return out
 
 
-def transcribe(problem: Problem) -> Transcription:
-    """The NLP of ``problem``: variables, objective, constraint rows and bounds."""
-    grid = problem.grid
-    n_free, n = len(problem.free), grid.size
-    x = ca.MX.sym("x", n_free + 3 * n)
+def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX]:
+    """(every point's outputs of :func:`point_function`, the model's parameter vector) at x."""
+    n_free, n = len(problem.free), problem.grid.size
     base = problem.start.params()
     select = np.zeros((CORNER.size, n_free))
     for j, f in enumerate(problem.free):
@@ -139,7 +139,23 @@ def transcribe(problem: Problem) -> Transcription:
         base[f.index] = 0.0
     p = ca.DM(base) + ca.DM(select) @ x[:n_free]
     q = ca.reshape(x[n_free:], 3, n)
-    out = point_function().map(n)(p, q, ca.DM(grid.point_racks).T)
+    return point_function().map(n)(p, q, ca.DM(problem.grid.point_racks).T), p
+
+
+def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Function]:
+    """x → every point's outputs, and x → the model's parameter vector."""
+    out, p = _grid_outputs(problem, x)
+    return ca.Function("grid_values", [x], [out]), ca.Function("params", [x], [p])
+
+
+def transcribe_expanded(problem: Problem) -> Transcription:
+    """The NLP of ``problem`` built whole, for CasADi to expand and differentiate: the
+    baseline of the structured construction (:func:`dwbopt.nlp.structured.transcribe`), kept
+    for the bench and as a cross-check."""
+    grid = problem.grid
+    n_free, n = len(problem.free), grid.size
+    x = ca.MX.sym("x", n_free + 3 * n)
+    out, p = _grid_outputs(problem, x)
 
     g_parts, lbg, ubg, rows = [], [], [], []
     blocks: dict[str, slice] = {}

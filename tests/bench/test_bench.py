@@ -31,6 +31,11 @@ def test_quick_bench_on_a_tiny_size(tmp_path):
     # A black-box search never beats the optimum IPOPT certifies (beyond the 1e-4 tolerance).
     assert d["de_objective"] >= d["ipopt_objective"] * 0.99 or d["de_violation"] > 0
     assert s["points"] == [13, 25] and len(s["seconds"]) == 2 and s["exponent"] == s["exponent"]
+    # The structured construction and the expanded baseline find the same optimum.
+    for got, want in zip(s["objective"], s["expanded_objective"], strict=True):
+        assert got == pytest.approx(want, rel=1e-9)
+    ms = data["multistart"]
+    assert ms["solves_per_s"] > 0 and ms["converged"] >= 1
     for key in ("cpu", "cores", "python", "casadi"):
         assert data["machine"][key]
     assert "Forward analysis" in (out / "bench.md").read_text()

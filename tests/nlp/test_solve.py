@@ -12,7 +12,7 @@ from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
 from dwbopt.io.problem_file import read_problem
 from dwbopt.nlp.solution import solve, solve_transcription
-from dwbopt.nlp.transcription import transcribe
+from dwbopt.nlp.structured import transcribe
 
 from ..helpers import write_file
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from dwbopt.analysis.analyze import analyze
-from dwbopt.nlp.transcription import ROW, target_values, transcribe
+from dwbopt.nlp.structured import transcribe
+from dwbopt.nlp.transcription import ROW, target_values, transcribe_expanded
 from dwbopt.problem.grid import Grid
 from dwbopt.problem.problem import (
     Constraint,
@@ -29,8 +30,9 @@ def problem(offset, zero_offset) -> Problem:
                      Constraint("toe_change", Selection(rack=0), upper=0.5)))
 
 
-def test_sizes_and_row_blocks(problem):
-    tr = transcribe(problem)
+@pytest.mark.parametrize("construct", [transcribe, transcribe_expanded])
+def test_sizes_and_row_blocks(problem, construct):
+    tr = construct(problem)
     n = problem.grid.size
     assert tr.n_variables == 2 + 3 * n and tr.nlp["x"].shape == (tr.n_variables, 1)
     assert tr.n_constraints == 3 * n + 2 + 5 == tr.nlp["g"].shape[0] == len(tr.rows)
@@ -53,8 +55,9 @@ def test_sizes_and_row_blocks(problem):
     assert tr.lbx[:2].tolist() == [-50, 280] and tr.ubx[:2].tolist() == [0, 330]
 
 
-def test_the_start_point_closes_the_loops_and_matches_the_analysis(problem):
-    tr = transcribe(problem)
+@pytest.mark.parametrize("construct", [transcribe, transcribe_expanded])
+def test_the_start_point_closes_the_loops_and_matches_the_analysis(problem, construct):
+    tr = construct(problem)
     start = analyze(problem.start, problem.grid)
     free, q = tr.split(tr.x0)
     assert free.tolist() == problem.start_values().tolist()

@@ -1,0 +1,239 @@
+"""The design NLP with structured derivatives: its set-up does not grow with the grid.
+
+Every grid point couples only the free coordinates ``pf`` and its own state angles ``q_j``.
+The points are grouped by what they need (closures and stroke only; plus the quantities of
+their targets and hard constraints).  For each group, small SX functions of
+``(pf, q_j, point data)`` give the point's rows of g, its dense Jacobian, its share of the
+objective and of its gradient, and its share of the Lagrangian's Hessian in three blocks
+(pf–pf, pf–q_j, q_j–q_j).  Mapped over the group's points, they are assembled into IPOPT's
+sparse Jacobian and Hessian by index gathers whose sparsity is known in advance, and handed to
+``nlpsol`` as its ``grad_f``, ``jac_g`` and ``hess_lag``: no expansion of the whole NLP and no
+sparsity detection.
+
+The base layout and every point's data (rack, stroke, target values and weights) are NLP
+parameters, so one built solver serves every solve of the same structure (other starts, other
+targets, other layouts with the same free coordinates).  The rows of g are in the same order,
+with the same named blocks, as :mod:`dwbopt.nlp.transcription`'s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..characteristics.corner import characteristic_exprs
+from ..model import kinematics as km
+from ..model.parameters import CORNER
+from ..problem.problem import Problem
+from .transcription import (
+    STATE_BOX,
+    ConstraintRow,
+    Transcription,
+    grid_values_function,
+    initial_states,
+    target_values,
+)
+
+#: How the per-point functions are mapped over a group.  (CasADi's "thread" map was 3-4×
+#: slower here: it starts a thread per point.)
+PARALLEL = "serial"
+
+
+@dataclass
+class _Point:
+    rows: list[int]          # global rows of g: kingpin, tie rod, stroke, then constraints
+    constrained: list[str]   # the quantities of its constraint rows
+    targets: list[tuple[str, float, float]]   # (quantity, target value, weight factor)
+
+
+def _points(problem: Problem) -> tuple[list[_Point], list[ConstraintRow], dict[str, slice],
+                                        np.ndarray, np.ndarray]:
+    """Every point's rows and targets, the row labels, the named blocks and the bounds of g."""
+    grid = problem.grid
+    n = grid.size
+    points = [_Point([j, n + j, 2 * n + j], [], []) for j in range(n)]
+    rows, lbg, ubg = [], [], []
+    blocks: dict[str, slice] = {}
+    for k, (block, kind, what) in enumerate((("kingpin_loop", "closure", "kingpin loop"),
+                                             ("tie_rod_loop", "closure", "tie-rod loop"),
+                                             ("stroke", "stroke", "wheel stroke"))):
+        blocks[block] = slice(k * n, (k + 1) * n)
+        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
+    lbg += [0.0] * (3 * n)
+    ubg += [0.0] * (3 * n)
+    for i, c in enumerate(problem.constraints):
+        start = len(rows)
+        for j in c.selection.indices(grid):
+            points[j].rows.append(len(rows))
+            points[j].constrained.append(c.quantity)
+            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
+            lbg.append(-np.inf if c.lower is None else c.lower)
+            ubg.append(np.inf if c.upper is None else c.upper)
+        blocks[f"constraints.{i}"] = slice(start, len(rows))
+    for t, values in zip(problem.targets, target_values(problem), strict=True):
+        idx = t.selection.indices(grid)
+        factor = t.factor(len(idx), problem.normalise)
+        for k, j in enumerate(idx):
+            points[j].targets.append((t.quantity, float(values[k]), factor))
+    return points, rows, blocks, np.array(lbg), np.array(ubg)
+
+
+@dataclass
+class _Group:
+    """Points that need the same rows and targets, and their mapped functions."""
+
+    points: np.ndarray
+    constrained: tuple[str, ...]
+    targets: tuple[str, ...]
+    g: ca.Function
+    grad: ca.Function
+    jac: ca.Function
+    hess: ca.Function
+
+
+def _group_functions(problem: Problem, constrained: tuple[str, ...], targets: tuple[str, ...],
+                     n_points: int):
+    nf = len(problem.free)
+    pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", 3), ca.SX.sym("base", CORNER.size)
+    nt = len(targets)
+    data = ca.SX.sym("d", 2 + 2 * nt)     # rack, stroke, target values, weight factors
+    rack, stroke, tv, fac = data[0], data[1], data[2:2 + nt], data[2 + nt:]
+    keep = np.ones(CORNER.size)
+    select = np.zeros((CORNER.size, nf))
+    for j, f in enumerate(problem.free):
+        keep[f.index] = 0.0
+        select[f.index, j] = 1.0
+    p = base * ca.DM(keep) + ca.DM(select) @ pf
+    exprs = characteristic_exprs(p, q, rack)
+    closures = km.loop_closures(p, q, rack)
+    g = ca.vertcat(closures, exprs["wheel_stroke"] - stroke, *[exprs[c] for c in constrained])
+    f = ca.SX(0)
+    for k, name in enumerate(targets):
+        f += fac[k] * (exprs[name] - tv[k]) ** 2
+    z = ca.vertcat(pf, q)
+    sigma, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", g.numel())
+    hess = ca.hessian(sigma * f + ca.dot(lam, g), z)[0]
+    grad = ca.gradient(f, z)
+    args, names = [pf, q, base, data], ["pf", "q", "base", "d"]
+    g_fn = ca.Function("point_g", args, [g], names, ["g"])
+    grad_fn = ca.Function("point_grad", args, [f, grad[:nf], grad[nf:]], names, ["f", "gp", "gq"])
+    jac_fn = ca.Function("point_jac", args, [g, ca.jacobian(g, z)], names, ["g", "J"])
+    hess_fn = ca.Function("point_hess", [*args, sigma, lam], [hess[:nf, :nf], hess[:nf, nf:],
+                                                        hess[nf:, nf:]],
+                          [*names, "sigma", "lam"], ["Hpp", "Hpq", "Hqq"])
+    # Shared inputs (pf, base, sigma) are broadcast; the sums over the points are reductions.
+    return (g_fn.map("g_map", PARALLEL, n_points, [0, 2], []),
+            grad_fn.map("grad_map", PARALLEL, n_points, [0, 2], [0, 1]),
+            jac_fn.map("jac_map", PARALLEL, n_points, [0, 2], []),
+            hess_fn.map("hess_map", PARALLEL, n_points, [0, 2, 4], [0]))
+
+
+def transcribe(problem: Problem) -> Transcription:
+    """The NLP of ``problem`` with structured derivatives (see the module's text)."""
+    grid = problem.grid
+    n, nf = grid.size, len(problem.free)
+    nx = nf + 3 * n
+    points, rows, blocks, lbg, ubg = _points(problem)
+    m = len(rows)
+
+    keys: dict[tuple, list[int]] = {}
+    for j, pt in enumerate(points):
+        keys.setdefault((tuple(pt.constrained), tuple(t[0] for t in pt.targets)), []).append(j)
+    groups = []
+    for (constrained, targets), members in keys.items():
+        fns = _group_functions(problem, constrained, targets, len(members))
+        groups.append(_Group(np.array(members), constrained, targets, *fns))
+
+    # Parameters: the base layout, then each group's point data, column by column.
+    data_values = []
+    for grp in groups:
+        d = np.array([[grid.point_racks[j], grid.point_strokes[j]]
+                      + [t[1] for t in points[j].targets] + [t[2] for t in points[j].targets]
+                      for j in grp.points]).T
+        data_values.append(d)
+    sizes = [d.size for d in data_values]
+    p = ca.MX.sym("p", CORNER.size + sum(sizes))
+    x = ca.MX.sym("x", nx)
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", m)
+    pf, qs = x[:nf], ca.reshape(x[nf:], 3, n)
+    base = p[:CORNER.size]
+
+    offset = CORNER.size
+    g_parts, g_rows = [], []
+    f_total, grad_p = 0, 0
+    grad_q, grad_q_at = [], []
+    jac_nz, jac_r, jac_c = [], [], []
+    hpp, hpq, hqq = 0, [], []
+    hpq_r, hpq_c, hqq_r, hqq_c = [], [], [], []
+    iu, ju = np.triu_indices(3)
+    for grp, size, d in zip(groups, sizes, data_values, strict=True):
+        n_g, m_g = len(grp.points), 3 + len(grp.constrained)
+        data = ca.reshape(p[offset:offset + size], d.shape[0], n_g)
+        offset += size
+        q = qs[:, grp.points.tolist()]
+        row_ids = np.array([points[j].rows for j in grp.points]).T        # m_g × n_g
+        q_cols = nf + 3 * grp.points[None, :] + np.arange(3)[:, None]     # 3 × n_g
+
+        g_parts.append(ca.vec(grp.g(pf, q, base, data)))
+        g_rows.append(row_ids.T.ravel())
+
+        f, gp, gq = grp.grad(pf, q, base, data)
+        f_total += f
+        grad_p += gp
+        grad_q.append(ca.vec(gq))
+        grad_q_at.append(q_cols.T.ravel())
+
+        _, jac = grp.jac(pf, q, base, data)       # m_g × (nz·n_g), point k in columns k·nz…
+        jac_nz.append(ca.vec(jac))
+        nz = nf + 3
+        cols = np.concatenate([np.repeat(np.arange(nf)[:, None], n_g, 1), q_cols])  # nz × n_g
+        jac_r.append(np.broadcast_to(row_ids[:, None, :], (m_g, nz, n_g)).transpose(2, 1, 0).ravel())
+        jac_c.append(np.broadcast_to(cols[None, :, :], (m_g, nz, n_g)).transpose(2, 1, 0).ravel())
+
+        lam = ca.reshape(lam_g[row_ids.T.ravel().tolist()], m_g, n_g)
+        h_pp, h_pq, h_qq = grp.hess(pf, q, base, data, lam_f, lam)
+        hpp += h_pp
+        hpq.append(ca.vec(h_pq))                  # nf × (3·n_g)
+        hpq_r.append(np.tile(np.arange(nf), 3 * n_g))
+        hpq_c.append(np.repeat(q_cols.T.ravel(), nf))
+        # Upper triangles of the 3 × 3 blocks, picked from vec(h_qq) in one gather.
+        pick = ((3 * np.arange(n_g)[:, None] + ju[None, :]) * 3 + iu[None, :]).ravel()
+        hqq.append(ca.vec(h_qq)[pick.tolist()])
+        hqq_r.append(q_cols[iu].T.ravel())
+        hqq_c.append(q_cols[ju].T.ravel())
+
+    order = np.argsort(np.concatenate(g_rows), kind="stable")
+    g = ca.vertcat(*g_parts)[order.tolist()]
+    grad_q_order = np.argsort(np.concatenate(grad_q_at) - nf, kind="stable")
+    grad = ca.vertcat(grad_p, ca.vertcat(*grad_q)[grad_q_order.tolist()])
+
+    rows_j, cols_j = np.concatenate(jac_r), np.concatenate(jac_c)
+    perm = np.lexsort((rows_j, cols_j))
+    jac_sp = ca.Sparsity.triplet(m, nx, rows_j[perm].tolist(), cols_j[perm].tolist())
+    jac_g = ca.MX(jac_sp, ca.vertcat(*jac_nz)[perm.tolist()])
+
+    iu_p, ju_p = np.triu_indices(nf)
+    h_vals = [ca.vec(hpp)[(ju_p * nf + iu_p).tolist()], *hpq, *hqq]
+    h_r = np.concatenate([iu_p, *hpq_r, *hqq_r])
+    h_c = np.concatenate([ju_p, *hpq_c, *hqq_c])
+    perm_h = np.lexsort((h_r, h_c))
+    hess_sp = ca.Sparsity.triplet(nx, nx, h_r[perm_h].tolist(), h_c[perm_h].tolist())
+    hess = ca.MX(hess_sp, ca.vertcat(*h_vals)[perm_h.tolist()])
+
+    derivatives = {
+        "grad_f": ca.Function("nlp_grad_f", [x, p], [f_total, grad], ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("nlp_jac_g", [x, p], [g, jac_g], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
+                                ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
+    }
+    q0 = initial_states(problem)
+    x0 = np.concatenate([problem.start_values(), q0.T.ravel()])
+    lbx = np.concatenate([[f.lower for f in problem.free], (q0 - STATE_BOX).T.ravel()])
+    ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
+    p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
+    values, params = grid_values_function(problem, x)
+    return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, lbg, ubg,
+                         rows, blocks, [np.array(v) for v in target_values(problem)], nf,
+                         values, params, p0=p0, derivatives=derivatives)
