@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -39,3 +40,8 @@ def perturbed(layout: Layout, seed: int, spread: float = 12.0) -> Layout:
 @pytest.fixture(scope="session")
 def random_layouts(offset: Layout) -> list[Layout]:
     return [perturbed(offset, seed) for seed in range(4)]
+
+
+# The tests solve many problem structures once each: compiling each (seconds) would only slow
+# them down.  The compile cache has its own test (tests/nlp/test_compiled.py).
+os.environ.setdefault("DWBOPT_NO_COMPILE", "1")

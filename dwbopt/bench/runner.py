@@ -18,10 +18,12 @@ Benchmarks are not tests: numbers vary with the machine and its load.  Median of
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
 import platform
+import shutil
 import time
 
 import casadi as ca
@@ -33,6 +35,7 @@ from ..io.examples import example
 from ..io.layout_file import read_layout
 from ..io.problem_file import read_problem
 from ..io.result_folder import OutputFolder
+from ..nlp.compiled import wanted as compiler
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
 from ..nlp.structured import transcribe
@@ -189,22 +192,42 @@ def _timed_solve(construct, problem: Problem) -> tuple[float, object]:
 
 
 def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
-    """Build and solve time of the structured construction and of the expanded baseline (up
-    to ``expanded_up_to`` wheel strokes, beyond which it takes minutes) per grid size."""
+    """Build and solve time per grid size of the structured construction, compiled (from a
+    cold and then a warm cache) and in CasADi's virtual machine, and of the expanded baseline
+    (up to ``expanded_up_to`` wheel strokes, beyond which it takes minutes)."""
+    import tempfile
+
     flagship = read_problem(example(FLAGSHIP))
     rows = []
-    for n in sizes:
-        problem = regridded_problem(flagship, n)
-        build, result = _timed_solve(transcribe, problem)
-        row = {"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
-               "iterations": result.iterations, "build_s": build, "status": result.status,
-               "objective": result.objective}
-        if n <= expanded_up_to:
-            build_e, result_e = _timed_solve(transcribe_expanded, problem)
-            row.update({"expanded_build_s": build_e, "expanded_seconds": result_e.solver_seconds,
-                        "expanded_objective": result_e.objective,
-                        "expanded_iterations": result_e.iterations})
-        rows.append(row)
+    cache = tempfile.mkdtemp(prefix="dwbopt-bench-cache-")
+    previous = os.environ.get("DWBOPT_CACHE")
+    os.environ["DWBOPT_CACHE"] = cache   # cold: a cache of its own, made empty
+    try:
+        for i, n in enumerate(sizes):
+            problem = regridded_problem(flagship, n)
+            build, result = _timed_solve(transcribe, problem)
+            row = {"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
+                   "iterations": result.iterations, "build_s": build, "status": result.status,
+                   "objective": result.objective}
+            if compiler():
+                compiled_transcribe = functools.partial(transcribe, compile=True)
+                if i == 0:
+                    row["cold_build_s"], _ = _timed_solve(compiled_transcribe, problem)
+                warm_build, warm = _timed_solve(compiled_transcribe, problem)
+                row.update({"compiled_build_s": warm_build, "compiled_seconds": warm.solver_seconds,
+                            "compiled_objective": warm.objective})
+            if n <= expanded_up_to:
+                build_e, result_e = _timed_solve(transcribe_expanded, problem)
+                row.update({"expanded_build_s": build_e, "expanded_seconds": result_e.solver_seconds,
+                            "expanded_objective": result_e.objective,
+                            "expanded_iterations": result_e.iterations})
+            rows.append(row)
+    finally:
+        shutil.rmtree(cache, ignore_errors=True)
+        if previous is None:
+            os.environ.pop("DWBOPT_CACHE", None)
+        else:
+            os.environ["DWBOPT_CACHE"] = previous
     pts = np.array([r["points"] for r in rows], float)
     secs = np.array([r["seconds"] for r in rows])
     per_iter = secs / np.array([max(1, r["iterations"]) for r in rows])
@@ -217,7 +240,38 @@ def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
             "expanded_seconds": [r.get("expanded_seconds") for r in rows],
             "expanded_objective": [r.get("expanded_objective") for r in rows],
             "expanded_iterations": [r.get("expanded_iterations") for r in rows],
+            "compiled_build_s": [r.get("compiled_build_s") for r in rows],
+            "compiled_seconds": [r.get("compiled_seconds") for r in rows],
+            "compiled_objective": [r.get("compiled_objective") for r in rows],
+            "cold_build_s": rows[0].get("cold_build_s") if rows else None,
             "exponent": exponent, "exponent_per_iteration": exponent_iter}
+
+
+def bench_process(repeats: int = 3) -> dict:
+    """``dwbopt solve`` of the flagship as whole processes, side by side: the expanded
+    construction with its figures (as before the structured one), the structured one compiled
+    from a warm cache, and the same without figures.  Median seconds of ``repeats``."""
+    import subprocess
+    import sys
+    import tempfile
+
+    runs = {"expanded construction": ["--construction", "expanded", "--no-compile"],
+            "structured, compiled, warm cache": [],
+            "structured, compiled, warm cache, --no-plots": ["--no-plots"]}
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="dwbopt-bench-") as work:
+        env = {**os.environ, "MPLBACKEND": "Agg"}
+        for label, extra in runs.items():
+            times = []
+            for k in range(repeats + 1):   # the first run warms the cache and the disk
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "dwbopt", "solve", str(example(FLAGSHIP)),
+                                "--out", os.path.join(work, "out"), "--force", "--quiet", *extra],
+                               check=True, capture_output=True, env=env)
+                if k:
+                    times.append(time.perf_counter() - t0)
+            out[label] = float(np.median(times))
+    return out
 
 
 def bench_multistart(n_starts: int, seed: int = 0) -> dict:
@@ -229,7 +283,7 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
 
     problem = read_problem(example(FLAGSHIP))
     t0 = time.perf_counter()
-    tr = transcribe(problem)
+    tr = transcribe(problem, compile=compiler() is not None)
     solver = make_solver(tr)
     build = time.perf_counter() - t0
     lo, hi = tr.lbx[:tr.n_free], tr.ubx[:tr.n_free]
@@ -244,6 +298,7 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
         converged += result.success
     seconds = time.perf_counter() - t0
     return {"starts": n_starts, "seconds": seconds, "solves_per_s": n_starts / seconds,
+            "compiled": compiler() is not None,
             "build_s": build, "converged": converged,
             "best_objective": float(min(objectives)), "worst_objective": float(max(objectives))}
 
@@ -338,16 +393,27 @@ def bench_markdown(data: dict) -> str:
               "Structured construction (dwbopt's: per-point derivative blocks assembled by index "
               "gathers) beside the expanded baseline (the whole NLP expanded and differentiated by "
               "CasADi), in one run.", "",
-              "| wheel strokes | build [s] | solve [s] | iterations | baseline build [s] | "
-              "baseline solve [s] | build speed-up | same optimum | status |",
-              "|---:|---:|---:|---:|---:|---:|---:|---|---|"]
+              "| wheel strokes | compiled, warm: build [s] | solve [s] | VM: build [s] | solve [s] | "
+              "iterations | baseline: build [s] | solve [s] | build speed-up (compiled) | "
+              "same optimum |", "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+
+    def cell(v, digits):
+        return "—" if v is None else f"{v:.{digits}f}"
+
     for i, n in enumerate(s["points"]):
-        eb, es, eo = s["expanded_build_s"][i], s["expanded_seconds"][i], s["expanded_objective"][i]
-        base = (f"{eb:.2f} | {es:.3f} | ×{eb / s['build_s'][i]:.0f} | "
-                f"{'yes' if abs(eo - s['objective'][i]) <= 1e-9 * max(1, abs(eo)) else 'no'}"
-                if eb is not None else "— | — | — | —")
-        lines.append(f"| {n} | {s['build_s'][i]:.2f} | {s['seconds'][i]:.3f} | {s['iterations'][i]} | "
-                     f"{base} | {s['status'][i]} |")
+        eb, eo = s["expanded_build_s"][i], s["expanded_objective"][i]
+        cb = s["compiled_build_s"][i]
+        same = all(abs(v - s["objective"][i]) <= 1e-9 * max(1, abs(v))
+                   for v in (eo, s["compiled_objective"][i]) if v is not None)
+        speed = f"×{eb / cb:.0f}" if eb is not None and cb else "—"
+        lines.append(f"| {n} | {cell(cb, 2)} | {cell(s['compiled_seconds'][i], 3)} | "
+                     f"{s['build_s'][i]:.2f} | {s['seconds'][i]:.3f} | {s['iterations'][i]} | "
+                     f"{cell(eb, 2)} | {cell(s['expanded_seconds'][i], 3)} | {speed} | "
+                     f"{'yes' if same else 'no'} |")
+    if s.get("cold_build_s") is not None:
+        lines += ["", f"A cold compile cache (the first solve of this problem structure) adds "
+                  f"{s['cold_build_s'] - (s['compiled_build_s'][0] or 0):.1f} s once; every grid size "
+                  "after it loads the same libraries."]
     ms = data["multistart"]
     lines += ["", f"Fitted exponent of solver time versus grid size: **{s['exponent']:.2f}** "
               f"(per iteration: {s['exponent_per_iteration']:.2f}).", "",
@@ -356,6 +422,12 @@ def bench_markdown(data: dict) -> str:
               f"**{ms['solves_per_s']:.1f} solves per second** on one core ({ms['seconds']:.2f} s, "
               f"solver built once in {ms['build_s']:.2f} s); {ms['converged']} converged, objectives "
               f"{ms['best_objective']:.6g} to {ms['worst_objective']:.6g}.", "",
+              "## `dwbopt solve` of the flagship, whole processes side by side", "",
+              "| run | seconds | ratio to the expanded construction |", "|---|---:|---:|"]
+    pr = data["process"]
+    first = pr["expanded construction"]
+    lines += [f"| {label} | {sec:.2f} | {sec / first:.2f} |" for label, sec in pr.items()]
+    lines += ["",
               "## CasADi options (flagship problem)", "",
               "| option set | build [s] | solve [s] | iterations | objective | status |",
               "|---|---:|---:|---:|---:|---|"]
@@ -388,10 +460,13 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         scaling = bench_scaling(sizes)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
         multistart = bench_multistart(16 if quick else 128)
+        print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
+        process = bench_process(1 if quick else 3)
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "design": design, "scaling": scaling, "multistart": multistart, "options": options}
+                "design": design, "scaling": scaling, "multistart": multistart, "process": process,
+                "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")
     print(bench_markdown(data))

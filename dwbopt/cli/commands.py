@@ -50,7 +50,7 @@ def _folder(out: str | None, name: str) -> Path:
 
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
                 racks: list[float], out: str | None, force: bool = False,
-                max_states: int = MAX_STATES) -> int:
+                max_states: int = MAX_STATES, plots: bool = True) -> int:
     from ..analysis.analyze import TRAVEL_SEARCH_MM, analyze_layout, steering_racks
     from ..characteristics.catalogue import BY_NAME
     from ..io.layout_file import read_layout
@@ -68,7 +68,7 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     with OutputFolder(folder, "analyze", (path,), force) as output:
         result = analyze_layout(layout, grid)
         with output.writing() as tmp:
-            write_analysis(result, tmp)
+            write_analysis(result, tmp, plots)
     print(f"{layout.name}: design position")
     for key in STATIC_ROWS:
         print(f"  {key:<28s} {result.design[key]:>12.4f} {BY_NAME[key].unit_text}")
@@ -147,16 +147,31 @@ def _progress(quiet: bool):
     return show
 
 
-def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False) -> int:
+def _compiling(no_compile: bool, quiet: bool) -> bool:
+    from ..nlp.compiled import wanted
+
+    compile = wanted() and not no_compile
+    if compile and not quiet and sys.stderr.isatty():
+        print("  building (the first solve of a problem structure compiles it, once) ...",
+              file=sys.stderr, flush=True)
+    return compile
+
+
+def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False,
+              no_compile: bool = False, plots: bool = True, construction: str = "structured") -> int:
     from ..io.problem_file import read_problem
     from ..nlp.solution import solve_transcription
     from ..nlp.structured import transcribe
+    from ..nlp.transcription import transcribe_expanded
     from ..report.solve import write_solution
 
     problem = read_problem(path)
     with OutputFolder(_folder(out, problem.name), "solve", (path,), force) as output:
         folder = output.given
-        tr = transcribe(problem)
+        if construction == "expanded":
+            tr = transcribe_expanded(problem)
+        else:
+            tr = transcribe(problem, compile=_compiling(no_compile, quiet))
         print(f"dwbopt solve {problem.name}: {len(problem.free)} free coordinates, "
               f"{problem.n_points} grid points, {tr.n_variables} variables, {tr.n_constraints} "
               "constraints; IPOPT ...", flush=True)
@@ -165,7 +180,7 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
         if progress:
             print(file=sys.stderr)
         with output.writing() as tmp:
-            write_solution(solution, tmp)
+            write_solution(solution, tmp, plots)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "
           f"solver, objective {solution.objective:.4g}, closure residual "
           f"{solution.closure_residual:.2g} mm, re-check {solution.recheck_difference:.2g}")
@@ -176,7 +191,7 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
     return 0
 
 
-def run_compare(paths: list[Path], out: str | None, force: bool = False) -> int:
+def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..analysis.compare import compare
     from ..io.layout_file import read_layout
     from ..report.compare import comparison_document, write_comparison
@@ -191,13 +206,14 @@ def run_compare(paths: list[Path], out: str | None, force: bool = False) -> int:
     with OutputFolder(folder, "compare", tuple(paths), force) as output:
         comparison = compare(layouts, labels)
         with output.writing() as tmp:
-            write_comparison(comparison, tmp)
+            write_comparison(comparison, tmp, plots=plots)
     print(render_markdown(comparison_document(comparison)))
     print(f"wrote {folder}/")
     return 0
 
 
-def run_study(path: Path, out: str | None, force: bool = False) -> int:
+def run_study(path: Path, out: str | None, force: bool = False, no_compile: bool = False,
+              plots: bool = True) -> int:
     from ..io.study_file import read_study
     from ..nlp.solution import solve
     from ..report.study import write_study
@@ -209,12 +225,12 @@ def run_study(path: Path, out: str | None, force: bool = False) -> int:
     with OutputFolder(folder, "study", (path,), force) as output:
         print(f"dwbopt study {study.name}: solving {problem.name} ({len(problem.free)} free "
               f"coordinates, {problem.n_points} grid points) ...", flush=True)
-        solution = solve(problem)
+        solution = solve(problem, compile=_compiling(no_compile, False))
         print(f"  {solution.message}; {solution.iterations} iterations, "
               f"{solution.solver_seconds:.3f} s solver")
         result = compare_with_paper(study, solution)
         with output.writing() as tmp:
-            write_study(result, tmp)
+            write_study(result, tmp, plots)
     m_paper, m_ours = result.comparison.metrics[1:]
     for key, label in FIGURES:
         print(f"  {label}: paper {m_paper[key]:.4f}, dwbopt {m_ours[key]:.4f}")

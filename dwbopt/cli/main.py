@@ -32,19 +32,22 @@ def _analyze(args: argparse.Namespace) -> int:
     if args.max_states < 1:
         raise InputError("command line", "--max-states", f"must be at least 1, got {args.max_states}")
     return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out, args.force,
-                                args.max_states)
+                                args.max_states, not args.no_plots)
 
 
 def _solve(args: argparse.Namespace) -> int:
-    return commands.run_solve(Path(args.file), args.out, args.force, args.quiet)
+    return commands.run_solve(Path(args.file), args.out, args.force, args.quiet, args.no_compile,
+                              not args.no_plots, args.construction)
 
 
 def _compare(args: argparse.Namespace) -> int:
-    return commands.run_compare([Path(f) for f in args.files], args.out, args.force)
+    return commands.run_compare([Path(f) for f in args.files], args.out, args.force,
+                                not args.no_plots)
 
 
 def _study(args: argparse.Namespace) -> int:
-    return commands.run_study(Path(args.file), args.out, args.force)
+    return commands.run_study(Path(args.file), args.out, args.force, args.no_compile,
+                              not args.no_plots)
 
 
 def _sensitivity(args: argparse.Namespace) -> int:
@@ -82,6 +85,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("solve", help="find the hardpoints that meet a design problem's targets")
     s.add_argument("file", help="problem YAML file")
     s.add_argument("--quiet", action="store_true", help="no progress on a terminal")
+    s.add_argument("--construction", choices=("structured", "expanded"), default="structured",
+                   help="the NLP's construction: structured derivatives (default) or the whole "
+                   "NLP expanded by CasADi (the baseline, for comparison)")
     s.set_defaults(func=_solve)
 
     c = sub.add_parser("compare", help="layouts side by side in the paper's figures and a table")
@@ -109,6 +115,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--sizes", default=None, help="wheel-stroke grid sizes for the scaling run, a list")
     b.set_defaults(func=_bench)
 
+    for p in (s, st):
+        p.add_argument("--no-compile", action="store_true",
+                       help="keep the NLP's point functions in CasADi's virtual machine (no C "
+                       "compiler, no compile cache)")
+    for p in (a, s, c, st):
+        p.add_argument("--no-plots", action="store_true", help="write no PNG figures")
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
                        (b, "results/bench/")):

@@ -98,7 +98,9 @@ def make_solver(tr: Transcription, expand: bool = True,
     lets a signal stop the solve at the next iteration."""
     opts = {"expand": expand, "print_time": False, "error_on_fail": False}
     if tr.derivatives:  # structured: the derivatives come ready, nothing to expand
-        opts.update({"expand": False, **tr.derivatives})
+        # no_nlp_grad: nlpsol would differentiate the whole NLP once more, only to post-process
+        # the parameters' multipliers, which nothing here uses.
+        opts.update({"expand": False, "no_nlp_grad": True, "calc_lam_p": False, **tr.derivatives})
     opts.update(ipopt_options(tr.problem.solver))
     monitor = IterationMonitor(tr, progress)
     opts["iteration_callback"] = monitor

@@ -109,9 +109,10 @@ class Solution:
         return {f.name: float(self.x[j]) for j, f in enumerate(self.problem.free)}
 
 
-def solve(problem: Problem) -> Solution:
-    """Transcribe ``problem``, solve it with IPOPT and re-check the answer."""
-    return solve_transcription(transcribe(problem))
+def solve(problem: Problem, compile: bool = False) -> Solution:
+    """Transcribe ``problem``, solve it with IPOPT and re-check the answer; ``compile`` takes
+    the point functions from the compile cache (:mod:`dwbopt.nlp.compiled`)."""
+    return solve_transcription(transcribe(problem, compile=compile))
 
 
 def solve_transcription(tr: Transcription, solver: ca.Function | None = None,

@@ -27,6 +27,7 @@ from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
+from .compiled import compiled
 from .transcription import (
     STATE_BOX,
     ConstraintRow,
@@ -93,8 +94,10 @@ class _Group:
     hess: ca.Function
 
 
-def _group_functions(problem: Problem, constrained: tuple[str, ...], targets: tuple[str, ...],
-                     n_points: int):
+def _point_functions(problem: Problem, constrained: tuple[str, ...],
+                     targets: tuple[str, ...]) -> list[ca.Function]:
+    """One point's SX functions: its rows of g; its objective share and gradient; its rows and
+    their Jacobian; its share of the Lagrangian's Hessian in three blocks."""
     nf = len(problem.free)
     pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", 3), ca.SX.sym("base", CORNER.size)
     nt = len(targets)
@@ -123,15 +126,22 @@ def _group_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     hess_fn = ca.Function("point_hess", [*args, sigma, lam], [hess[:nf, :nf], hess[:nf, nf:],
                                                         hess[nf:, nf:]],
                           [*names, "sigma", "lam"], ["Hpp", "Hpq", "Hqq"])
-    # Shared inputs (pf, base, sigma) are broadcast; the sums over the points are reductions.
-    return (g_fn.map("g_map", PARALLEL, n_points, [0, 2], []),
+    return [g_fn, grad_fn, jac_fn, hess_fn]
+
+
+def _mapped(functions: list[ca.Function], n_points: int) -> list[ca.Function]:
+    """The point functions over a group: the shared inputs (pf, base, sigma) broadcast, the
+    sums over the points (objective, its pf-gradient, the pf–pf Hessian) reduced."""
+    g_fn, grad_fn, jac_fn, hess_fn = functions
+    return [g_fn.map("g_map", PARALLEL, n_points, [0, 2], []),
             grad_fn.map("grad_map", PARALLEL, n_points, [0, 2], [0, 1]),
             jac_fn.map("jac_map", PARALLEL, n_points, [0, 2], []),
-            hess_fn.map("hess_map", PARALLEL, n_points, [0, 2, 4], [0]))
+            hess_fn.map("hess_map", PARALLEL, n_points, [0, 2, 4], [0])]
 
 
-def transcribe(problem: Problem) -> Transcription:
-    """The NLP of ``problem`` with structured derivatives (see the module's text)."""
+def transcribe(problem: Problem, compile: bool = False) -> Transcription:
+    """The NLP of ``problem`` with structured derivatives (see the module's text); with
+    ``compile``, the point functions come from the compile cache (:mod:`.compiled`)."""
     grid = problem.grid
     n, nf = grid.size, len(problem.free)
     nx = nf + 3 * n
@@ -143,7 +153,11 @@ def transcribe(problem: Problem) -> Transcription:
         keys.setdefault((tuple(pt.constrained), tuple(t[0] for t in pt.targets)), []).append(j)
     groups = []
     for (constrained, targets), members in keys.items():
-        fns = _group_functions(problem, constrained, targets, len(members))
+        point = _point_functions(problem, constrained, targets)
+        if compile:
+            free = ",".join(f.name for f in problem.free)
+            point = compiled(point, f"{free}|{constrained}|{targets}")
+        fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, targets, *fns))
 
     # Parameters: the base layout, then each group's point data, column by column.

@@ -8,7 +8,6 @@ from pathlib import Path
 from ..analysis.analyze import LayoutAnalysis
 from ..characteristics.catalogue import BY_NAME
 from ..io import tables
-from . import plots
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 
 #: The design-position values shown first, in this order.
@@ -49,12 +48,17 @@ def summary_document(result: LayoutAnalysis) -> Document:
     return doc
 
 
-def write_analysis(result: LayoutAnalysis, folder: Path) -> None:
-    """Every file of ``dwbopt analyze`` into ``folder``."""
+def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True) -> None:
+    """Every file of ``dwbopt analyze`` into ``folder`` (the figures unless ``plots_too`` is
+    false)."""
     tables.write_csv(folder / "characteristics.csv", result.analysis.values)
     tables.write_csv(folder / "steering.csv", result.steering.values)
     tables.write_key_values(folder / "upright.csv", result.upright)
     (folder / "summary.md").write_text(render_markdown(summary_document(result)), encoding="utf-8")
+    if not plots_too:
+        return
+    from . import plots  # matplotlib only for the commands that plot
+
     plots.standard_figures([(result.layout.name, result.analysis.values)],
                            [(result.layout.name, result.steering.values)], folder,
                            result.design["half_track"])

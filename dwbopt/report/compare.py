@@ -7,7 +7,6 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..analysis.compare import COMPARISON_GRID, Comparison
-from . import plots
 from .document import Column, Document, Paragraph, Table, render_markdown
 
 ROWS = (
@@ -53,6 +52,8 @@ def comparison_document(comparison: Comparison, title: str = "Layout comparison"
 
 def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
     """The paper's Fig. 14-16 and companions, with the same axes for every layout."""
+    from . import plots  # matplotlib only for the commands that plot
+
     items = comparison.items
     racks = COMPARISON_GRID.racks.tolist()
     datasets = [(c.label, c.sweep.values) for c in items]
@@ -76,7 +77,9 @@ def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
             "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"]
 
 
-def write_comparison(comparison: Comparison, folder: Path, title: str = "Layout comparison") -> None:
+def write_comparison(comparison: Comparison, folder: Path, title: str = "Layout comparison",
+                     plots: bool = True) -> None:
     (folder / "comparison.md").write_text(render_markdown(comparison_document(comparison, title)),
                                           encoding="utf-8")
-    comparison_figures(comparison, folder)
+    if plots:
+        comparison_figures(comparison, folder)

@@ -9,7 +9,6 @@ import numpy as np
 
 from ..analysis.sensitivity import Sensitivity
 from ..characteristics.catalogue import BY_NAME
-from . import plots
 from .document import Column, Document, Paragraph, Table, render_markdown
 
 TOP = 5
@@ -54,6 +53,8 @@ def write_sensitivity(s: Sensitivity, folder: Path) -> None:
                     writer.writerow([name, f"{strokes[i]:g}", f"{racks[i]:g}", param,
                                      f"{s.d[k, i, j]:.10g}", s.unit(k, j)])
     (folder / "report.md").write_text(render_markdown(sensitivity_document(s)), encoding="utf-8")
+    from . import plots  # matplotlib only for the commands that plot
+
     typical = np.array([BY_NAME[n].typical for n in s.quantities])
     plots.heat_map(s.d[:, 0, :] / typical[:, None], s.quantities, s.parameters,
                    folder / "heat_map.png", f"{s.layout.name}: sensitivities at {s.grid.label(0)}",

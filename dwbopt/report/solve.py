@@ -14,7 +14,6 @@ from ..io import tables
 from ..io.layout_file import layout_yaml
 from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
 from ..nlp.solution import RECHECK_TOL, Solution
-from . import plots
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 
 
@@ -169,8 +168,9 @@ def solution_header(solution: Solution) -> str:
             "see report.md\n")
 
 
-def write_solution(solution: Solution, folder: Path) -> None:
-    """Everything a solve produces, into ``folder`` (a temporary folder of result_folder)."""
+def write_solution(solution: Solution, folder: Path, plots_too: bool = True) -> None:
+    """Everything a solve produces, into ``folder`` (a temporary folder of result_folder); the
+    figures unless ``plots_too`` is false."""
     problem = solution.problem
     start = analyze(problem.start, problem.grid)
     solved = solution.reanalysis
@@ -185,28 +185,33 @@ def write_solution(solution: Solution, folder: Path) -> None:
     tables.write_csv(folder / "start_characteristics.csv", start.values)
     (folder / "report.md").write_text(render_markdown(solve_document(solution, start.values)),
                                       encoding="utf-8")
-    _figures(solution, start, folder)
+    if plots_too:
+        _figures(solution, start, folder)
 
 
-def marks(solution: Solution) -> list[plots.Mark]:
+def marks(solution: Solution) -> list:
     """The problem's targets and hard limits, for the figures."""
+    from .plots import Mark
+
     problem, tr = solution.problem, solution.transcription
     grid = problem.grid
     out = []
     for t, values in zip(problem.targets, tr.target_values, strict=True):
         idx = t.selection.indices(grid)
-        out.append(plots.Mark(t.quantity, "target", grid.point_strokes[idx], grid.point_racks[idx],
+        out.append(Mark(t.quantity, "target", grid.point_strokes[idx], grid.point_racks[idx],
                               np.asarray(values, float)))
     for c in problem.constraints:
         idx = c.selection.indices(grid)
         for kind, value in (("min", c.lower), ("max", c.upper)):
             if value is not None:
-                out.append(plots.Mark(c.quantity, kind, grid.point_strokes[idx],
+                out.append(Mark(c.quantity, kind, grid.point_strokes[idx],
                                       grid.point_racks[idx], np.full(len(idx), value)))
     return out
 
 
 def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
+    from . import plots  # matplotlib only for the commands that plot
+
     problem = solution.problem
     racks = problem.grid.racks.tolist()
     datasets = [("start", start.values)]

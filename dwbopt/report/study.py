@@ -60,11 +60,11 @@ def study_summary(result: StudyResult) -> dict:
             "solution": s.free_values()}
 
 
-def write_study(result: StudyResult, folder: Path) -> None:
+def write_study(result: StudyResult, folder: Path, plots: bool = True) -> None:
     (folder / SOLUTION_FOLDER).mkdir()
-    write_solution(result.solution, folder / SOLUTION_FOLDER)
+    write_solution(result.solution, folder / SOLUTION_FOLDER, plots)
     write_comparison(result.comparison, folder,
-                     f"{result.study.name}: zero offset, the paper's offset and dwbopt's")
+                     f"{result.study.name}: zero offset, the paper's offset and dwbopt's", plots)
     (folder / "study.md").write_text(render_markdown(study_document(result)), encoding="utf-8")
     (folder / "study.json").write_text(json.dumps(study_summary(result), indent=2) + "\n",
                                        encoding="utf-8")
