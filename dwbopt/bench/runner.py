@@ -274,6 +274,40 @@ def bench_process(repeats: int = 3) -> dict:
     return out
 
 
+MEMORY_SCRIPT = """
+import sys, numpy as np
+from dwbopt.io.examples import example
+from dwbopt.io.problem_file import read_problem
+from dwbopt.nlp.solution import solve_transcription
+from dwbopt.nlp.structured import transcribe
+from dwbopt.nlp.transcription import transcribe_expanded
+problem = read_problem(example(sys.argv[1])).regrid(strokes=np.linspace(-60, 60, int(sys.argv[2])))
+construct = transcribe_expanded if sys.argv[3] == "expanded" else transcribe
+result = solve_transcription(construct(problem, **({"compile": True} if sys.argv[3] == "compiled" else {})))
+assert result.success
+"""
+
+
+def bench_memory(sizes: list[int], expanded_up_to: int = 200) -> dict:
+    """Peak memory (resident, MB) of one whole solve per grid size and construction, each in a
+    process of its own."""
+    import subprocess
+    import sys
+
+    out: dict[str, list] = {"points": list(sizes), "structured": [], "expanded": []}
+    kind = "compiled" if compiler() else "structured"
+    for n in sizes:
+        for label, construct in (("structured", kind), ("expanded", "expanded")):
+            if label == "expanded" and n > expanded_up_to:
+                out[label].append(None)
+                continue
+            proc = subprocess.Popen([sys.executable, "-c", MEMORY_SCRIPT, FLAGSHIP, str(n), construct],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            _, status, usage = os.wait4(proc.pid, 0)
+            out[label].append(usage.ru_maxrss / 1024 if status == 0 else None)
+    return out
+
+
 def bench_multistart(n_starts: int, seed: int = 0) -> dict:
     """Flagship solves per second from scrambled-Sobol starts inside the packaging box, with
     one built solver (the structured construction's parameters make that possible)."""
@@ -427,6 +461,16 @@ def bench_markdown(data: dict) -> str:
     pr = data["process"]
     first = pr["expanded construction"]
     lines += [f"| {label} | {sec:.2f} | {sec / first:.2f} |" for label, sec in pr.items()]
+    mem = data["memory"]
+    lines += ["", "## Peak memory of one solve (a process each, flagship problem × 3 rack strokes)", "",
+              "| wheel strokes | grid points | structured [MB] | expanded baseline [MB] |",
+              "|---:|---:|---:|---:|"]
+
+    def mb(v):
+        return "—" if v is None else f"{v:.0f}"
+
+    lines += [f"| {n} | {3 * n} | {mb(a)} | {mb(b)} |"
+              for n, a, b in zip(mem["points"], mem["structured"], mem["expanded"], strict=True)]
     lines += ["",
               "## CasADi options (flagship problem)", "",
               "| option set | build [s] | solve [s] | iterations | objective | status |",
@@ -462,11 +506,13 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         multistart = bench_multistart(16 if quick else 128)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3)
+        print("dwbopt bench: peak memory ...", flush=True)
+        memory = bench_memory([13, 49] if quick else [13, 193, 501, 769])
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
                 "design": design, "scaling": scaling, "multistart": multistart, "process": process,
-                "options": options}
+                "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")
     print(bench_markdown(data))

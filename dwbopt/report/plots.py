@@ -51,8 +51,14 @@ def axis_label(name: str) -> str:
     return name.replace("_", " ") + unit + hint
 
 
+#: The axes' box in figure fractions; the legend stands in the strip to the right of it.  A
+#: fixed layout draws each figure once (a layout engine draws it twice: half the time).
+AXES_BOX = {"left": 0.075, "right": 0.655, "bottom": 0.115, "top": 0.87}
+
+
 def _new(title: str) -> tuple[Figure, object]:
-    fig = Figure(figsize=(9.0, 4.8), dpi=110, layout="constrained")
+    fig = Figure(figsize=(9.0, 4.8), dpi=110)
+    fig.subplots_adjust(**AXES_BOX)
     ax = fig.add_subplot(1, 1, 1)
     ax.set_title(title)
     ax.grid(True, color="#dddddd", linewidth=0.6)
@@ -68,9 +74,10 @@ def _racks(datasets: list[Dataset]) -> list[float]:
 
 def _save(fig: Figure, ax, path: Path) -> None:
     handles, labels = ax.get_legend_handles_labels()
-    if handles:  # beside the axes, never over a curve; the layout makes room for it
-        fig.legend(handles, labels, fontsize=8, frameon=False, loc="outside right upper")
-    fig.savefig(path)
+    if handles:  # beside the axes, never over a curve
+        fig.legend(handles, labels, fontsize=8, frameon=False, loc="upper left",
+                   bbox_to_anchor=(AXES_BOX["right"] + 0.01, AXES_BOX["top"]))
+    fig.savefig(path, pil_kwargs={"compress_level": 3})  # zlib's default (6) is slower for little
 
 
 def _marks(ax, marks: list[Mark], quantity: str, racks: list[float], offset) -> None:
@@ -112,7 +119,7 @@ def versus_stroke(datasets: list[Dataset], quantity: str, path: Path, title: str
                 at_zero = float(np.interp(0.0, s, q))
                 first_offsets.setdefault(rack, at_zero)
                 q = q - at_zero
-                name += f" (from {round(at_zero, 2) + 0.0:+.2f} at stroke 0)"
+                name += f"\n  (from {round(at_zero, 2) + 0.0:+.2f} at stroke 0)"
             ax.plot(q, s, color=COLOURS[i % len(COLOURS)], linestyle=STYLES[j % len(STYLES)],
                     linewidth=1.4, label=name)
     _marks(ax, list(marks), quantity, racks,
@@ -191,7 +198,7 @@ def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path
     finite = np.where(np.isfinite(matrix), matrix, 0.0)
     scale = float(np.percentile(np.abs(finite), 95)) or 1.0
     fig = Figure(figsize=(max(8.0, 0.28 * len(columns) + 3), max(4.0, 0.3 * len(rows) + 2)), dpi=110,
-                 layout="constrained")
+                 layout="constrained")  # one figure per run: the layout engine's cost is nothing
     ax = fig.add_subplot(1, 1, 1)
     image = ax.imshow(np.clip(finite, -scale, scale), cmap="RdBu_r", vmin=-scale, vmax=scale,
                       aspect="auto")

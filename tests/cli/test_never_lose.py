@@ -459,3 +459,22 @@ def test_interrupted_at_random_the_folder_is_old_or_new(tmp_path_factory, delay,
     assert snapshot(out) in (old, new)
     assert run_cli(["analyze", str(layout), "--stroke", "0", "--out", str(out)])[0] == 0
     assert snapshot(out) == old and leftovers(tmp) == []
+
+
+@pytest.mark.slow
+def test_sigint_during_the_build_of_a_large_grid_stops_within_two_seconds(tmp_path):
+    # 481 strokes × 3 racks = 1443 grid points: the expanded construction took minutes to
+    # build, and ignored Ctrl-C meanwhile.
+    problem = tmp_path / "big.yaml"
+    problem.write_text(PROBLEM.replace("grid: {wheel_stroke: [-40, 0, 40], rack_stroke: [0]}",
+                                       "grid: {wheel_stroke: -60:60:0.25, rack_stroke: [0, 20, 40]}"))
+    proc = subprocess.Popen([sys.executable, "-m", "dwbopt", "solve", str(problem), "--no-compile",
+                             "--out", str(tmp_path / "res")], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=ENV)
+    time.sleep(1.0)
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert time.perf_counter() - sent < 2.0
+    assert proc.returncode == 130 and "interrupted" in err
+    assert not (tmp_path / "res").exists()
