@@ -285,6 +285,8 @@ problem = read_problem(example(sys.argv[1])).regrid(strokes=np.linspace(-60, 60,
 construct = transcribe_expanded if sys.argv[3] == "expanded" else transcribe
 result = solve_transcription(construct(problem, **({"compile": True} if sys.argv[3] == "compiled" else {})))
 assert result.success
+# VmHWM: this process's own peak (ru_maxrss would carry the parent's over the exec)
+print(next(line.split()[1] for line in open("/proc/self/status") if line.startswith("VmHWM")))
 """
 
 
@@ -301,10 +303,9 @@ def bench_memory(sizes: list[int], expanded_up_to: int = 200) -> dict:
             if label == "expanded" and n > expanded_up_to:
                 out[label].append(None)
                 continue
-            proc = subprocess.Popen([sys.executable, "-c", MEMORY_SCRIPT, FLAGSHIP, str(n), construct],
-                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            _, status, usage = os.wait4(proc.pid, 0)
-            out[label].append(usage.ru_maxrss / 1024 if status == 0 else None)
+            run = subprocess.run([sys.executable, "-c", MEMORY_SCRIPT, FLAGSHIP, str(n), construct],
+                                 capture_output=True, text=True)
+            out[label].append(int(run.stdout.split()[-1]) / 1024 if run.returncode == 0 else None)
     return out
 
 

@@ -30,10 +30,11 @@ from ..problem.problem import Problem
 from .compiled import compiled
 from .transcription import (
     STATE_BOX,
-    ConstraintRow,
+    RowLayout,
     Transcription,
     grid_values_function,
     initial_states,
+    row_layout,
     target_values,
 )
 
@@ -49,36 +50,21 @@ class _Point:
     targets: list[tuple[str, float, float]]   # (quantity, target value, weight factor)
 
 
-def _points(problem: Problem) -> tuple[list[_Point], list[ConstraintRow], dict[str, slice],
-                                        np.ndarray, np.ndarray]:
-    """Every point's rows and targets, the row labels, the named blocks and the bounds of g."""
-    grid = problem.grid
-    n = grid.size
+def _points(problem: Problem, targets: list[np.ndarray]) -> tuple[list[_Point], RowLayout]:
+    """Every point's rows of g (in the shared row layout) and its targets (``targets``: each
+    target's values, :func:`target_values`)."""
+    layout = row_layout(problem)
+    n = problem.grid.size
     points = [_Point([j, n + j, 2 * n + j], [], []) for j in range(n)]
-    rows, lbg, ubg = [], [], []
-    blocks: dict[str, slice] = {}
-    for k, (block, kind, what) in enumerate((("kingpin_loop", "closure", "kingpin loop"),
-                                             ("tie_rod_loop", "closure", "tie-rod loop"),
-                                             ("stroke", "stroke", "wheel stroke"))):
-        blocks[block] = slice(k * n, (k + 1) * n)
-        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
-    lbg += [0.0] * (3 * n)
-    ubg += [0.0] * (3 * n)
-    for i, c in enumerate(problem.constraints):
-        start = len(rows)
-        for j in c.selection.indices(grid):
-            points[j].rows.append(len(rows))
-            points[j].constrained.append(c.quantity)
-            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
-            lbg.append(-np.inf if c.lower is None else c.lower)
-            ubg.append(np.inf if c.upper is None else c.upper)
-        blocks[f"constraints.{i}"] = slice(start, len(rows))
-    for t, values in zip(problem.targets, target_values(problem), strict=True):
-        idx = t.selection.indices(grid)
+    for row, j, quantity in layout.constrained:
+        points[j].rows.append(row)
+        points[j].constrained.append(quantity)
+    for t, values in zip(problem.targets, targets, strict=True):
+        idx = t.selection.indices(problem.grid)
         factor = t.factor(len(idx), problem.normalise)
         for k, j in enumerate(idx):
             points[j].targets.append((t.quantity, float(values[k]), factor))
-    return points, rows, blocks, np.array(lbg), np.array(ubg)
+    return points, layout
 
 
 @dataclass
@@ -145,20 +131,21 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     grid = problem.grid
     n, nf = grid.size, len(problem.free)
     nx = nf + 3 * n
-    points, rows, blocks, lbg, ubg = _points(problem)
-    m = len(rows)
+    targets = target_values(problem)
+    points, layout = _points(problem, targets)
+    m = len(layout.rows)
 
     keys: dict[tuple, list[int]] = {}
     for j, pt in enumerate(points):
         keys.setdefault((tuple(pt.constrained), tuple(t[0] for t in pt.targets)), []).append(j)
     groups = []
-    for (constrained, targets), members in keys.items():
-        point = _point_functions(problem, constrained, targets)
+    for (constrained, aims), members in keys.items():
+        point = _point_functions(problem, constrained, aims)
         if compile:
             free = ",".join(f.name for f in problem.free)
-            point = compiled(point, f"{free}|{constrained}|{targets}")
+            point = compiled(point, f"{free}|{constrained}|{aims}")
         fns = _mapped(point, len(members))
-        groups.append(_Group(np.array(members), constrained, targets, *fns))
+        groups.append(_Group(np.array(members), constrained, aims, *fns))
 
     # Parameters: the base layout, then each group's point data, column by column.
     data_values = []
@@ -248,6 +235,7 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
     p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
     values, params = grid_values_function(problem, x)
-    return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, lbg, ubg,
-                         rows, blocks, [np.array(v) for v in target_values(problem)], nf,
-                         values, params, p0=p0, derivatives=derivatives)
+    return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
+                         layout.ubg, layout.rows, layout.blocks,
+                         [np.array(v) for v in targets], nf, values, params, p0=p0,
+                         derivatives=derivatives)

@@ -148,6 +148,40 @@ def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Fu
     return ca.Function("grid_values", [x], [out]), ca.Function("params", [x], [p])
 
 
+@dataclass
+class RowLayout:
+    """The rows of g, shared by both constructions: per grid point a kingpin-loop, a tie-rod
+    loop and a stroke row (in three blocks), then each hard constraint's rows."""
+
+    rows: list[ConstraintRow]
+    blocks: dict[str, slice]
+    lbg: np.ndarray
+    ubg: np.ndarray
+    constrained: list[tuple[int, int, str]]   # (row, grid point, quantity) of every constraint row
+
+
+LOOPS = (("kingpin_loop", "closure", "kingpin loop"), ("tie_rod_loop", "closure", "tie-rod loop"),
+         ("stroke", "stroke", "wheel stroke"))
+
+
+def row_layout(problem: Problem) -> RowLayout:
+    grid = problem.grid
+    n = grid.size
+    rows, blocks, lbg, ubg, constrained = [], {}, [0.0] * (3 * n), [0.0] * (3 * n), []
+    for k, (block, kind, what) in enumerate(LOOPS):
+        blocks[block] = slice(k * n, (k + 1) * n)
+        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
+    for i, c in enumerate(problem.constraints):
+        start = len(rows)
+        for j in c.selection.indices(grid):
+            constrained.append((len(rows), int(j), c.quantity))
+            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
+            lbg.append(-np.inf if c.lower is None else c.lower)
+            ubg.append(np.inf if c.upper is None else c.upper)
+        blocks[f"constraints.{i}"] = slice(start, len(rows))
+    return RowLayout(rows, blocks, np.array(lbg), np.array(ubg), constrained)
+
+
 def transcribe_expanded(problem: Problem) -> Transcription:
     """The NLP of ``problem`` built whole, for CasADi to expand and differentiate: the
     baseline of the structured construction (:func:`dwbopt.nlp.structured.transcribe`), kept
@@ -157,26 +191,11 @@ def transcribe_expanded(problem: Problem) -> Transcription:
     x = ca.MX.sym("x", n_free + 3 * n)
     out, p = _grid_outputs(problem, x)
 
-    g_parts, lbg, ubg, rows = [], [], [], []
-    blocks: dict[str, slice] = {}
+    layout = row_layout(problem)
     strokes = grid.point_strokes
-    loops = (("kingpin_loop", "closure", "kingpin loop", lambda j: out[0, j]),
-             ("tie_rod_loop", "closure", "tie-rod loop", lambda j: out[1, j]),
-             ("stroke", "stroke", "wheel stroke", lambda j: out[2, j] - strokes[j]))
-    for block, kind, what, row in loops:
-        blocks[block] = slice(len(g_parts), len(g_parts) + n)
-        g_parts += [row(j) for j in range(n)]
-        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
-    lbg += [0.0] * (3 * n)
-    ubg += [0.0] * (3 * n)
-    for i, c in enumerate(problem.constraints):
-        start = len(g_parts)
-        for j in c.selection.indices(grid):
-            g_parts.append(out[ROW[c.quantity], int(j)])
-            lbg.append(-np.inf if c.lower is None else c.lower)
-            ubg.append(np.inf if c.upper is None else c.upper)
-            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
-        blocks[f"constraints.{i}"] = slice(start, len(g_parts))
+    g_parts = ([out[0, j] for j in range(n)] + [out[1, j] for j in range(n)]
+               + [out[2, j] - strokes[j] for j in range(n)]
+               + [out[ROW[quantity], j] for _, j, quantity in layout.constrained])
 
     targets = target_values(problem)
     objective = ca.MX(0)
@@ -192,5 +211,5 @@ def transcribe_expanded(problem: Problem) -> Transcription:
     nlp = {"x": x, "f": objective, "g": ca.vertcat(*g_parts)}
     values = ca.Function("grid_values", [x], [out])
     params = ca.Function("params", [x], [p])
-    return Transcription(problem, nlp, x0, lbx, ubx, np.array(lbg), np.array(ubg), rows, blocks,
-                         targets, n_free, values, params)
+    return Transcription(problem, nlp, x0, lbx, ubx, layout.lbg, layout.ubg, layout.rows,
+                         layout.blocks, targets, n_free, values, params)
