@@ -9,6 +9,7 @@ from ..analysis.analyze import LayoutAnalysis
 from ..characteristics.catalogue import BY_NAME
 from ..io import tables
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
+from .html import write_html
 
 #: The design-position values shown first, in this order.
 STATIC_ROWS = ("caster", "kpi", "caster_trail", "scrub_radius", "roll_centre_height",
@@ -54,11 +55,12 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
     tables.write_csv(folder / "characteristics.csv", result.analysis.values)
     tables.write_csv(folder / "steering.csv", result.steering.values)
     tables.write_key_values(folder / "upright.csv", result.upright)
-    (folder / "summary.md").write_text(render_markdown(summary_document(result)), encoding="utf-8")
-    if not plots_too:
-        return
-    from . import plots  # matplotlib only for the commands that plot
+    doc = summary_document(result)
+    (folder / "summary.md").write_text(render_markdown(doc), encoding="utf-8")
+    if plots_too:
+        from . import plots  # matplotlib only for the commands that plot
 
-    plots.standard_figures([(result.layout.name, result.analysis.values)],
-                           [(result.layout.name, result.steering.values)], folder,
-                           result.design["half_track"])
+        plots.standard_figures([(result.layout.name, result.analysis.values)],
+                               [(result.layout.name, result.steering.values)], folder,
+                               result.design["half_track"])
+    write_html(doc, folder)

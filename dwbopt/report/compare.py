@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..analysis.compare import COMPARISON_GRID, Comparison
 from .document import Column, Document, Paragraph, Table, render_markdown
+from .html import write_html
 
 ROWS = (
     ("caster", "static caster [deg]", "static"),
@@ -79,7 +80,8 @@ def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
 
 def write_comparison(comparison: Comparison, folder: Path, title: str = "Layout comparison",
                      plots: bool = True) -> None:
-    (folder / "comparison.md").write_text(render_markdown(comparison_document(comparison, title)),
-                                          encoding="utf-8")
+    doc = comparison_document(comparison, title)
+    (folder / "comparison.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots:
         comparison_figures(comparison, folder)
+    write_html(doc, folder, "comparison.html")

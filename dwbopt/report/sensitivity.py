@@ -10,6 +10,7 @@ import numpy as np
 from ..analysis.sensitivity import Sensitivity
 from ..characteristics.catalogue import BY_NAME
 from .document import Column, Document, Paragraph, Table, render_markdown
+from .html import write_html
 
 TOP = 5
 
@@ -52,10 +53,12 @@ def write_sensitivity(s: Sensitivity, folder: Path) -> None:
                 for j, param in enumerate(s.parameters):
                     writer.writerow([name, f"{strokes[i]:g}", f"{racks[i]:g}", param,
                                      f"{s.d[k, i, j]:.10g}", s.unit(k, j)])
-    (folder / "report.md").write_text(render_markdown(sensitivity_document(s)), encoding="utf-8")
+    doc = sensitivity_document(s)
+    (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     from . import plots  # matplotlib only for the commands that plot
 
     typical = np.array([BY_NAME[n].typical for n in s.quantities])
     plots.heat_map(s.d[:, 0, :] / typical[:, None], s.quantities, s.parameters,
                    folder / "heat_map.png", f"{s.layout.name}: sensitivities at {s.grid.label(0)}",
                    "typical deviations per mm (or per deg)")
+    write_html(doc, folder)

@@ -15,6 +15,7 @@ from ..io.layout_file import layout_yaml
 from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
 from ..nlp.solution import RECHECK_TOL, Solution
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
+from .html import write_html
 
 
 def _unit(quantity: str) -> str:
@@ -183,10 +184,11 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True) -> 
     if not solved.failures:
         tables.write_csv(folder / "characteristics.csv", solved.values)
     tables.write_csv(folder / "start_characteristics.csv", start.values)
-    (folder / "report.md").write_text(render_markdown(solve_document(solution, start.values)),
-                                      encoding="utf-8")
+    doc = solve_document(solution, start.values)
+    (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
         _figures(solution, start, folder)
+    write_html(doc, folder)
 
 
 def marks(solution: Solution) -> list:

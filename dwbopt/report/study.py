@@ -9,6 +9,7 @@ from pathlib import Path
 from ..studies.offset_caster import FIGURES, SOLUTION_FOLDER, StudyResult
 from .compare import write_comparison
 from .document import Column, Document, Paragraph, Table, render_markdown
+from .html import write_html
 from .solve import write_solution
 
 
@@ -65,6 +66,8 @@ def write_study(result: StudyResult, folder: Path, plots: bool = True) -> None:
     write_solution(result.solution, folder / SOLUTION_FOLDER, plots)
     write_comparison(result.comparison, folder,
                      f"{result.study.name}: zero offset, the paper's offset and dwbopt's", plots)
-    (folder / "study.md").write_text(render_markdown(study_document(result)), encoding="utf-8")
+    doc = study_document(result)
+    (folder / "study.md").write_text(render_markdown(doc), encoding="utf-8")
+    write_html(doc, folder)
     (folder / "study.json").write_text(json.dumps(study_summary(result), indent=2) + "\n",
                                        encoding="utf-8")
