@@ -64,9 +64,13 @@ def compiled(functions: list[ca.Function], key: str) -> list[ca.Function]:
         return functions
     digest = hashlib.sha256(f"{model_hash()}|{key}".encode()).hexdigest()[:24]
     library = cache_folder() / f"dwbopt_{digest}.so"
-    if not library.is_file():
-        _build(functions, library, cc)
-    return [ca.external(f.name(), str(library)) for f in functions]
+    try:
+        if not library.is_file():
+            _build(functions, library, cc)
+        return [ca.external(f.name(), str(library)) for f in functions]
+    except (OSError, RuntimeError, subprocess.CalledProcessError):
+        # A compiler that fails, a cache that cannot be written: the same functions, uncompiled.
+        return functions
 
 
 def _build(functions: list[ca.Function], library: Path, cc: str) -> None:

@@ -37,3 +37,14 @@ def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
     assert sorted((tmp_path / "cache").glob("dwbopt_*.so")) == libraries
     assert cold.objective == pytest.approx(plain.objective, rel=1e-10)
     assert cold.iterations == plain.iterations and cold.verified and warm.verified
+
+
+def test_a_failing_compiler_falls_back_to_the_virtual_machine(tmp_path, monkeypatch):
+    import casadi as ca
+
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setattr(compiled, "compiler", lambda: "false")  # a "compiler" that always fails
+    x = ca.SX.sym("x")
+    f = ca.Function("twice", [x], [2 * x])
+    assert compiled.compiled([f], "key") == [f]
+    assert not list((tmp_path / "cache").glob("*.so"))
