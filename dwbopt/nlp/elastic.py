@@ -18,6 +18,7 @@ from .. import interrupts
 from ..analysis.analyze import Analysis, analyze
 from ..model.layout import Layout
 from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options
+from .limits import classify
 from .transcription import Transcription
 
 #: IPOPT statuses after which the elastic problem is worth solving.
@@ -36,6 +37,11 @@ class Miss:
     @property
     def miss(self) -> float:
         return self.limit - self.value if self.side == "min" else self.value - self.limit
+
+    @property
+    def relative(self) -> float:
+        """The miss against the limit's size (above 1), to rank misses of different units."""
+        return self.miss / max(1.0, abs(self.limit))
 
 
 @dataclass
@@ -93,9 +99,8 @@ def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
         for j in c.selection.indices(problem.grid):
             r = next(rows)
             value = float(reanalysis[c.quantity][j])
-            label = tr.rows[first + r].label
-            if c.lower is not None and value < c.lower - 1e-6 * max(1.0, abs(c.lower)):
-                result.misses.append(Miss(label, "min", c.lower, value, units[r]))
-            elif c.upper is not None and value > c.upper + 1e-6 * max(1.0, abs(c.upper)):
-                result.misses.append(Miss(label, "max", c.upper, value, units[r]))
+            state, side = classify(value, c.lower, c.upper, 0.0, 0.0, 1.0)  # the limits' own rule
+            if state == "violated":
+                limit = c.lower if side == "min" else c.upper
+                result.misses.append(Miss(tr.rows[first + r].label, side, limit, value, units[r]))
     return result
