@@ -129,7 +129,7 @@ def _report_failure(source: object, solution) -> None:
         why += f"; re-analysis: {solution.recheck_failures[0]}"
     el = solution.elastic
     if el is not None and el.misses:
-        worst = max(el.misses, key=lambda m: m.miss / max(1.0, abs(m.limit)))
+        worst = max(el.misses, key=lambda m: m.relative)
         why += (f"; the closest layout (closest.yaml) misses {len(el.misses)} limit point(s), "
                 f"{worst.label} by {worst.miss:.3g} {worst.unit}".rstrip())
     print(f"dwbopt: error: {source}: {solution.message}{why}", file=sys.stderr)
@@ -194,7 +194,7 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
 def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..analysis.compare import compare
     from ..io.layout_file import read_layout
-    from ..report.compare import comparison_document, write_comparison
+    from ..report.compare import write_comparison
     from ..report.document import render_markdown
 
     layouts = [read_layout(p) for p in paths]
@@ -206,8 +206,8 @@ def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: 
     with OutputFolder(folder, "compare", tuple(paths), force) as output:
         comparison = compare(layouts, labels)
         with output.writing() as tmp:
-            write_comparison(comparison, tmp, plots=plots)
-    print(render_markdown(comparison_document(comparison)))
+            doc = write_comparison(comparison, tmp, plots=plots)
+    print(render_markdown(doc))
     print(f"wrote {folder}/")
     return 0
 

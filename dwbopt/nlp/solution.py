@@ -11,7 +11,6 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import PurePath
 
 import casadi as ca
 import numpy as np
@@ -86,10 +85,6 @@ class Solution:
         return self.limits[n_free + block.start - first:n_free + block.stop - first]
 
     @property
-    def violated(self) -> list[Limit]:
-        return [lim for lim in self.limits if lim.state == "violated"]
-
-    @property
     def problem(self) -> Problem:
         return self.transcription.problem
 
@@ -141,7 +136,7 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                           np.max(np.maximum(x - tr.ubx, 0), initial=0)))
     problem = tr.problem
     params = np.asarray(tr.params(x)).ravel()
-    origin = PurePath(problem.source).name if problem.source else problem.name
+    origin = problem.origin
     layout = problem.start.with_params(params, problem.name).replace(
         description=f"solved by dwbopt from {origin}", source="")
     out = np.asarray(tr.values(x))

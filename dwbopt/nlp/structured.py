@@ -29,12 +29,11 @@ from ..model.parameters import CORNER
 from ..problem.problem import Problem
 from .compiled import compiled
 from .transcription import (
-    STATE_BOX,
     RowLayout,
     Transcription,
     grid_values_function,
-    initial_states,
     row_layout,
+    start_and_bounds,
     target_values,
 )
 
@@ -229,10 +228,7 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
         "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
                                 ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
     }
-    q0 = initial_states(problem)
-    x0 = np.concatenate([problem.start_values(), q0.T.ravel()])
-    lbx = np.concatenate([[f.lower for f in problem.free], (q0 - STATE_BOX).T.ravel()])
-    ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
+    x0, lbx, ubx = start_and_bounds(problem)
     p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
     values, params = grid_values_function(problem, x)
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,

@@ -109,6 +109,16 @@ def initial_states(problem: Problem) -> np.ndarray:
     return result.q
 
 
+def start_and_bounds(problem: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(x0, lbx, ubx): the start layout's free coordinates and closed-form states, the
+    packaging box, and each state angle boxed to ±STATE_BOX around its start."""
+    q0 = initial_states(problem)
+    x0 = np.concatenate([problem.start_values(), q0.T.ravel()])
+    lbx = np.concatenate([[f.lower for f in problem.free], (q0 - STATE_BOX).T.ravel()])
+    ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
+    return x0, lbx, ubx
+
+
 def target_values(problem: Problem) -> list[np.ndarray]:
     """Each target's values at its selected grid points; a reference layout is analysed here."""
     out = []
@@ -204,10 +214,7 @@ def transcribe_expanded(problem: Problem) -> Transcription:
         vals = ca.horzcat(*[out[ROW[t.quantity], int(j)] for j in idx])
         objective += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
 
-    q0 = initial_states(problem)
-    x0 = np.concatenate([problem.start_values(), q0.T.ravel()])
-    lbx = np.concatenate([[f.lower for f in problem.free], (q0 - STATE_BOX).T.ravel()])
-    ubx = np.concatenate([[f.upper for f in problem.free], (q0 + STATE_BOX).T.ravel()])
+    x0, lbx, ubx = start_and_bounds(problem)
     nlp = {"x": x, "f": objective, "g": ca.vertcat(*g_parts)}
     values = ca.Function("grid_values", [x], [out])
     params = ca.Function("params", [x], [p])

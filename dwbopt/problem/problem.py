@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import PurePath
 from types import MappingProxyType
 
 import numpy as np
@@ -315,6 +316,11 @@ class Problem:
     @property
     def n_points(self) -> int:
         return self.grid.size
+
+    @property
+    def origin(self) -> str:
+        """How reports name the problem: its file's name, or its name if built in Python."""
+        return PurePath(self.source).name if self.source else self.name
 
     def start_values(self) -> np.ndarray:
         """The free coordinates' values in the start layout."""

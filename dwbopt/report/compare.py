@@ -79,9 +79,11 @@ def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
 
 
 def write_comparison(comparison: Comparison, folder: Path, title: str = "Layout comparison",
-                     plots: bool = True) -> None:
+                     plots: bool = True) -> Document:
+    """``comparison.md``, the figures and ``comparison.html``; returns the document."""
     doc = comparison_document(comparison, title)
     (folder / "comparison.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots:
         comparison_figures(comparison, folder)
     write_html(doc, folder, "comparison.html")
+    return doc

@@ -36,7 +36,7 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
                                 f"`{solution.status}`)."))
     facts = Table([Column(""), Column("")])
     for key, value in (
-            ("problem file", f"`{Path(problem.source).name if problem.source else problem.name}`"),
+            ("problem file", f"`{problem.origin}`"),
             ("free coordinates", len(problem.free)),
             ("grid", f"{len(grid.strokes)} wheel strokes × {len(grid.racks)} rack strokes "
                      f"= {grid.size} points"),
@@ -140,7 +140,7 @@ def _elastic_section(doc: Document, solution: Solution) -> None:
     misses = Table([Column("limit"), Column("side"), Column("limit value", numeric=True),
                     Column("closest layout", numeric=True), Column("missed by", numeric=True),
                     Column("unit")])
-    for m in sorted(el.misses, key=lambda m: -m.miss / max(1.0, abs(m.limit))):
+    for m in sorted(el.misses, key=lambda m: -m.relative):
         misses.add(m.label, m.side, f"{m.limit:g}", f"{m.value:.6g}", f"{m.miss:.4g}", m.unit)
     section.blocks.append(misses if el.misses else Paragraph("It misses no limit."))
     moved = Table([Column("coordinate"), Column("start", "mm", True), Column("closest", "mm", True)])
@@ -162,7 +162,7 @@ def _recheck(solution: Solution) -> str:
 def solution_header(solution: Solution) -> str:
     """The first line of ``solution.yaml``: what the layout is, in plain words."""
     problem = solution.problem
-    origin = Path(problem.source).name if problem.source else problem.name
+    origin = problem.origin
     if solution.verified:
         return f"# Solved by dwbopt from {origin}: {solution.message}\n"
     return (f"# NOT SOLVED: dwbopt's last iterate for {origin}, no solution ({solution.message}); "
