@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..characteristics.catalogue import QUANTITY_NAMES
+from ..characteristics.catalogue import QUANTITY_NAMES, available
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
@@ -28,8 +28,11 @@ class Failure:
     lower_arm_angle: float | None
     rack: float
     reason: str
+    roll: float | None = None
 
     def describe(self) -> str:
+        if self.roll is not None:
+            return f"roll {self.roll:g} deg: {self.reason}"
         if self.wheel_stroke is not None:
             where = f"wheel stroke {self.wheel_stroke:g} mm"
         else:
@@ -46,6 +49,7 @@ class Analysis:
     q: np.ndarray
     rack: np.ndarray
     failures: list[Failure] = field(default_factory=list)
+    assembled: np.ndarray | None = None   # which requested states assembled (in request order)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.values[name]
@@ -57,11 +61,17 @@ class Analysis:
     def not_a_number(self) -> list[str]:
         """Every characteristic that is NaN at some state, as "quantity at <state>"."""
         out = []
-        for q in QUANTITY_NAMES:
+        for q in self.quantities:
             for i in np.flatnonzero(np.isnan(self.values[q])):
                 out.append(f"{q} at wheel stroke {round(self.values['wheel_stroke'][i], 6) + 0.0:g} mm, "
                            f"rack {self.rack[i]:g} mm")
         return out
+
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        """The characteristics this layout has (catalogue order): without damper points no
+        spring quantities, without vehicle data no anti-features."""
+        return tuple(q for q in QUANTITY_NAMES if q in self.values)
 
     def at_rack(self, rack: float) -> dict[str, np.ndarray]:
         """Every value at the states of one rack stroke."""
@@ -96,7 +106,9 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
         step = np.where(np.abs(dstroke) > 1e-12, err / np.where(dstroke == 0, 1, dstroke), np.nan)
         # A step larger than ~30 deg means the stroke is beyond the arm's travel.
         step = np.clip(step, -0.5, 0.5)
-        trial = theta[idx] - np.where(done, 0.0, step)
+        # Converged states take the step too: one more Newton step puts them at machine
+        # precision, so that the derivative quantities do not carry the tolerance.
+        trial = theta[idx] - np.where(done, np.nan_to_num(step), step)
         bad = ~np.isfinite(trial) | (np.abs(trial) > np.pi / 2)
         theta[idx[~bad]] = trial[~bad]
         active[idx[bad]] = False
@@ -117,6 +129,11 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     lower-arm angles θ_L (deg)."""
     params = layout.params()
     rack = np.asarray(rack, dtype=float)
+    if rack.size == 0:
+        values = evaluate(params, np.zeros((3, 0)), rack)
+        for name in set(QUANTITY_NAMES) - set(available(layout)):
+            del values[name]
+        return Analysis(layout, values, np.zeros((3, 0)), rack, [], np.zeros(0, dtype=bool))
     if strokes is not None:
         strokes = np.asarray(strokes, dtype=float)
         theta, converged = arm_angles_for_strokes(params, strokes, rack)
@@ -145,15 +162,64 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
                                     None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                     float(rack[i]), reason))
     values = evaluate(params, q[:, ok], rack[ok])
-    failures.sort(key=lambda f: (f.rack, f.wheel_stroke or 0, f.lower_arm_angle or 0))
-    return Analysis(layout, values, q[:, ok], rack[ok], failures)
+    for name in set(QUANTITY_NAMES) - set(available(layout)):
+        del values[name]
+    return Analysis(layout, values, q[:, ok], rack[ok], failures, ok)
 
 
 def analyze(layout: Layout, grid: Grid) -> Analysis:
-    """Every characteristic of ``layout`` at every point of ``grid`` that assembles."""
+    """Every characteristic of ``layout`` at every point of ``grid`` that assembles (the roll
+    points last, :func:`analyze_rolls`)."""
+    n = grid.block_size
     if grid.by == "lower_arm_angle":
-        return analyze_points(layout, grid.point_racks, arm_angles_deg=grid.point_strokes)
-    return analyze_points(layout, grid.point_racks, strokes=grid.point_strokes)
+        block = analyze_points(layout, grid.point_racks[:n], arm_angles_deg=grid.point_strokes[:n])
+    else:
+        block = analyze_points(layout, grid.point_racks[:n], strokes=grid.point_strokes[:n])
+    if not len(grid.rolls):
+        return block
+    rolls = analyze_rolls(layout, grid.rolls)
+    values = {k: np.concatenate([v, rolls.values[k]]) for k, v in block.values.items()}
+    return Analysis(layout, values, np.hstack([block.q, rolls.q]),
+                    np.concatenate([block.rack, rolls.rack]), block.failures + rolls.failures,
+                    np.concatenate([block.assembled, rolls.assembled]))
+
+
+ROLL_TOL = 1e-10      # deg: the roll each wheel's stroke is solved to
+
+
+def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> Analysis:
+    """The states whose contact point lies on the ground line rolled by ``roll_deg`` towards
+    the corner (its ``roll_angle``): Newton on the wheel stroke with the exact slope of the
+    roll angle, from the first-order stroke half track × tan φ."""
+    target = np.asarray(roll_deg, dtype=float)
+    design = analyze_points(layout, np.array([rack]), strokes=np.zeros(1))
+    require_assembled(design)
+    z_ground = design["contact_point_z"][0]
+    strokes = design["half_track"][0] * np.tan(np.radians(target))
+    failed: dict[int, str] = {}
+    active = np.arange(len(target))
+    for _ in range(MAX_NEWTON):
+        a = analyze_points(layout, np.full(len(active), rack), strokes=strokes[active])
+        for k, f in zip(np.flatnonzero(~a.assembled), a.failures, strict=True):
+            failed[int(active[k])] = f.reason
+        active = active[a.assembled]
+        err = a["roll_angle"] - target[active]
+        if np.all(np.abs(err) < ROLL_TOL):
+            break
+        # d roll_angle / ds from the exact contact-point rates (deg per mm of stroke).
+        x = a["contact_point_x"] * layout.sign
+        z = a["contact_point_z"] - z_ground
+        dx, dz = a["contact_x_rate"] * layout.sign, a["contact_z_rate"]
+        slope = np.degrees((dz * x - z * dx) / (x**2 + z**2))
+        strokes[active] = strokes[active] - np.clip(err / slope, -20.0, 20.0)
+    else:
+        for k in active[np.abs(err) >= ROLL_TOL]:
+            failed[int(k)] = "the wheel cannot reach the rolled ground (no convergence)"
+    ok = np.array([i not in failed for i in range(len(target))], dtype=bool)
+    result = analyze_points(layout, np.full(int(ok.sum()), rack), strokes=strokes[ok])
+    result.failures = [Failure(None, None, rack, failed[i], float(target[i])) for i in sorted(failed)]
+    result.assembled = ok
+    return result
 
 
 def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, np.ndarray]:
@@ -161,7 +227,7 @@ def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, n
     names = output_names()
     n = q.shape[1]
     if n == 0:
-        return {name: np.zeros(0) for name in names}
+        return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}
     raw = np.asarray(mapped("characteristics", n)(params, q, rack[None, :]))
     values = {name: raw[i] for i, name in enumerate(names)}
     values["lower_arm_angle"] = np.degrees(q[0])
@@ -234,26 +300,3 @@ def upright_table(layout: Layout) -> dict[str, float]:
     names, function = upright_function()
     vals = np.asarray(function(layout.params())).ravel()
     return dict(zip(names, vals.tolist(), strict=True))
-
-
-@dataclass
-class LayoutAnalysis:
-    """What ``dwbopt analyze`` reports of one layout."""
-
-    layout: Layout
-    grid: Grid
-    analysis: Analysis                  # every grid point
-    design: dict[str, float]            # at the design position
-    steer_at_zero_arm: dict[float, float]
-    steering: Analysis                  # the steering sweep
-    upright: dict[str, float]
-
-
-def analyze_layout(layout: Layout, grid: Grid) -> LayoutAnalysis:
-    """Everything ``dwbopt analyze`` reports: the grid, the design position, the steer angles
-    at θ_L = 0, the steering sweep and the upright."""
-    racks = grid.racks.tolist()
-    return LayoutAnalysis(layout, grid, analyze(layout, grid), design_values(layout),
-                          steer_at_zero_arm_angle(layout, racks),
-                          steering_sweep(layout, racks, grid.by == "lower_arm_angle"),
-                          upright_table(layout))

@@ -32,14 +32,18 @@ from .analyze import analyze, require_assembled
 
 
 def parameter_names() -> list[str]:
-    """Every entry of the parameter vector: ``point.axis`` and the wheel data."""
-    return [f"{f.name}.{a}" if f.size == 3 else f.name for f in CORNER.fields
+    """Every design entry of the parameter vector: ``point.axis`` and the wheel data."""
+    return [f"{f.name}.{a}" if f.size == 3 else f.name for f in CORNER.design_fields()
             for a in (AXES if f.size == 3 else ("",))]
 
 
 def parameter_units() -> list[str]:
     """The unit each sensitivity is "per": mm for lengths, deg for the static angles."""
-    return ["deg" if f.unit == "rad" else "mm" for f in CORNER.fields for _ in range(f.size)]
+    return ["deg" if f.unit == "rad" else "mm" for f in CORNER.design_fields() for _ in range(f.size)]
+
+
+def _design_entries() -> list[int]:
+    return [f.offset + i for f in CORNER.design_fields() for i in range(f.size)]
 
 
 @lru_cache(maxsize=1)
@@ -86,15 +90,16 @@ def sensitivity(layout: Layout, grid: Grid | None = None,
     grid = grid or Grid([0.0], [0.0])
     analysis = analyze(layout, grid)
     require_assembled(analysis)
-    names = list(quantities or QUANTITY_NAMES)
+    names = list(quantities or analysis.quantities)
     rows = [QUANTITY_NAMES.index(n) for n in names]
     f = sensitivity_function()
     values = np.empty((len(names), grid.size))
-    d = np.empty((len(names), grid.size, CORNER.size))
+    entries = _design_entries()
+    d = np.empty((len(names), grid.size, len(entries)))
     per_degree = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units()])
     params = layout.params()
     for i in range(grid.size):
         v, dv = f(params, analysis.q[:, i], analysis.rack[i])
         values[:, i] = np.asarray(v).ravel()[rows]
-        d[:, i, :] = np.asarray(dv)[rows] * per_degree
+        d[:, i, :] = np.asarray(dv)[rows][:, entries] * per_degree
     return Sensitivity(layout, grid, names, parameter_names(), parameter_units(), values, d)

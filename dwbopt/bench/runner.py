@@ -338,6 +338,21 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
             "best_objective": float(min(objectives)), "worst_objective": float(max(objectives))}
 
 
+def bench_explore(n_starts: int, workers: int = 2) -> dict:
+    """``dwbopt explore`` of the flagship on a local Dask cluster: the problem's start and
+    ``n_starts`` Sobol starts, each with the closed-form states of its layout, on ``workers``
+    processes that build (or load) the solver once each."""
+    from ..studies.explore import explore
+
+    problem = read_problem(example(FLAGSHIP))
+    e = explore(problem, n_starts, seed=0, workers=workers, progress=False)
+    n = len(e.outcomes)
+    return {"starts": n, "workers": workers, "seconds": e.seconds, "startup_s": e.startup_seconds,
+            "solves_per_s": n / e.seconds, "optima": len(e.optima),
+            "best_objective": e.optima[0].objective if e.optima else None,
+            "converged": sum(o.success for o in e.outcomes)}
+
+
 OPTION_SETS = {
     "SX, expand, exact Hessian (default)": {"expand": True, "opts": {}},
     "MX, no expand, exact Hessian": {"expand": False, "opts": {}},
@@ -456,7 +471,18 @@ def bench_markdown(data: dict) -> str:
               f"{ms['starts']} scrambled-Sobol starts inside the packaging box: "
               f"**{ms['solves_per_s']:.1f} solves per second** on one core ({ms['seconds']:.2f} s, "
               f"solver built once in {ms['build_s']:.2f} s); {ms['converged']} converged, objectives "
-              f"{ms['best_objective']:.6g} to {ms['worst_objective']:.6g}.", "",
+              f"{ms['best_objective']:.6g} to {ms['worst_objective']:.6g}.", ""]
+    ex = data.get("explore")
+    if ex:
+        lines += ["## `dwbopt explore` on a local Dask cluster (flagship problem)", "",
+                  f"{ex['starts']} starts (the problem's own and scrambled-Sobol ones), each from "
+                  f"the closed-form states of its layout, on {ex['workers']} worker processes: "
+                  f"**{ex['solves_per_s']:.1f} solves per second** ({ex['seconds']:.2f} s, each "
+                  f"worker's build included, after {ex['startup_s']:.2f} s to start the cluster); "
+                  f"{ex['converged']} converged, {ex['optima']} distinct optim"
+                  f"{'um' if ex['optima'] == 1 else 'a'}, the best {_fmt(ex['best_objective'], 9)}.",
+                  ""]
+    lines += [
               "## `dwbopt solve` of the flagship, whole processes side by side", "",
               "| run | seconds | ratio to the expanded construction |", "|---|---:|---:|"]
     pr = data["process"]
@@ -505,6 +531,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         scaling = bench_scaling(sizes)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
         multistart = bench_multistart(16 if quick else 128)
+        print("dwbopt bench: explore on a local Dask cluster ...", flush=True)
+        explored = bench_explore(31 if quick else 255)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3)
         print("dwbopt bench: peak memory ...", flush=True)
@@ -512,7 +540,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "design": design, "scaling": scaling, "multistart": multistart, "process": process,
+                "design": design, "scaling": scaling, "multistart": multistart,
+                "explore": explored, "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")

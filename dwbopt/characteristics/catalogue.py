@@ -13,11 +13,13 @@ class Quantity:
     description: str
     group: str              # the function of :mod:`dwbopt.characteristics.corner` computing it
     typical: float = 1.0    # a deviation that matters to an engineer, in ``unit``
-    scope: str = "corner"   # "corner" now; "axle" quantities come with the axle
+    scope: str = "corner"   # "corner": of one wheel state; "axle": of both wheels at once
+    needs: tuple[str, ...] = ()   # "damper", "vehicle.<key>", "axle.front" / "axle.rear"
 
     @property
     def column(self) -> str:
-        suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": ""}[self.unit]
+        suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": "", "%": "_pct",
+                  "deg/deg": "_deg_per_deg"}[self.unit]
         return self.name + suffix
 
     @property
@@ -34,6 +36,10 @@ QUANTITIES: tuple[Quantity, ...] = (
              "alignment", 0.1),
     Quantity("toe_change", "deg", "toe − static toe (bump steer at rack 0)", "alignment", 0.1),
     Quantity("steer_angle", "deg", "tyre actual steer angle δ − δ0 (ch. 4.2)", "alignment", 0.1),
+    Quantity("heading_angle", "deg", "the wheel's steer from static toe, positive when its "
+             "heading turns to the left (−σ·(δ − δ0): toe-out on a left wheel)", "alignment", 0.1),
+    Quantity("heading_rate", "deg/mm", "d heading_angle / d rack stroke, wheel stroke held",
+             "steering", 0.001),
     Quantity("camber", "deg", "camber γ to the body, negative = top inward (eq. 56)", "alignment", 0.1),
     Quantity("ground_camber", "deg", "camber to ground under body roll φ = atan(s/(t/2)): γ + φ",
              "alignment", 0.1),
@@ -41,15 +47,23 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("kpi", "deg", "kingpin inclination η = atan((X_BL − X_BU)/(Z_BU − Z_BL)) (eq. 62)",
              "kingpin", 0.5),
     Quantity("caster_trail", "mm", "caster trail t_c in the ground plane Z = Z_R (eq. 63)", "kingpin", 1),
-    Quantity("scrub_radius", "mm", "scrub radius r_sc in the ground plane Z = Z_R (eq. 64)", "kingpin", 1),
+    Quantity("scrub_radius", "mm", "scrub radius r_sc in the ground plane Z = Z_R (eq. 64), "
+             "positive with the kingpin's ground point inboard", "kingpin", 1),
+    Quantity("kingpin_offset_at_wheel_centre", "mm", "kingpin offset at wheel-centre height: "
+             "wheel centre outboard of the kingpin line, in the front view", "kingpin", 1),
+    Quantity("mechanical_trail_normal", "mm", "trail normal to the kingpin in the side view, "
+             "t_c·cos ξ (Lotus' mechanical trail)", "kingpin", 1),
+    Quantity("caster_gain", "deg/mm", "dξ/ds", "kingpin", 0.001),
+    Quantity("kpi_gain", "deg/mm", "dη/ds", "kingpin", 0.001),
     Quantity("roll_centre_height", "mm",
              "kinematic roll centre above ground: X_R·(dX_R/ds)/(dZ_R/ds)", "roll_centre", 5),
     Quantity("roll_centre_height_paper", "mm",
              "roll centre of the paper's front-view construction (eqs. 65-1, 65-2)", "roll_centre", 5),
     Quantity("camber_gain", "deg/mm", "dγ/ds", "gains", 0.001),
     Quantity("bump_steer", "deg/mm", "dδ/ds", "gains", 0.001),
-    Quantity("track", "mm", "track 2·X_R (eq. 66)", "contact", 1),
-    Quantity("half_track", "mm", "X_R, tyre scuff reference (eq. 66)", "contact", 1),
+    Quantity("track", "mm", "track 2·σ·X_R (eq. 66), σ = +1 left, −1 right", "contact", 1),
+    Quantity("half_track", "mm", "σ·X_R, tyre scuff reference (eq. 66)", "contact", 1),
+    Quantity("half_track_change", "mm", "half track − its design value (scuff)", "contact", 1),
     Quantity("side_view_ic_y", "mm", "side-view instant centre Y (ch. 3.5.5); ±inf for parallel "
              "arm lines (the centre at infinity along them)", "side_view", 50),
     Quantity("side_view_ic_z", "mm", "side-view instant centre Z (ch. 3.5.5); for parallel arm "
@@ -59,19 +73,95 @@ QUANTITIES: tuple[Quantity, ...] = (
              "positive when the IC is behind and above the contact point (anti-dive)", "side_view", 0.5),
     Quantity("side_view_swing_arm_length", "mm",
              "distance contact point → side-view IC; +inf for parallel arm lines", "side_view", 50),
-    Quantity("spring_length", "mm", "spring/damper installed length |E_U − E_L| (eq. 70)", "spring", 1),
+    Quantity("front_view_ic_x", "mm", "front-view instant centre of the upright's motion, X "
+             "(in the plane Y = Y_R); ±inf for a pure translation in that view", "instant_centres", 50),
+    Quantity("front_view_ic_z", "mm", "front-view instant centre, Z", "instant_centres", 50),
+    Quantity("roll_centre_height_ic", "mm", "roll centre above ground on the line contact point → "
+             "front-view instant centre (the upright's point at the contact patch, not the "
+             "contact point's path: the force-based construction)", "instant_centres", 5),
+    Quantity("front_view_swing_arm_length", "mm", "distance contact point → front-view instant "
+             "centre; +inf for a pure translation", "instant_centres", 50),
+    Quantity("side_view_motion_ic_y", "mm", "side-view instant centre of the upright's motion, "
+             "Y (in the plane X = X_R); ±inf for a pure translation", "instant_centres", 50),
+    Quantity("side_view_motion_ic_z", "mm", "side-view instant centre of the upright's motion, Z",
+             "instant_centres", 50),
+    Quantity("side_view_motion_swing_arm_length", "mm", "distance contact point → side-view "
+             "instant centre of the motion; +inf for a pure translation", "instant_centres", 50),
+    Quantity("anti_dive", "%", "front axle braking: 100·f_b·(WB/h)·tan θ, tan θ = −(dY/ds)/(dZ/ds) "
+             "of the contact point (outboard brakes; the upright's point there) or wheel centre "
+             "(inboard), h the CG height above the ground at the state", "anti_features", 1,
+             needs=("vehicle.wheelbase", "vehicle.cg_height", "vehicle.front_brake_fraction", "axle.front")),
+    Quantity("anti_lift", "%", "front axle driving: 100·f_d·(WB/h)·tan θ of the wheel centre; "
+             "rear axle braking: 100·(1 − f_b)·(WB/h)·(dY/ds)/(dZ/ds) of the contact point",
+             "anti_features", 1, needs=("vehicle.wheelbase", "vehicle.cg_height",
+                                         "vehicle.front_brake_fraction", "vehicle.front_drive_fraction")),
+    Quantity("anti_squat", "%", "rear axle driving: 100·(1 − f_d)·(WB/h)·(dY/ds)/(dZ/ds) of the "
+             "wheel centre", "anti_features", 1,
+             needs=("vehicle.wheelbase", "vehicle.cg_height", "vehicle.front_drive_fraction", "axle.rear")),
+    Quantity("roll_angle", "deg", "body roll towards this wheel that puts its contact point on "
+             "the ground line through the design ground point on the centre plane", "roll", 0.1),
+    Quantity("roll_ground_camber", "deg", "camber to that rolled ground, γ + roll_angle", "roll", 0.1),
+    Quantity("roll_camber", "deg/deg", "d roll_ground_camber / d roll_angle, the contact point "
+             "held on the ground line: the outer wheel's roll camber", "roll", 0.02),
+    Quantity("roll_steer", "deg/deg", "d toe / d roll_angle, the contact point on the ground "
+             "line: the outer wheel's roll steer (toe-in positive = steer into the turn)", "roll", 0.02),
+    Quantity("spring_length", "mm", "spring/damper installed length |E_U − E_L| (eq. 70)", "spring", 1,
+             needs=("damper",)),
     Quantity("lever_ratio", "-", "ρ = dZ_W/dL_SB (eq. 71, instantaneous); negative when the "
-             "spring shortens in bump", "spring", 0.01),
+             "spring shortens in bump", "spring", 0.01, needs=("damper",)),
     Quantity("contact_point_x", "mm", "contact point R, X", "contact", 1),
     Quantity("contact_point_y", "mm", "contact point R, Y", "contact", 1),
     Quantity("contact_point_z", "mm", "contact point R, Z (the ground plane)", "contact", 1),
 )
+#: Quantities of the axle (both wheels at one rack stroke), :mod:`dwbopt.characteristics.axle`.
+AXLE_QUANTITIES: tuple[Quantity, ...] = (
+    Quantity("steer_angle_left", "deg", "left wheel's steer from static toe, positive when its "
+             "heading turns to the left", "axle", 0.1, "axle"),
+    Quantity("steer_angle_right", "deg", "right wheel's steer from static toe, positive to the "
+             "left", "axle", 0.1, "axle"),
+    Quantity("steer_angle_mean", "deg", "(δ_left + δ_right)/2", "axle", 0.1, "axle"),
+    Quantity("ackermann", "%", "100·(δ_in − δ_out)/(δ_in − δ_out,ideal), δ_out,ideal = "
+             "atan(WB/(WB/tan δ_in + T)); undefined where |δ_mean| < 0.5°", "axle", 1, "axle",
+             needs=("vehicle.wheelbase",)),
+    Quantity("turning_radius", "mm", "WB / sin δ_out; undefined where |δ_mean| < 0.5°", "axle",
+             100, "axle", needs=("vehicle.wheelbase",)),
+    Quantity("steering_wheel_angle", "deg", "360°·x_rs / rack_travel_per_revolution", "axle", 1,
+             "axle", needs=("vehicle.rack_travel_per_revolution",)),
+    Quantity("steering_ratio", "-", "|d steering_wheel_angle / d δ_mean|", "axle", 0.1, "axle",
+             needs=("vehicle.rack_travel_per_revolution",)),
+)
+#: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)
-BY_NAME = {q.name: q for q in QUANTITIES}
+AXLE_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in AXLE_QUANTITIES)
+BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
 
 #: Moving points reported with each state (CSV columns ``<point>_x_mm`` ...).
 STATE_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "tie_rod_inner",
                 "spindle_point", "wheel_centre", "damper_arm")
 
 #: Reported with each state beside the characteristics: stroke, dZ_W/dθ_L, closure residuals.
-STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "upper_closure", "tie_rod_closure")
+STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_z_rate",
+                "upper_closure", "tie_rod_closure")
+
+
+def unavailable(quantity: str, layout: object) -> str | None:
+    """Why ``quantity`` cannot be computed for ``layout`` (a :class:`~dwbopt.model.layout.Layout`),
+    naming the missing key, or None when it can."""
+    for need in BY_NAME[quantity].needs:
+        if need == "damper" and not layout.has_damper:
+            return "the layout has no damper points (damper_body, damper_arm)"
+        if need.startswith("vehicle.") and getattr(layout.vehicle, need[8:]) is None:
+            return f"the layout has no '{need}' (a 'vehicle:' block with '{need[8:]}')"
+        if need.startswith("axle.") and layout.vehicle.axle != need[5:]:
+            return f"it applies to a {need[5:]} axle, and vehicle.axle is {layout.vehicle.axle}"
+    return None
+
+
+def available(layout: object) -> tuple[str, ...]:
+    """The catalogue's quantities that ``layout`` can give, in catalogue order."""
+    return tuple(q for q in QUANTITY_NAMES if unavailable(q, layout) is None)
+
+
+def available_axle(layout: object) -> tuple[str, ...]:
+    """The axle quantities that ``layout`` (and its opposite corner) can give."""
+    return tuple(q for q in AXLE_QUANTITY_NAMES if unavailable(q, layout) is None)

@@ -34,11 +34,16 @@ def _homogeneous_line(point: ca.SX, other: ca.SX) -> ca.SX:
     return ca.cross(point, other)
 
 
-def wheel_angles(spindle: ca.SX) -> tuple[ca.SX, ca.SX]:
-    """(toe δ, camber γ) from the unit spindle vector s = (cos γ cos δ, −cos γ sin δ, −sin γ)."""
-    toe = ca.atan2(-spindle[1], spindle[0])
+def wheel_angles(spindle: ca.SX, sign: ca.SX = 1) -> tuple[ca.SX, ca.SX]:
+    """(toe δ, camber γ) from the unit spindle vector s = (σ cos γ cos δ, −cos γ sin δ, −sin γ)."""
+    toe = ca.atan2(-spindle[1], sign * spindle[0])
     camber = ca.atan2(-spindle[2], ca.sqrt(spindle[0] ** 2 + spindle[1] ** 2))
     return toe, camber
+
+
+def front_view_camber(spindle: ca.SX, sign: ca.SX = 1) -> ca.SX:
+    """Camber of the wheel plane's trace in the front view: tan γ_fv = tan γ / cos δ (Lotus)."""
+    return ca.atan2(-spindle[2], sign * spindle[0])
 
 
 def state_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
@@ -46,6 +51,24 @@ def state_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
     jac = ca.jacobian(km.loop_closures(p, q, rack), q)
     rest = -ca.solve(jac[:, 1:3], jac[:, 0])
     return ca.vertcat(1, rest)
+
+
+def rack_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
+    """dq/dx_rs with the wheel stroke held: implicit differentiation of closures and stroke."""
+    state = ca.vertcat(km.loop_closures(p, q, rack), km.wheel_stroke(p, q, rack))
+    return -ca.solve(ca.jacobian(state, q), ca.jacobian(state, rack))
+
+
+def _angular_rate(rotation: ca.SX, q: ca.SX, tangent: ca.SX) -> ca.SX:
+    """ω with dR/dθ = [ω]× R: the upright's angular velocity per unit θ_L."""
+    rate = ca.reshape(ca.jtimes(ca.vec(rotation), q, tangent), 3, 3)
+    omega = rate @ rotation.T
+    return ca.vertcat(omega[2, 1], omega[0, 2], omega[1, 0])
+
+
+def _finite_or_infinite(num: ca.SX, den: ca.SX) -> ca.SX:
+    """num/den, or ±inf (never NaN) where den = 0: the centre at infinity in that direction."""
+    return ca.if_else(den == 0, ca.if_else(num >= 0, ca.inf, -ca.inf), num / ca.if_else(den == 0, 1, den))
 
 
 @dataclass
@@ -57,18 +80,24 @@ class StateContext:
     rack: ca.SX
 
     @cached_property
+    def sign(self) -> ca.SX:
+        return km.side(self.p)
+
+    @cached_property
     def state(self) -> km.CornerState:
         return km.corner_state(self.p, self.q, self.rack)
 
     @cached_property
     def angles(self) -> tuple[ca.SX, ca.SX]:
-        return wheel_angles(self.state.spindle)
+        """(toe, camber) as reported: camber of the wheel plane or of its front-view trace."""
+        toe, camber = wheel_angles(self.state.spindle, self.sign)
+        front = km.setting(self.p, "camber_front_view")
+        return toe, (1 - front) * camber + front * front_view_camber(self.state.spindle, self.sign)
 
     @cached_property
     def contact(self) -> ca.SX:
         """Contact point R (eq. 60)."""
-        toe, camber = self.angles
-        return self.state.wheel_centre + km.contact_offset(toe, camber, km.tire_radius(self.p))
+        return self.state.contact_point
 
     @cached_property
     def kingpin(self) -> ca.SX:
@@ -76,42 +105,78 @@ class StateContext:
 
     @cached_property
     def stroke(self) -> ca.SX:
-        return self.state.wheel_centre[2] - km.design_wheel_centre(self.p)[2]
+        return km.stroke_of(self.p, self.state)
 
     @cached_property
     def spring(self) -> ca.SX:
         return ca.norm_2(km.hardpoint(self.p, "damper_body") - self.state.damper_arm)
 
     @cached_property
+    def caster_kpi(self) -> tuple[ca.SX, ca.SX]:
+        """Caster ξ and KPI η (eqs. 61-62), KPI positive with the top inboard on either side."""
+        kp = self.kingpin
+        return ca.atan(kp[1] / kp[2]), ca.atan(-self.sign * kp[0] / kp[2])
+
+    @cached_property
+    def tangent(self) -> ca.SX:
+        return state_tangent(self.p, self.q, self.rack)
+
+    @cached_property
     def rates(self) -> dict[str, ca.SX]:
         """d/dθ_L of everything that has a stroke derivative, in one forward sweep along the
-        tangent: wheel-centre Z, contact X and Z, camber, toe, spring length."""
+        tangent."""
         toe, camber = self.angles
-        keys = ("wheel_centre_z", "contact_x", "contact_z", "camber", "toe", "spring")
-        rates = ca.jtimes(ca.vertcat(self.state.wheel_centre[2], self.contact[0], self.contact[2],
-                                     camber, toe, self.spring),
-                          self.q, state_tangent(self.p, self.q, self.rack))
-        return {k: rates[i] for i, k in enumerate(keys)}
+        caster, kpi = self.caster_kpi
+        w, r = self.state.wheel_centre, self.contact
+        named = {"stroke": self.stroke, "wheel_centre_y": w[1], "wheel_centre_z": w[2],
+                 "contact_x": r[0], "contact_y": r[1], "contact_z": r[2], "camber": camber,
+                 "toe": toe, "spring": self.spring, "caster": caster, "kpi": kpi}
+        rates = ca.jtimes(ca.vertcat(*named.values()), self.q, self.tangent)
+        return {k: rates[i] for i, k in enumerate(named)}
+
+    @cached_property
+    def motion(self) -> tuple[ca.SX, ca.SX]:
+        """The upright's instantaneous motion along the stroke: (ω, velocity of the wheel
+        centre), per unit θ_L."""
+        st = self.state
+        rotation = km.upright_rotation(self.p, st.lower_ball_joint, st.upper_ball_joint, self.q[2])
+        omega = _angular_rate(rotation, self.q, self.tangent)
+        return omega, ca.jtimes(st.wheel_centre, self.q, self.tangent)
 
 
 def alignment(c: StateContext) -> dict[str, ca.SX]:
     """Toe, steer angle and camber to the body and to the ground (eqs. 56-58)."""
     toe, camber = c.angles
-    half_track0 = km.design_contact_point(c.p)[0]
+    half_track0 = c.sign * km.design_contact_point(c.p)[0]
     toe_change = (toe - km.static_toe(c.p)) * DEG
     return {"toe": toe * DEG, "toe_change": toe_change, "steer_angle": toe_change,
+            "heading_angle": -c.sign * toe_change,
             "camber": camber * DEG,
             "ground_camber": (camber + ca.atan(c.stroke / half_track0)) * DEG}
 
 
+def steering(c: StateContext) -> dict[str, ca.SX]:
+    """The heading's rate per mm of rack, wheel stroke held (by implicit differentiation)."""
+    toe, _ = wheel_angles(c.state.spindle, c.sign)
+    rate = ca.jtimes(toe, c.q, rack_tangent(c.p, c.q, c.rack)) + ca.jacobian(toe, c.rack)
+    return {"heading_rate": -c.sign * rate * DEG}
+
+
 def kingpin(c: StateContext) -> dict[str, ca.SX]:
     """Caster, KPI (eqs. 61-62), caster trail and scrub radius where the kingpin line meets
-    the ground plane Z = Z_R (eqs. 63-64)."""
-    kp, b_u = c.kingpin, c.state.upper_ball_joint
+    the ground plane Z = Z_R (eqs. 63-64); the kingpin offset at wheel-centre height and the
+    trail normal to the kingpin in the side view (Lotus' mechanical trail)."""
+    kp, b_u, w = c.kingpin, c.state.upper_ball_joint, c.state.wheel_centre
     x_r, y_r, z_r = c.contact[0], c.contact[1], c.contact[2]
-    return {"caster": ca.atan(kp[1] / kp[2]) * DEG, "kpi": ca.atan(-kp[0] / kp[2]) * DEG,
-            "caster_trail": y_r - b_u[1] - kp[1] * (z_r - b_u[2]) / kp[2],
-            "scrub_radius": x_r - b_u[0] - kp[0] * (z_r - b_u[2]) / kp[2]}
+    caster, kpi = c.caster_kpi
+    trail = y_r - b_u[1] - kp[1] * (z_r - b_u[2]) / kp[2]
+    dz = c.rates["stroke"]
+    return {"caster": caster * DEG, "kpi": kpi * DEG, "caster_trail": trail,
+            "scrub_radius": c.sign * (x_r - b_u[0] - kp[0] * (z_r - b_u[2]) / kp[2]),
+            "kingpin_offset_at_wheel_centre":
+                c.sign * (w[0] - b_u[0] - kp[0] * (w[2] - b_u[2]) / kp[2]),
+            "mechanical_trail_normal": trail * ca.cos(caster),
+            "caster_gain": c.rates["caster"] * DEG / dz, "kpi_gain": c.rates["kpi"] * DEG / dz}
 
 
 def roll_centre(c: StateContext) -> dict[str, ca.SX]:
@@ -134,15 +199,17 @@ def roll_centre(c: StateContext) -> dict[str, ca.SX]:
 
 def gains(c: StateContext) -> dict[str, ca.SX]:
     """Camber gain dγ/ds and bump steer dδ/ds."""
-    dz_w = c.rates["wheel_centre_z"]
-    return {"camber_gain": c.rates["camber"] * DEG / dz_w, "bump_steer": c.rates["toe"] * DEG / dz_w}
+    dz = c.rates["stroke"]
+    return {"camber_gain": c.rates["camber"] * DEG / dz, "bump_steer": c.rates["toe"] * DEG / dz}
 
 
 def contact(c: StateContext) -> dict[str, ca.SX]:
-    """Track (eq. 66) and the contact point itself."""
+    """Track (eq. 66), its change, and the contact point itself (body frame)."""
     x_r = c.contact[0]
-    return {"track": 2 * x_r, "half_track": x_r, "contact_point_x": x_r,
-            "contact_point_y": c.contact[1], "contact_point_z": c.contact[2]}
+    half = c.sign * x_r
+    return {"track": 2 * half, "half_track": half,
+            "half_track_change": half - c.sign * km.design_contact_point(c.p)[0],
+            "contact_point_x": x_r, "contact_point_y": c.contact[1], "contact_point_z": c.contact[2]}
 
 
 def side_view(c: StateContext) -> dict[str, ca.SX]:
@@ -169,20 +236,105 @@ def side_view(c: StateContext) -> dict[str, ca.SX]:
             "side_view_swing_arm_length": length}
 
 
+def instant_centres(c: StateContext) -> dict[str, ca.SX]:
+    """Front- and side-view instant centres of the upright's instantaneous motion.
+
+    The upright's velocity field v(x) = v_W + ω × (x − W) projected on the front view (the
+    plane Y = Y_R through the contact point) is a plane rotation at rate ω_Y about one point,
+    and on the side view (X = X_R) one at rate ω_X; where that rate is zero the motion is a
+    pure translation in the view and the centre is at infinity (±inf, never NaN)."""
+    omega, v_w = c.motion
+    w, r = c.state.wheel_centre, c.contact
+    dy, dx = r[1] - w[1], r[0] - w[0]
+    # Front view: v_X = v_WX + ω_Y (z − W_Z) − ω_Z dy = 0, v_Z = v_WZ + ω_X dy − ω_Y (x − W_X) = 0.
+    fx_num, fz_num, fw = v_w[2] + omega[0] * dy, -(v_w[0] - omega[2] * dy), omega[1]
+    # Side view: v_Y = v_WY + ω_Z dx − ω_X (z − W_Z) = 0, v_Z = v_WZ − ω_Y dx + ω_X (y − W_Y) = 0.
+    sy_num, sz_num, sw = -(v_w[2] - omega[1] * dx), v_w[1] + omega[2] * dx, omega[0]
+    fv_x = w[0] + _finite_or_infinite(fx_num, fw)
+    fv_z = w[2] + _finite_or_infinite(fz_num, fw)
+    sv_y = w[1] + _finite_or_infinite(sy_num, sw)
+    sv_z = w[2] + _finite_or_infinite(sz_num, sw)
+
+    def length(a_num: ca.SX, b_num: ca.SX, den: ca.SX, a_off: ca.SX, b_off: ca.SX) -> ca.SX:
+        # |centre − R| = |(num − den·offset)| / |den|, inf for a translation.
+        return ca.if_else(den == 0, ca.inf, ca.sqrt((a_num - den * a_off) ** 2
+                                                    + (b_num - den * b_off) ** 2)
+                          / ca.fabs(ca.if_else(den == 0, 1, den)))
+
+    # The centre plane X = 0 on the line contact point → front-view centre (homogeneous, so a
+    # translation in the view gives the line along the translation's normal).
+    rc = r[2] + (0 - r[0]) * (fz_num - fw * (r[2] - w[2])) / (fx_num - fw * (r[0] - w[0]))
+    return {"front_view_ic_x": fv_x, "front_view_ic_z": fv_z,
+            "roll_centre_height_ic": rc - r[2],
+            "front_view_swing_arm_length": length(fx_num, fz_num, fw, r[0] - w[0], r[2] - w[2]),
+            "side_view_motion_ic_y": sv_y, "side_view_motion_ic_z": sv_z,
+            "side_view_motion_swing_arm_length": length(sy_num, sz_num, sw, r[1] - w[1], r[2] - w[2])}
+
+
+def anti_features(c: StateContext) -> dict[str, ca.SX]:
+    """Anti-dive, anti-lift and anti-squat (%) from the side-view path slope tan θ of the
+    contact point (outboard brakes, or braking on a rear axle) or of the wheel centre (inboard
+    brakes, driving): 100·f·(WB/h)·tan θ; NaN where the layout's vehicle data lack a key or
+    the feature does not apply to its axle (anti-dive on a rear axle, anti-squat on a front).
+
+    The contact point's path is that of the upright's material point at the contact patch
+    (v_W + ω × (R − W)): an outboard brake locks the wheel to the upright, so its reaction
+    moves with the upright, caster change included (as Lotus SHARK computes it).  h is the
+    centre of gravity's height above the ground at this state: ``cg_height`` less the contact
+    point's rise towards the body (the body sinks by it in bump)."""
+    wb, h = km.setting(c.p, "wheelbase"), km.setting(c.p, "cg_height")
+    f_b, f_d = km.setting(c.p, "front_brake_fraction"), km.setting(c.p, "front_drive_fraction")
+    inboard, rear = km.setting(c.p, "brakes_inboard"), km.setting(c.p, "rear_axle")
+    rt = c.rates
+    omega, v_w = c.motion
+    v_r = v_w + ca.cross(omega, c.contact - c.state.wheel_centre)
+    contact_slope = v_r[1] / v_r[2]
+    centre_slope = rt["wheel_centre_y"] / rt["wheel_centre_z"]
+    lever = 100 * wb / (h - (c.contact[2] - km.design_contact_point(c.p)[2]))
+    brake_slope = (1 - inboard) * contact_slope + inboard * centre_slope
+    nan = ca.SX(float("nan"))
+    return {"anti_dive": ca.if_else(rear == 0, -lever * f_b * brake_slope, nan),
+            "anti_lift": ca.if_else(rear == 0, -lever * f_d * centre_slope,
+                                    lever * (1 - f_b) * contact_slope),
+            "anti_squat": ca.if_else(rear == 0, nan, lever * (1 - f_d) * centre_slope)}
+
+
+def roll(c: StateContext) -> dict[str, ca.SX]:
+    """The body roll ψ towards this wheel that puts this state's contact point on the ground
+    line (through the design ground point on the centre plane, tilted by ψ), and the rates per
+    degree of that roll of the ground camber γ + ψ and of the toe, holding the contact point on
+    the line: what this wheel does as the outer wheel of a mirror-symmetric axle in a turn."""
+    z0 = km.design_contact_point(c.p)[2]
+    x_r, z_r = c.contact[0], c.contact[2]
+    lateral = c.sign * x_r
+    rise = z_r - z0
+    psi = ca.atan(rise / lateral)
+    rt = c.rates
+    dpsi = (rt["contact_z"] * lateral - rise * c.sign * rt["contact_x"]) / (lateral**2 + rise**2)
+    _, camber = c.angles
+    return {"roll_angle": psi * DEG, "roll_ground_camber": (camber + psi) * DEG,
+            "roll_camber": 1 + rt["camber"] / dpsi, "roll_steer": rt["toe"] / dpsi}
+
+
 def spring(c: StateContext) -> dict[str, ca.SX]:
     """Installed length |E_U − E_L| (eq. 70) and lever ratio ρ = dZ_W/dL_SB (eq. 71)."""
     return {"spring_length": c.spring, "lever_ratio": c.rates["wheel_centre_z"] / c.rates["spring"]}
 
 
-GROUPS = {"alignment": alignment, "kingpin": kingpin, "roll_centre": roll_centre, "gains": gains,
-          "contact": contact, "side_view": side_view, "spring": spring}
+GROUPS = {"alignment": alignment, "steering": steering, "kingpin": kingpin,
+          "roll_centre": roll_centre, "gains": gains, "contact": contact, "side_view": side_view,
+          "instant_centres": instant_centres, "anti_features": anti_features, "roll": roll,
+          "spring": spring}
 
 
 def state_report(c: StateContext) -> dict[str, ca.SX]:
     """What is reported with every state beside the characteristics: the stroke, dZ_W/dθ_L,
     the closure residuals and the moving points."""
     closures = km.loop_closures(c.p, c.q, c.rack)
-    out = {"wheel_stroke": c.stroke, "dstroke_dtheta": c.rates["wheel_centre_z"],
+    rt = c.rates
+    out = {"wheel_stroke": c.stroke, "dstroke_dtheta": rt["stroke"],
+           "contact_x_rate": rt["contact_x"] / rt["stroke"],
+           "contact_z_rate": rt["contact_z"] / rt["stroke"],
            "upper_closure": closures[0], "tie_rod_closure": closures[1]}
     for name in STATE_POINTS:
         pt = getattr(c.state, name)
@@ -207,11 +359,11 @@ def upright_dimensions(p: ca.SX) -> dict[str, ca.SX]:
     y = z × x.  Also l_S = |W'B_U| (eq. 45), φ = ∠(W'W, W'B_U) and ψ = φ − 90°.
     """
     wp = km.hardpoint(p, "spindle_point")
-    x_axis = km.spindle_direction(km.static_toe(p), km.static_camber(p))
+    x_axis = km.design_spindle(p)
     to_bu = km.hardpoint(p, "upper_ball_joint") - wp
     z_axis = to_bu - ca.dot(to_bu, x_axis) * x_axis
     z_axis = z_axis / ca.norm_2(z_axis)
-    y_axis = ca.cross(z_axis, x_axis)
+    y_axis = km.side(p) * ca.cross(z_axis, x_axis)   # σ: the same upright table on both sides
     frame = ca.horzcat(x_axis, y_axis, z_axis)
     out: dict[str, ca.SX] = {}
     named = {"lower_ball_joint": km.hardpoint(p, "lower_ball_joint"),

@@ -50,8 +50,12 @@ def _folder(out: str | None, name: str) -> Path:
 
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
                 racks: list[float], out: str | None, force: bool = False,
-                max_states: int = MAX_STATES, plots: bool = True) -> int:
-    from ..analysis.analyze import TRAVEL_SEARCH_MM, analyze_layout, steering_racks
+                max_states: int = MAX_STATES, plots: bool = True,
+                rolls: list[float] | None = None) -> int:
+    import numpy as np
+
+    from ..analysis.analyze import TRAVEL_SEARCH_MM, steering_racks
+    from ..analysis.summary import analyze_layout
     from ..characteristics.catalogue import BY_NAME
     from ..io.layout_file import read_layout
     from ..report.analyze import STATIC_ROWS, write_analysis
@@ -66,16 +70,20 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
                          f"steering sweep); at most {max_states:,} (raise it with --max-states)")
     folder = _folder(out, layout.name)
     with OutputFolder(folder, "analyze", (path,), force) as output:
-        result = analyze_layout(layout, grid)
+        result = analyze_layout(layout, grid, None if rolls is None else np.array(rolls, float))
         with output.writing() as tmp:
             write_analysis(result, tmp, plots)
     print(f"{layout.name}: design position")
-    for key in STATIC_ROWS:
+    for key in (k for k in STATIC_ROWS if k in result.design):
         print(f"  {key:<28s} {result.design[key]:>12.4f} {BY_NAME[key].unit_text}")
     for r, s in result.steer_at_zero_arm.items():
         print(f"  steer angle at θ_L=0, rack {r:g} mm {s:>8.3f} deg")
     failures = result.analysis.failures
     print(f"wrote {folder}/ ({result.analysis.n} states)")
+    for failure in result.roll.failures if result.roll is not None else []:
+        print(f"dwbopt: error: {path}: {failure}", file=sys.stderr)
+    if result.roll is not None and result.roll.failures:
+        return 1
     if failures:
         for f in failures[:10]:
             print(f"dwbopt: error: {path}: cannot assemble at {f.describe()}", file=sys.stderr)
@@ -187,6 +195,69 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
     print(f"wrote {folder}/")
     if not solution.verified:
         _report_failure(path, solution)
+        return 1
+    return 0
+
+
+def run_explore(path: Path, starts: int, seed: int, workers: int | None, scheduler: str | None,
+                out: str | None, force: bool = False, plots: bool = True) -> int:
+    from ..io.problem_file import read_problem
+    from ..report.explore import write_exploration
+    from ..studies.explore import explore
+
+    problem = read_problem(path)
+    folder = _folder(out, f"{problem.name}-explore")
+    with OutputFolder(folder, "explore", (path,), force) as output:
+        print(f"dwbopt explore {problem.name}: {starts + 1} starts ({len(problem.free)} free "
+              f"coordinates) on {scheduler or 'a local Dask cluster'} ...", flush=True)
+        result = explore(problem, starts, seed, workers, scheduler)
+        best = result.best_solution
+        with output.writing() as tmp:
+            write_exploration(result, best, tmp, plots)
+    n = len(result.outcomes)
+    print(f"  {n} starts in {result.seconds:.2f} s ({n / result.seconds:.1f} solves/s, after "
+          f"{result.startup_seconds:.1f} s to start the cluster); "
+          f"{len(result.optima)} distinct optim{'um' if len(result.optima) == 1 else 'a'}"
+          + (f", best objective {result.best.objective:.9g} from {len(result.best.members)} starts"
+             if result.best else ""))
+    for status, count in result.failures().items():
+        print(f"  {count} start{'s' if count > 1 else ''}: {status}")
+    print(f"wrote {folder}/")
+    if result.best is None:
+        print(f"dwbopt: error: {path}: no start reached a verified optimum", file=sys.stderr)
+        return 1
+    return 0
+
+
+def run_pareto(path: Path, points: int | None, workers: int | None, scheduler: str | None,
+               out: str | None, force: bool = False, plots: bool = True) -> int:
+    from ..io.problem_file import read_problem
+    from ..report.pareto import write_front
+    from ..studies.pareto import trace
+
+    problem = read_problem(path)
+    if problem.pareto is None:
+        raise InputError(str(path), "pareto", "the problem has no 'pareto:' block (between: [A, B])")
+    with OutputFolder(_folder(out, problem.name), "pareto", (path,), force) as output:
+        folder = output.given
+        n = points or problem.pareto.points
+        a, b = problem.pareto.between
+        print(f"dwbopt pareto {problem.name}: {n} points between {a} and {b} on "
+              f"{scheduler or 'a local Dask cluster'} ...", flush=True)
+        front = trace(problem, points, workers, scheduler)
+        with output.writing() as tmp:
+            write_front(front, tmp, plots)
+    kept = front.kept
+    print(f"  {len(kept)} of {len(front.points)} points on the front ({front.seconds:.1f} s); "
+          f"{a} {min(p.goal_a for p in kept) if kept else float('nan'):.4g} … "
+          f"{max(p.goal_a for p in kept) if kept else float('nan'):.4g}")
+    for m in front.marks:
+        where = (f"dominated by point {m.dominated_by + 1}" if m.dominated_by is not None
+                 else m.note or "not dominated")
+        print(f"  {m.label}: {a} {m.goal_a:.4g}, {b} {m.goal_b:.4g}: {where}")
+    print(f"wrote {folder}/")
+    if len(kept) < 2:
+        print(f"dwbopt: error: {path}: fewer than two points on the front", file=sys.stderr)
         return 1
     return 0
 

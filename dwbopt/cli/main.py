@@ -31,8 +31,14 @@ def _analyze(args: argparse.Namespace) -> int:
         raise InputError("command line", "--rack", "needs at least one rack stroke")
     if args.max_states < 1:
         raise InputError("command line", "--max-states", f"must be at least 1, got {args.max_states}")
+    rolls = parse_range(args.roll, "--roll") if args.roll is not None else None
+    if rolls is not None and not rolls:
+        raise InputError("command line", "--roll", "needs at least one roll angle")
+    if rolls is not None and max(abs(r) for r in rolls) >= 30:
+        raise InputError("command line", "--roll", "roll angles are degrees of body roll, "
+                         f"|roll| < 30; got {max(abs(r) for r in rolls):g}")
     return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out, args.force,
-                                args.max_states, not args.no_plots)
+                                args.max_states, not args.no_plots, rolls)
 
 
 def _solve(args: argparse.Namespace) -> int:
@@ -48,6 +54,24 @@ def _compare(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     return commands.run_study(Path(args.file), args.out, args.force, args.no_compile,
                               not args.no_plots)
+
+
+def _explore(args: argparse.Namespace) -> int:
+    if args.starts < 0:
+        raise InputError("command line", "--starts", f"must not be negative, got {args.starts}")
+    if args.workers is not None and args.workers < 1:
+        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    return commands.run_explore(Path(args.file), args.starts, args.seed, args.workers,
+                                args.scheduler, args.out, args.force, not args.no_plots)
+
+
+def _pareto(args: argparse.Namespace) -> int:
+    if args.points is not None and not 2 <= args.points <= 200:
+        raise InputError("command line", "--points", f"between 2 and 200, got {args.points}")
+    if args.workers is not None and args.workers < 1:
+        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    return commands.run_pareto(Path(args.file), args.points, args.workers, args.scheduler,
+                               args.out, args.force, not args.no_plots)
 
 
 def _sensitivity(args: argparse.Namespace) -> int:
@@ -78,6 +102,9 @@ def build_parser() -> argparse.ArgumentParser:
     group.add_argument("--arm-angle", default=None,
                        help="sweep the lower-arm angle θ_L in degrees instead (paper's parameter)")
     a.add_argument("--rack", default="0", help="rack strokes in mm, a list (default 0)")
+    a.add_argument("--roll", default=None,
+                   help="body roll angles in degrees, START:STOP:STEP or a list: both wheels on "
+                   "the rolled ground (writes roll.csv and roll.png)")
     a.add_argument("--max-states", type=int, default=MAX_STATES,
                    help=f"refuse grids of more states than this (default {MAX_STATES:,})")
     a.set_defaults(func=_analyze)
@@ -97,6 +124,32 @@ def build_parser() -> argparse.ArgumentParser:
     st = sub.add_parser("study", help="solve a design problem and compare it with reference layouts")
     st.add_argument("file", help="study YAML file (problems/mori2014_study.yaml)")
     st.set_defaults(func=_study)
+
+    ex = sub.add_parser("explore", help="a design problem from many starts: its distinct optima, "
+                        "on Dask")
+    ex.add_argument("file", help="problem YAML file")
+    ex.add_argument("--starts", type=int, default=64,
+                    help="scrambled-Sobol starts in the packaging box, besides the problem's own "
+                    "(default 64)")
+    ex.add_argument("--seed", type=int, default=0, help="the Sobol sequence's seed (default 0)")
+    where = ex.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None,
+                       help="local worker processes (default: the machine's cores)")
+    where.add_argument("--scheduler", default=None,
+                       help="an existing Dask cluster's scheduler, tcp://HOST:PORT")
+    ex.set_defaults(func=_explore)
+
+    pa = sub.add_parser("pareto", help="the Pareto front between a problem's two target groups, "
+                        "on Dask")
+    pa.add_argument("file", help="problem YAML file with a 'pareto:' block")
+    pa.add_argument("--points", type=int, default=None,
+                    help="points on the front (default: the problem's pareto.points)")
+    where = pa.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None,
+                       help="local worker processes (default: the machine's cores)")
+    where.add_argument("--scheduler", default=None,
+                       help="an existing Dask cluster's scheduler, tcp://HOST:PORT")
+    pa.set_defaults(func=_pareto)
 
     se = sub.add_parser("sensitivity", help="exact derivatives of every characteristic with "
                         "respect to every hardpoint coordinate")
@@ -119,10 +172,11 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--no-compile", action="store_true",
                        help="keep the NLP's point functions in CasADi's virtual machine (no C "
                        "compiler, no compile cache)")
-    for p in (a, s, c, st):
+    for p in (a, s, c, st, ex, pa):
         p.add_argument("--no-plots", action="store_true", help="write no PNG figures")
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
+                       (ex, "results/<name>-explore/"), (pa, "results/<name>/"),
                        (b, "results/bench/")):
         p.add_argument("--out", default=None, help=f"output folder (default {default})")
         p.add_argument("--force", action="store_true", help=FORCE_HELP)

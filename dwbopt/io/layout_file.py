@@ -1,38 +1,109 @@
-"""Layout files: ``name``, ``description`` and a ``corner:`` block, read and written.
+"""Layout files: ``name``, ``description`` and a ``corner:`` block (or ``corners:`` with
+``left`` and ``right`` for an asymmetric axle), with optional ``vehicle:`` and
+``conventions:`` blocks; read and written.
 
-Body frame O-XYZ (paper, ch. 3.1): origin on the vehicle centreline, X outboard (left),
-Y rearward, Z up, millimetres; angles in degrees.
+Body frame O-XYZ (paper, ch. 3.1): origin on the vehicle centreline, X to the left, Y
+rearward, Z up, millimetres; angles in degrees.  A right corner (``side: right``) is given as
+it is on the car, at X < 0.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from ..errors import LinkageError
 from ..model.checks import check_linkage
-from ..model.layout import Layout
-from ..model.parameters import POINT_NAMES
+from ..model.layout import Layout, spindle_direction, spindle_point_for
+from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
+from ..model.vehicle import CONVENTION_CHOICES, VEHICLE_KEYS, Conventions, Vehicle
 from . import schema
 from .yamlio import Document, load_yaml
 
-CORNER_REQUIRED = ("hardpoints", "spindle_length", "static_toe", "static_camber", "tire_radius")
-CORNER_OPTIONAL = ("tire_diameter",)
+CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
+CORNER_OPTIONAL = ("spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis")
+#: A corner's hardpoints without the spindle point, which the wheel-centre form leaves out.
+BODY_POINTS = tuple(n for n in POINT_NAMES if n != "spindle_point")
+LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions")
+
+
+def _choice(doc: Document, keypath: tuple, value: object, choices: tuple[str, ...]) -> str:
+    if not isinstance(value, str) or value not in choices:
+        raise doc.error(keypath, f"expected one of {', '.join(choices)}, got {schema.describe(value)}")
+    return value
+
+
+def parse_vehicle(doc: Document, keypath: tuple, block: object) -> Vehicle:
+    """A ``vehicle:`` block: every key optional; lengths positive, fractions in [0, 1]."""
+    keys = tuple(k for k, _, _ in VEHICLE_KEYS) + ("brakes", "axle")
+    block = schema.check_keys(doc, keypath, block, (), keys)
+    values: dict = {}
+    for key, _, rule in VEHICLE_KEYS:
+        if key in block:
+            v = schema.number(doc, keypath + (key,), block[key], positive=rule == "positive")
+            if rule == "fraction" and not 0 <= v <= 1:
+                raise doc.error(keypath + (key,), f"a fraction must be within [0, 1], got {v:g}")
+            values[key] = v
+    if "brakes" in block:
+        values["brakes"] = _choice(doc, keypath + ("brakes",), block["brakes"], ("outboard", "inboard"))
+    if "axle" in block:
+        values["axle"] = _choice(doc, keypath + ("axle",), block["axle"], ("front", "rear"))
+    return Vehicle(**values)
+
+
+def parse_conventions(doc: Document, keypath: tuple, block: object) -> Conventions:
+    """A ``conventions:`` block: the definitions of other tools (:class:`Conventions`)."""
+    block = schema.check_keys(doc, keypath, block, (), tuple(CONVENTION_CHOICES))
+    return Conventions(**{k: _choice(doc, keypath + (k,), v, CONVENTION_CHOICES[k])
+                          for k, v in block.items()})
 
 
 def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> Layout:
-    """Validate a ``corner:`` block (at ``keypath`` in ``doc``) into a Layout."""
+    """Validate a ``corner:`` block (at ``keypath`` in ``doc``) into a Layout.
+
+    The wheel is given either by ``spindle_point`` (a hardpoint) and ``spindle_length`` (the
+    paper) or by ``wheel_centre`` (the spindle axis then follows from static toe and camber,
+    and W' is its point nearest the kingpin axis).  Damper points are optional, together."""
     corner = schema.check_keys(doc, keypath, corner, CORNER_REQUIRED, CORNER_OPTIONAL)
-    hp_raw = schema.check_keys(doc, keypath + ("hardpoints",), corner["hardpoints"], POINT_NAMES)
-    hp = {n: schema.vector3(doc, keypath + ("hardpoints", n), hp_raw[n]) for n in POINT_NAMES}
-    sw = schema.number(doc, keypath + ("spindle_length",), corner["spindle_length"], positive=True)
+    by_centre = "wheel_centre" in corner
+    if by_centre and "spindle_length" in corner:
+        raise doc.error(keypath + ("wheel_centre",), "give the wheel either as 'wheel_centre' or "
+                        "as hardpoints.spindle_point with 'spindle_length', not both")
+    if not by_centre and "spindle_length" not in corner:
+        raise doc.error(keypath, "missing key 'spindle_length' (or give 'wheel_centre: [x, y, z]' "
+                        "instead of hardpoints.spindle_point)")
+    required = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in OPTIONAL_POINTS)
+    allowed = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in required)
+    hp_raw = schema.check_keys(doc, keypath + ("hardpoints",), corner["hardpoints"], required, allowed)
+    hp = {n: np.array(schema.vector3(doc, keypath + ("hardpoints", n), v)) for n, v in hp_raw.items()}
+    given = [n for n in OPTIONAL_POINTS if n in hp]
+    if given and len(given) < len(OPTIONAL_POINTS):
+        lacking = next(n for n in OPTIONAL_POINTS if n not in hp)
+        raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (the damper needs "
+                        "both its points, or neither)")
+    side = _choice(doc, keypath + ("side",), corner.get("side", "left"), ("left", "right"))
     toe = schema.number(doc, keypath + ("static_toe",), corner["static_toe"])
     camber = schema.number(doc, keypath + ("static_camber",), corner["static_camber"])
     for key, value in (("static_toe", toe), ("static_camber", camber)):
         if abs(value) >= 45:
             raise doc.error(keypath + (key,), f"{value:g} deg is not a static alignment angle "
                             "(degrees expected, |angle| < 45)")
+    if by_centre:
+        centre = np.array(schema.vector3(doc, keypath + ("wheel_centre",), corner["wheel_centre"]))
+        spindle = spindle_direction(toe, camber, side)
+        hp["spindle_point"] = spindle_point_for(centre, spindle, hp["lower_ball_joint"],
+                                                hp["upper_ball_joint"])
+        sw = float(np.linalg.norm(centre - hp["spindle_point"]))
+        if sw < 1.0:   # the wheel centre on the kingpin: keep W' inboard, on the spindle axis
+            hp["spindle_point"] = centre - 50.0 * spindle
+            sw = 50.0
+        if float((centre - hp["spindle_point"]) @ spindle) < 0:
+            raise doc.error(keypath + ("wheel_centre",), "lies inboard of the kingpin axis: is "
+                            f"the corner mirrored, or is side: {side} wrong?")
+    else:
+        sw = schema.number(doc, keypath + ("spindle_length",), corner["spindle_length"], positive=True)
     rt = schema.number(doc, keypath + ("tire_radius",), corner["tire_radius"], positive=True)
     dt = None
     if "tire_diameter" in corner:
@@ -40,22 +111,73 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
         if dt < 2 * rt:
             raise doc.error(keypath + ("tire_diameter",),
                             f"{dt:g} mm is smaller than twice the effective radius ({2 * rt:g} mm)")
-    return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path))
+    rack_axis = (1.0, 0.0, 0.0)
+    if "rack_axis" in corner:
+        rack_axis = schema.vector3(doc, keypath + ("rack_axis",), corner["rack_axis"])
+        if np.linalg.norm(rack_axis) < 1e-9:
+            raise doc.error(keypath + ("rack_axis",), "has no direction (all zero)")
+    return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
+                  rack_axis=tuple(rack_axis), wheel_centre_given=by_centre)
 
 
-def read_layout(path: str | Path) -> Layout:
-    """Read and validate a layout file (``name``, ``corner``; ``description`` optional); the
-    layout must describe a linkage (:func:`dwbopt.model.checks.check_linkage`)."""
-    doc = load_yaml(path)
-    if "corner" not in doc.data:  # said before any key is named: it may be no layout at all
-        raise doc.error((), "is not a layout file: it has no 'corner:' block")
-    data = schema.check_keys(doc, (), doc.data, ("corner",), ("name", "description"))
-    name = schema.text(doc, ("name",), data["name"]) if "name" in data else Path(path).stem
-    layout = parse_corner(doc, ("corner",), data["corner"], name)
+def check_corner(doc: Document, keypath: tuple, layout: Layout) -> None:
+    """:func:`check_linkage` with the fault placed at the hardpoint it names."""
     try:
         check_linkage(layout)
     except LinkageError as exc:
-        raise doc.error(("corner", "hardpoints", exc.point), exc.reason) from None
+        point = exc.point
+        where = keypath + (("hardpoints", point) if point != "spindle_point"
+                           or not layout.wheel_centre_given else ("wheel_centre",))
+        raise doc.error(where, exc.reason) from None
+
+
+def with_car(doc: Document, data: dict, layout: Layout) -> Layout:
+    """``layout`` with the file's ``vehicle:`` and ``conventions:`` blocks, if any."""
+    changes: dict = {}
+    if "vehicle" in data:
+        changes["vehicle"] = parse_vehicle(doc, ("vehicle",), data["vehicle"])
+    if "conventions" in data:
+        changes["conventions"] = parse_conventions(doc, ("conventions",), data["conventions"])
+    return layout.replace(**changes) if changes else layout
+
+
+def read_layout(path: str | Path) -> Layout:
+    """Read and validate a layout file (``name``, ``corner`` or ``corners``; ``description``,
+    ``vehicle``, ``conventions`` optional); each corner must describe a linkage
+    (:func:`dwbopt.model.checks.check_linkage`).  With ``corners:`` the layout is the left
+    corner and the right one is its ``other``."""
+    doc = load_yaml(path)
+    if "corner" not in doc.data and "corners" not in doc.data:  # maybe no layout at all
+        raise doc.error((), "is not a layout file: it has no 'corner:' block")
+    if "corner" in doc.data and "corners" in doc.data:
+        raise doc.error(("corners",), "give either 'corner:' (and its mirror image) or "
+                        "'corners:' with left and right, not both")
+    key = "corner" if "corner" in doc.data else "corners"
+    data = schema.check_keys(doc, (), doc.data, (key,), LAYOUT_OPTIONAL)
+    name = schema.text(doc, ("name",), data["name"]) if "name" in data else Path(path).stem
+    if key == "corner":
+        layout = parse_corner(doc, ("corner",), data["corner"], name)
+        check_corner(doc, ("corner",), layout)
+    else:
+        both = schema.check_keys(doc, ("corners",), data["corners"], ("left", "right"))
+        corners = {}
+        for side in ("left", "right"):
+            kp = ("corners", side)
+            block = both[side]
+            if isinstance(block, dict) and block.get("side", side) != side:
+                raise doc.error(kp + ("side",), f"the {side} corner cannot have side: {block['side']}")
+            if isinstance(block, dict):
+                block = {**block, "side": side}
+            corners[side] = parse_corner(doc, kp, block, name)
+            check_corner(doc, kp, corners[side])
+        if corners["left"].rack_axis != corners["right"].rack_axis:
+            raise doc.error(("corners", "right", "rack_axis"), "differs from the left corner's: "
+                            "the rack is one body, both ends move along one axis")
+        layout = corners["left"].replace(other=corners["right"])
+    layout = with_car(doc, data, layout)
+    if layout.other is not None:
+        layout = layout.replace(other=layout.other.replace(vehicle=layout.vehicle,
+                                                           conventions=layout.conventions))
     return layout.replace(description=str(data.get("description", "")))
 
 
@@ -65,20 +187,49 @@ def _clean(value: float) -> float | int:
     return int(v) if v == int(v) and abs(v) < 1e12 else v
 
 
-def layout_dict(layout: Layout) -> dict:
-    """The layout as the plain data of a layout file."""
-    corner: dict = {"hardpoints": {n: [_clean(v) for v in layout.hardpoints[n]]
-                                   for n in POINT_NAMES}}
-    corner["spindle_length"] = _clean(layout.spindle_length)
+def corner_dict(layout: Layout) -> dict:
+    """One corner as the plain data of a ``corner:`` block, in the form it was given."""
+    names = [n for n in POINT_NAMES if n in layout.hardpoints
+             and not (layout.wheel_centre_given and n == "spindle_point")]
+    corner: dict = {}
+    if layout.side != "left":
+        corner["side"] = layout.side
+    corner["hardpoints"] = {n: [_clean(v) for v in layout.hardpoints[n]] for n in names}
+    if layout.wheel_centre_given:
+        corner["wheel_centre"] = [_clean(v) for v in layout.wheel_centre]
+    else:
+        corner["spindle_length"] = _clean(layout.spindle_length)
     corner["static_toe"] = _clean(layout.static_toe)
     corner["static_camber"] = _clean(layout.static_camber)
     corner["tire_radius"] = _clean(layout.tire_radius)
     if layout.tire_diameter is not None:
         corner["tire_diameter"] = _clean(layout.tire_diameter)
+    if layout.rack_axis != (1.0, 0.0, 0.0):
+        corner["rack_axis"] = [_clean(v) for v in layout.rack_axis]
+    return corner
+
+
+def layout_dict(layout: Layout) -> dict:
+    """The layout as the plain data of a layout file."""
     out: dict = {"name": layout.name}
     if layout.description:
         out["description"] = layout.description
-    out["corner"] = corner
+    if layout.other is None:
+        out["corner"] = corner_dict(layout)
+    else:
+        left, right = corner_dict(layout), corner_dict(layout.other)
+        left.pop("side", None)
+        right.pop("side", None)
+        out["corners"] = {"left": left, "right": right}
+    vehicle = layout.vehicle
+    if vehicle != Vehicle():
+        block = {k: _clean(getattr(vehicle, k)) for k, _, _ in VEHICLE_KEYS
+                 if getattr(vehicle, k) is not None}
+        block.update({k: getattr(vehicle, k) for k in ("brakes", "axle")
+                      if getattr(vehicle, k) != getattr(Vehicle(), k)})
+        out["vehicle"] = block
+    if not layout.conventions.is_default:
+        out["conventions"] = {k: getattr(layout.conventions, k) for k in CONVENTION_CHOICES}
     return out
 
 

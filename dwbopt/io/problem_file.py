@@ -21,18 +21,20 @@ from ..problem.problem import (
     Constraint,
     FreeCoordinate,
     LayoutReference,
+    Pareto,
     Problem,
+    ProblemReference,
     Selection,
     Target,
     coordinate_error,
 )
 from . import schema
-from .layout_file import parse_corner, read_layout
+from .layout_file import check_corner, parse_corner, read_layout, with_car
 from .yamlio import Document, load_yaml
 
 TOP_REQUIRED = ("name", "design", "grid")
 TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description",
-                "normalise")
+                "normalise", "vehicle", "conventions", "pareto")
 MAX_GRID = 5000
 
 
@@ -111,7 +113,7 @@ def _free(doc: Document, keypath: tuple, name: str, value: object, start) -> Fre
 
 def _selection(doc: Document, keypath: tuple, item: dict) -> Selection:
     given = {}
-    for key in ("stroke", "rack"):
+    for key in ("stroke", "rack", "roll"):
         if key not in item:
             continue
         raw = item[key]
@@ -160,6 +162,42 @@ def _target(doc: Document, keypath: tuple, value: object):
     return schema.number(doc, keypath, value)
 
 
+def _pareto(doc: Document, block: object) -> Pareto:
+    """``pareto: {between: [A, B], points: N, show: [{layout: FILE} | {solution_of: FILE}, ...]}``
+    (each show item with an optional ``label``)."""
+    kp = ("pareto",)
+    block = schema.check_keys(doc, kp, block, ("between",), ("points", "show"))
+    between = block["between"]
+    if not isinstance(between, list) or len(between) != 2:
+        raise doc.error(kp + ("between",), f"expected two target groups [A, B], got "
+                        f"{schema.describe(between)}")
+    names = tuple(schema.text(doc, kp + ("between", i), v) for i, v in enumerate(between))
+    points = block.get("points", 11)
+    if isinstance(points, bool) or not isinstance(points, int):
+        raise doc.error(kp + ("points",), f"expected a whole number, got {schema.describe(points)}")
+    show = []
+    for i, item in enumerate(_list(doc, kp + ("show",), block.get("show"))):
+        ik = kp + ("show", i)
+        if not isinstance(item, dict) or ("layout" in item) == ("solution_of" in item):
+            raise doc.error(ik, "expected {layout: FILE} or {solution_of: PROBLEM_FILE}, with an "
+                            "optional label")
+        schema.check_keys(doc, ik, item, (), ("layout", "solution_of", "label"))
+        label = schema.text(doc, ik + ("label",), item["label"]) if "label" in item else None
+        if "layout" in item:
+            layout = read_layout_reference(doc, ik + ("layout",), item["layout"])
+            show.append(LayoutReference(layout, label or str(item["layout"])))
+        else:
+            ref = resolve(doc, ik + ("solution_of",), item["solution_of"])
+            if ref in _READING:
+                raise doc.error(ik + ("solution_of",), "names a problem that is being read (a cycle)")
+            try:
+                other = read_problem(ref)
+            except InputError as exc:
+                raise doc.error(ik + ("solution_of",), f"is not a valid problem file: {exc}") from None
+            show.append(ProblemReference(other, label or f"solution of {item['solution_of']}"))
+    return Pareto(names, points, tuple(show))
+
+
 def _list(doc: Document, keypath: tuple, value: object) -> list:
     if value is None:
         return []
@@ -189,9 +227,21 @@ def _solver_options(doc: Document, block: object) -> dict:
     return out
 
 
+#: The problem files being read now: a ``solution_of`` cycle is an error, not a recursion.
+_READING: set[Path] = set()
+
+
 def read_problem(path: str | Path) -> Problem:
     """Read and validate a problem file into a Problem (every fault is an InputError)."""
-    path = Path(path)
+    resolved = Path(path).resolve()
+    _READING.add(resolved)
+    try:
+        return _read_problem(Path(path))
+    finally:
+        _READING.discard(resolved)
+
+
+def _read_problem(path: Path) -> Problem:
     doc = load_yaml(path)
     data = schema.check_keys(doc, (), doc.data, TOP_REQUIRED, TOP_OPTIONAL)
     name = schema.text(doc, ("name",), data["name"])
@@ -201,6 +251,8 @@ def read_problem(path: str | Path) -> Problem:
         start = read_layout_reference(doc, ("start",), data["start"])
     else:
         start = parse_corner(doc, ("corner",), data["corner"], name)
+        check_corner(doc, ("corner",), start)
+    start = with_car(doc, data, start)
 
     fixed: dict[str, float] = {}
     for kp, point, axis, value in _expand_points(doc, ("set",), data.get("set") or {}, "set"):
@@ -215,35 +267,44 @@ def read_problem(path: str | Path) -> Problem:
         free.append(_free(doc, kp, f"{point}.{axis}", value, start))
         aliases.setdefault(("design", f"{point}.{axis}"), kp)
 
-    grid_block = schema.check_keys(doc, ("grid",), data["grid"], ("wheel_stroke", "rack_stroke"))
+    grid_block = schema.check_keys(doc, ("grid",), data["grid"], ("wheel_stroke", "rack_stroke"),
+                                   ("roll",))
     strokes = parse_values(doc, ("grid", "wheel_stroke"), grid_block["wheel_stroke"], "wheel stroke")
     racks = parse_values(doc, ("grid", "rack_stroke"), grid_block["rack_stroke"], "rack stroke")
-    if len(strokes) * len(racks) > MAX_GRID:
-        raise doc.error(("grid",), f"{len(strokes) * len(racks)} grid points; at most {MAX_GRID}")
+    rolls = np.zeros(0)
+    if "roll" in grid_block:
+        rolls = parse_values(doc, ("grid", "roll"), grid_block["roll"], "roll angle")
+        if np.max(np.abs(rolls)) >= 30:
+            raise doc.error(("grid", "roll"), "roll angles are degrees of body roll, |roll| < 30")
+    if len(strokes) * len(racks) + len(rolls) > MAX_GRID:
+        raise doc.error(("grid",), f"{len(strokes) * len(racks) + len(rolls)} grid points; at most "
+                        f"{MAX_GRID}")
 
     targets = []
     for i, item in enumerate(_list(doc, ("targets",), data.get("targets"))):
         kp = ("targets", i)
         schema.check_keys(doc, kp, item, ("quantity", "target"),
-                          ("stroke", "rack", "weight", "normalise"))
+                          ("stroke", "rack", "roll", "weight", "normalise", "group"))
         weight = schema.number(doc, kp + ("weight",), item.get("weight", 1.0))
         normalise = schema.text(doc, kp + ("normalise",), item["normalise"]) if "normalise" in item else None
+        group = schema.text(doc, kp + ("group",), item["group"]) if "group" in item else "main"
         targets.append(Target(str(item["quantity"]), _target(doc, kp + ("target",), item["target"]),
-                              _selection(doc, kp, item), weight, normalise))
+                              _selection(doc, kp, item), weight, normalise, group))
 
     constraints = []
     for i, item in enumerate(_list(doc, ("constraints",), data.get("constraints"))):
         kp = ("constraints", i)
-        schema.check_keys(doc, kp, item, ("quantity",), ("stroke", "rack", "min", "max"))
+        schema.check_keys(doc, kp, item, ("quantity",), ("stroke", "rack", "roll", "min", "max"))
         lo = schema.number(doc, kp + ("min",), item["min"]) if "min" in item else None
         hi = schema.number(doc, kp + ("max",), item["max"]) if "max" in item else None
         constraints.append(Constraint(str(item["quantity"]), _selection(doc, kp, item), lo, hi))
 
+    pareto = _pareto(doc, data["pareto"]) if "pareto" in data else None
     try:
         normalise = schema.text(doc, ("normalise",), data["normalise"]) if "normalise" in data else "sum"
-        return Problem(name, start, tuple(free), Grid(strokes, racks), tuple(targets),
+        return Problem(name, start, tuple(free), Grid(strokes, racks, rolls=rolls), tuple(targets),
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
-                       str(data.get("description", "")), str(path), normalise)
+                       str(data.get("description", "")), str(path), normalise, pareto)
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None

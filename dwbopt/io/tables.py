@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..characteristics.catalogue import QUANTITIES, STATE_POINTS
+from ..characteristics.catalogue import AXLE_QUANTITIES, QUANTITIES, STATE_POINTS
 
 
 def columns() -> list[tuple[str, str]]:
@@ -22,8 +22,28 @@ def columns() -> list[tuple[str, str]]:
 
 def write_csv(path: Path, values: dict[str, np.ndarray]) -> None:
     """One row per state of an analysis' ``values``, the columns of :func:`columns`."""
-    cols = columns()
-    n = len(values["rack_stroke"])
+    write_table(path, values, columns())   # absent quantities: no column
+
+
+def axle_columns() -> list[tuple[str, str]]:
+    """(CSV column, key) of ``axle.csv``: the rack stroke, then the axle quantities."""
+    return [("rack_stroke_mm", "rack_stroke")] + [(q.column, q.name) for q in AXLE_QUANTITIES]
+
+
+#: ``roll.csv``: (column, key of :data:`dwbopt.analysis.axle.ROLL_COLUMNS`).
+ROLL_CSV = (("roll_deg", "roll"), ("stroke_left_mm", "stroke_left"),
+            ("stroke_right_mm", "stroke_right"), ("ground_camber_left_deg", "ground_camber_left"),
+            ("ground_camber_right_deg", "ground_camber_right"),
+            ("steer_angle_left_deg", "steer_angle_left"),
+            ("steer_angle_right_deg", "steer_angle_right"), ("roll_centre_x_mm", "roll_centre_x"),
+            ("roll_centre_height_mm", "roll_centre_height"),
+            ("roll_camber_deg_per_deg", "roll_camber"), ("roll_steer_deg_per_deg", "roll_steer"))
+
+
+def write_table(path: Path, values: dict[str, np.ndarray], cols) -> None:
+    """One row per entry of ``values``' arrays, the given (column, key) pairs that it holds."""
+    cols = [(c, key) for c, key in cols if key in values]
+    n = len(values[cols[0][1]])
     with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow([c for c, _ in cols])
@@ -35,6 +55,8 @@ def _fmt(v: float) -> str:
     v = float(v)
     if v == 0:
         return "0"
+    if np.isnan(v):       # undefined at this state (e.g. Ackermann when driving straight)
+        return ""
     return f"{v:.10g}"
 
 
@@ -50,4 +72,5 @@ def read_csv(path: Path) -> dict[str, np.ndarray]:
     with open(path, newline="", encoding="utf-8") as fh:
         rows = list(csv.reader(fh))
     header, body = rows[0], rows[1:]
-    return {h: np.array([float(r[i]) for r in body]) for i, h in enumerate(header)}
+    return {h: np.array([float(r[i]) if r[i] else np.nan for r in body])
+            for i, h in enumerate(header)}

@@ -14,8 +14,27 @@ from .layout import Layout
 MIN_LENGTH = 1.0  # mm; shorter links are typos, not designs
 
 
+def check_side(layout: Layout) -> None:
+    """Raise a LinkageError for a point on the wrong side of the centre plane X = 0, or a wheel
+    centre inboard of the lower ball joint: the usual slip is a right corner entered without
+    ``side: right`` (or the left one with its X mirrored)."""
+    hp, sign = layout.hardpoints, layout.sign
+    for name, point in hp.items():
+        if sign * point[0] < 0:
+            if layout.side == "left":
+                raise LinkageError(name, f"points at X < 0 (X = {point[0]:g} mm) on a left corner: "
+                                   "is this a right corner? set side: right")
+            raise LinkageError(name, f"points at X > 0 (X = {point[0]:g} mm) on a right corner: "
+                               "is this a left corner? set side: left")
+    if sign * (layout.wheel_centre[0] - hp["lower_ball_joint"][0]) < 0:
+        raise LinkageError("lower_ball_joint", "the wheel centre lies inboard of the lower ball "
+                           f"joint (X {layout.wheel_centre[0]:g} against {hp['lower_ball_joint'][0]:g} mm): "
+                           f"is the corner mirrored, or is side: {layout.side} wrong?")
+
+
 def check_linkage(layout: Layout) -> None:
-    """Raise a LinkageError for a degenerate arm axis, kingpin, tie rod or upright."""
+    """Raise a LinkageError for a degenerate arm axis, kingpin, tie rod or upright, or a corner
+    on the wrong side (:func:`check_side`)."""
     hp = layout.hardpoints
     for arm, front, rear, joint in (
         ("lower arm", "lower_front_pivot", "lower_rear_pivot", "lower_ball_joint"),
@@ -43,3 +62,6 @@ def check_linkage(layout: Layout) -> None:
     if arm < MIN_LENGTH:
         raise LinkageError("tie_rod_outer", "the outer tie-rod joint lies on the kingpin axis: "
                            "the steering arm has no length")
+    if layout.has_damper and np.linalg.norm(hp["damper_body"] - hp["damper_arm"]) < MIN_LENGTH:
+        raise LinkageError("damper_arm", "the damper's ends coincide: it has no length")
+    check_side(layout)

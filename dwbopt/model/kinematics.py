@@ -2,8 +2,9 @@
 
 State of the corner: ``q = [θ_L, θ_U, θ_P]`` and the rack stroke ``x_rs``.
 
-* θ_L: lower arm rotation about the axis C_L→A_L (right-handed, the paper's θ_L of eq. 12;
-  for this left corner positive θ_L moves the ball joint B_L down, i.e. rebound).
+* θ_L: lower arm rotation about the axis C_L→A_L (the paper's θ_L of eq. 12), right-handed
+  on a left corner and left-handed on a right one, so that on both sides positive θ_L moves the
+  ball joint B_L down (rebound) when the arm's front pivot is ahead of its rear one.
 * θ_U: upper arm rotation about C_U→A_U (right-handed), zero at design.
 * θ_P: upright rotation about the kingpin B_L→B_U (right-handed), zero at design.  The
   upright is first carried by the smallest rotation that takes the design kingpin direction
@@ -15,7 +16,12 @@ Loop closures (the two equations the design NLP imposes at every grid point):
 * tie rod: |K − S_B|² = l_T²  (tie-rod length l_T, eqs. 32-34)
 
 both written as (|d|² − ℓ²)/(2ℓ), which is in millimetres and equals |d| − ℓ to first order.
-The rack moves S_B along X (eq. 35).  The wheel stroke is s = Z_W − Z_W0 (bump positive).
+The rack moves S_B along the rack axis (X in eq. 35).  The wheel stroke is s = Z_W − Z_W0
+(bump positive), or Z_R − Z_R0 at the contact point when the layout asks for it.
+
+One expression serves both sides: the side sign σ (+1 left, −1 right) enters only where a
+definition refers to "outboard" (the spindle's direction, the lower arm's sense of rotation);
+everything else is geometry in the body frame.
 
 For analysis the two closures are solved in closed form (circle-sphere intersections) on the
 branch continuous with the design position; the paper's Newton-Raphson (eqs. 21, 34) is kept
@@ -67,25 +73,42 @@ def tire_radius(p: Expr) -> Expr:
     return CORNER.get(p, "tire_radius")
 
 
-def spindle_direction(toe: Expr, camber: Expr) -> Expr:
-    """Unit spindle vector s = (cos γ cos δ, −cos γ sin δ, −sin γ) (eqs. 42, 56)."""
-    return ca.vertcat(ca.cos(camber) * ca.cos(toe), -ca.cos(camber) * ca.sin(toe), -ca.sin(camber))
+def side(p: Expr) -> Expr:
+    """σ: +1 for a left corner, −1 for a right one."""
+    return CORNER.get(p, "side")
 
 
-def contact_offset(toe: Expr, camber: Expr, radius: Expr) -> Expr:
-    """R − W = R_T·(−sin γ cos δ, sin γ sin δ, −cos γ) (eq. 60, with the printed typo fixed)."""
-    return radius * ca.vertcat(-ca.sin(camber) * ca.cos(toe), ca.sin(camber) * ca.sin(toe),
-                               -ca.cos(camber))
+def setting(p: Expr, name: str) -> Expr:
+    """A setting or vehicle datum (:data:`dwbopt.model.parameters.SETTINGS`)."""
+    return CORNER.get(p, name)
+
+
+def spindle_direction(toe: Expr, camber: Expr, sign: Expr = 1) -> Expr:
+    """Unit spindle vector, outboard: s = (σ cos γ cos δ, −cos γ sin δ, −sin γ) (eqs. 42, 56)."""
+    return ca.vertcat(sign * ca.cos(camber) * ca.cos(toe), -ca.cos(camber) * ca.sin(toe),
+                      -ca.sin(camber))
+
+
+def contact_offset(spindle: Expr, radius: Expr) -> Expr:
+    """R − W: R_T along the wheel plane's steepest descent, −R_T·(e_z − s_z s)/|e_z − s_z s|.
+
+    For s of :func:`spindle_direction` this is R_T·(−σ sin γ cos δ, sin γ sin δ, −cos γ)
+    (eq. 60, with the printed typo fixed), on either side."""
+    down = ca.vertcat(0, 0, 1) - spindle[2] * spindle
+    return -radius * down / ca.norm_2(down)
+
+
+def design_spindle(p: Expr) -> Expr:
+    return spindle_direction(static_toe(p), static_camber(p), side(p))
 
 
 def design_wheel_centre(p: Expr) -> Expr:
     """W0 = W'0 + SW·s(δ0, γ0) (eq. 42)."""
-    return hardpoint(p, "spindle_point") + spindle_length(p) * spindle_direction(
-        static_toe(p), static_camber(p))
+    return hardpoint(p, "spindle_point") + spindle_length(p) * design_spindle(p)
 
 
 def design_contact_point(p: Expr) -> Expr:
-    return design_wheel_centre(p) + contact_offset(static_toe(p), static_camber(p), tire_radius(p))
+    return design_wheel_centre(p) + contact_offset(design_spindle(p), tire_radius(p))
 
 
 def kingpin_length(p: Expr) -> Expr:
@@ -109,8 +132,8 @@ def upper_arm_circle(p: Expr):
 
 
 def rack_point(p: Expr, rack: Expr) -> Expr:
-    """S_B = S_B0 + [x_rs, 0, 0] (eq. 35)."""
-    return hardpoint(p, "tie_rod_inner") + ca.vertcat(rack, 0, 0)
+    """S_B = S_B0 + x_rs·a_rs, a_rs the unit rack axis ([1, 0, 0] in eq. 35)."""
+    return hardpoint(p, "tie_rod_inner") + rack * CORNER.get(p, "rack_axis")
 
 
 def upright_rotation(p: Expr, lower_ball_joint: Expr, upper_ball_joint: Expr,
@@ -138,6 +161,7 @@ class CornerState:
     wheel_centre: Expr
     damper_arm: Expr
     spindle: Expr
+    contact_point: Expr
 
 
 def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
@@ -147,7 +171,7 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     Upper arm: B_U rotates by θ_U about C_U–A_U (eqs. 16-22).
     Upright: K, W', W carried by the upright rotation (eqs. 30-31, 39-43).
     """
-    theta_l, theta_u, theta_p = q[0], q[1], q[2]
+    theta_l, theta_u, theta_p = side(p) * q[0], q[1], q[2]
     b_l = point_on_circle(*lower_arm_circle(p), theta_l)
     e_l = point_on_circle(*lower_arm_circle(p, "damper_arm"), theta_l)
     b_u = point_on_circle(*upper_arm_circle(p), theta_u)
@@ -155,8 +179,9 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     k = upright_point(p, rot, b_l, hardpoint(p, "tie_rod_outer"))
     wp = upright_point(p, rot, b_l, hardpoint(p, "spindle_point"))
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
-    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, e_l,
-                       (w - wp) / spindle_length(p))
+    spindle = rot @ design_spindle(p)
+    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, e_l, spindle,
+                       w + contact_offset(spindle, tire_radius(p)))
 
 
 def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:
@@ -169,9 +194,16 @@ def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:
                       (ca.dot(tr, tr) - l_t**2) / (2 * l_t))
 
 
+def stroke_of(p: Expr, state: CornerState) -> Expr:
+    """s = Z_W − Z_W0, or Z_R − Z_R0 with the contact-point stroke reference."""
+    at_contact = setting(p, "stroke_at_contact")
+    return ((1 - at_contact) * (state.wheel_centre[2] - design_wheel_centre(p)[2])
+            + at_contact * (state.contact_point[2] - design_contact_point(p)[2]))
+
+
 def wheel_stroke(p: Expr, q: Expr, rack: Expr) -> Expr:
-    """s = Z_W − Z_W0."""
-    return corner_state(p, q, rack).wheel_centre[2] - design_wheel_centre(p)[2]
+    """The wheel stroke s of the state (:func:`stroke_of`)."""
+    return stroke_of(p, corner_state(p, q, rack))
 
 
 def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
@@ -180,7 +212,7 @@ def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
     Returns ``(q, reach)``: ``q = [θ_L, θ_U, θ_P]`` and the two cosine arguments; a
     magnitude above 1 means that loop (upper arm, tie rod) cannot close at this state.
     """
-    b_l = point_on_circle(*lower_arm_circle(p), theta_l)
+    b_l = point_on_circle(*lower_arm_circle(p), side(p) * theta_l)
     b_l0 = hardpoint(p, "lower_ball_joint")
     big_l = kingpin_length(p)
     up_circle = upper_arm_circle(p)

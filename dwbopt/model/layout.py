@@ -1,8 +1,11 @@
-"""The corner's layout as an immutable value: hardpoints and wheel data.
+"""The corner's layout as an immutable value: hardpoints, wheel data, side and settings.
 
 A changed layout is a new value (:meth:`Layout.with_coordinates`, :meth:`Layout.with_params`,
 :meth:`Layout.replace`); reading and writing files is the io layer's business.
 Angles are degrees here, as in files; the parameter vector holds radians.
+
+Points are in the body frame as they are on the car: a right corner (``side="right"``) has
+X < 0.  Its mirror image is :meth:`Layout.mirrored`.
 """
 
 from __future__ import annotations
@@ -14,10 +17,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .parameters import AXES, CORNER, POINT_NAMES
+from .parameters import AXES, CORNER, OPTIONAL_POINTS, POINT_NAMES
+from .vehicle import NO_VEHICLE, Conventions, Vehicle
+
+SIDES = {"left": 1.0, "right": -1.0}
 
 
-def _frozen_point(value: object) -> np.ndarray:
+def _frozen(value: object) -> np.ndarray:
     arr = np.array(value, dtype=float).ravel()
     if arr.shape != (3,):
         raise ValueError(f"a point needs 3 coordinates, got {arr.size}")
@@ -25,9 +31,41 @@ def _frozen_point(value: object) -> np.ndarray:
     return arr
 
 
+def spindle_direction(toe_deg: float, camber_deg: float, side: str = "left") -> np.ndarray:
+    """The unit spindle vector, outboard: s = (σ cos γ cos δ, −cos γ sin δ, −sin γ) (eq. 42)."""
+    toe, camber = math.radians(toe_deg), math.radians(camber_deg)
+    return np.array([SIDES[side] * math.cos(camber) * math.cos(toe),
+                     -math.cos(camber) * math.sin(toe), -math.sin(camber)])
+
+
+def spindle_point_for(wheel_centre: np.ndarray, spindle: np.ndarray, lower_ball_joint: np.ndarray,
+                      upper_ball_joint: np.ndarray) -> np.ndarray:
+    """W' for a corner given by its wheel centre: the point of the spindle axis nearest the
+    kingpin axis (where they cross, when they do, as in the paper)."""
+    k = upper_ball_joint - lower_ball_joint
+    k = k / np.linalg.norm(k)
+    d = wheel_centre - lower_ball_joint
+    b = float(spindle @ k)
+    denominator = 1 - b * b
+    if denominator < 1e-9:       # spindle along the kingpin: no nearest point; take W's foot
+        return wheel_centre - float(d @ spindle) * spindle
+    t = (b * float(d @ k) - float(d @ spindle)) / denominator
+    return wheel_centre + t * spindle
+
+
+def _rebuild(cls: type, fields: dict):
+    return cls(**fields)
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class Layout:
-    """One corner: hardpoints in mm, static toe/camber in degrees, tyre radii in mm."""
+    """One corner: hardpoints in mm, static toe/camber in degrees, tyre radii in mm.
+
+    ``rack_axis``: the unit direction the inner tie-rod joint moves for positive rack stroke
+    (the same for both corners: the rack is one body).  ``wheel_centre_given``: the file gave
+    the wheel centre (so it is written back that way).  ``other``: the opposite corner of an
+    asymmetric axle, when given; by default the axle is this corner and its mirror image.
+    """
 
     name: str
     hardpoints: Mapping[str, np.ndarray]
@@ -38,39 +76,90 @@ class Layout:
     tire_diameter: float | None = None
     description: str = ""
     source: str = ""        # where it was read from, for reports (not part of the value)
+    side: str = "left"
+    rack_axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    vehicle: Vehicle = NO_VEHICLE
+    conventions: Conventions = Conventions()
+    wheel_centre_given: bool = False
+    other: Layout | None = None
 
     def __post_init__(self) -> None:
-        missing = [n for n in POINT_NAMES if n not in self.hardpoints]
+        required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS]
+        missing = [n for n in required if n not in self.hardpoints]
         unknown = [n for n in self.hardpoints if n not in POINT_NAMES]
         if missing or unknown:
             raise ValueError(f"hardpoints: missing {missing}, unknown {unknown}")
-        frozen = {n: _frozen_point(self.hardpoints[n]) for n in POINT_NAMES}
+        given = [n for n in OPTIONAL_POINTS if n in self.hardpoints]
+        if given and len(given) != len(OPTIONAL_POINTS):
+            raise ValueError(f"hardpoints: {given[0]} needs {', '.join(set(OPTIONAL_POINTS) - set(given))}")
+        frozen = {n: _frozen(self.hardpoints[n]) for n in POINT_NAMES if n in self.hardpoints}
         object.__setattr__(self, "hardpoints", MappingProxyType(frozen))
         for key in ("spindle_length", "static_toe", "static_camber", "tire_radius"):
             object.__setattr__(self, key, float(getattr(self, key)))
         if self.tire_diameter is not None:
             object.__setattr__(self, "tire_diameter", float(self.tire_diameter))
+        if self.side not in SIDES:
+            raise ValueError(f"side: {self.side!r} is not left or right")
+        axis = np.asarray(self.rack_axis, dtype=float).ravel()
+        norm = float(np.linalg.norm(axis)) if axis.shape == (3,) else 0.0
+        if not norm > 1e-9:
+            raise ValueError("rack_axis: needs 3 coordinates, not all zero")
+        object.__setattr__(self, "rack_axis", tuple(float(v) for v in axis / norm))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Layout):
             return NotImplemented
         return (self.name == other.name and self.tire_diameter == other.tire_diameter
-                and bool(np.array_equal(self.params(), other.params())))
+                and self.has_damper == other.has_damper and self.other == other.other
+                and bool(np.array_equal(self.params(), other.params(), equal_nan=True)))
 
     __hash__ = None  # type: ignore[assignment]  # holds arrays
 
+    def __reduce__(self):
+        """Pickled as its fields (a read-only mapping does not pickle), for worker processes."""
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        fields["hardpoints"] = {n: np.array(v) for n, v in self.hardpoints.items()}
+        return (_rebuild, (type(self), fields))
+
+    @property
+    def sign(self) -> float:
+        """σ: +1 for a left corner, −1 for a right one."""
+        return SIDES[self.side]
+
+    @property
+    def has_damper(self) -> bool:
+        return all(n in self.hardpoints for n in OPTIONAL_POINTS)
+
+    @property
+    def wheel_centre(self) -> np.ndarray:
+        """W0 = W'0 + SW·s (eq. 42)."""
+        return self.hardpoints["spindle_point"] + self.spindle_length * spindle_direction(
+            self.static_toe, self.static_camber, self.side)
+
     def params(self) -> np.ndarray:
         """The model's parameter vector (:data:`dwbopt.model.parameters.CORNER`)."""
-        return CORNER.pack({**self.hardpoints, "spindle_length": self.spindle_length,
+        points = {n: self.hardpoints[n] for n in self.hardpoints} | self._damper_stand_in()
+        return CORNER.pack({**points, "spindle_length": self.spindle_length,
                             "static_toe": math.radians(self.static_toe),
                             "static_camber": math.radians(self.static_camber),
-                            "tire_radius": self.tire_radius})
+                            "tire_radius": self.tire_radius, "rack_axis": self.rack_axis,
+                            "side": self.sign, **self.vehicle.settings(),
+                            **self.conventions.settings()})
+
+    def _damper_stand_in(self) -> dict[str, np.ndarray]:
+        """Finite stand-ins for left-out damper points (never reported: the spring quantities
+        are absent then), so that no NaN enters the parameters."""
+        if self.has_damper:
+            return {}
+        joint = self.hardpoints["lower_ball_joint"]
+        return {"damper_arm": joint, "damper_body": joint + np.array([0.0, 0.0, 200.0])}
 
     def with_params(self, params: np.ndarray, name: str | None = None) -> Layout:
         """A new layout with every hardpoint and wheel datum taken from ``params``."""
         v = CORNER.unpack(params)
         return dataclasses.replace(
-            self, name=name or self.name, hardpoints={n: v[n] for n in POINT_NAMES},
+            self, name=name or self.name,
+            hardpoints={n: v[n] for n in POINT_NAMES if n in self.hardpoints},
             spindle_length=v["spindle_length"], static_toe=math.degrees(v["static_toe"]),
             static_camber=math.degrees(v["static_camber"]), tire_radius=v["tire_radius"])
 
@@ -92,3 +181,11 @@ class Layout:
 
     def replace(self, **changes: object) -> Layout:
         return dataclasses.replace(self, **changes)
+
+    def mirrored(self, name: str | None = None) -> Layout:
+        """The same corner on the other side of the centre plane X = 0 (the rack axis, one body,
+        stays as it is)."""
+        flip = np.array([-1.0, 1.0, 1.0])
+        return dataclasses.replace(
+            self, name=name or self.name, hardpoints={n: v * flip for n, v in self.hardpoints.items()},
+            side="right" if self.side == "left" else "left", other=None)

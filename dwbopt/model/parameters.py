@@ -30,6 +30,8 @@ HARDPOINTS: tuple[tuple[str, str, str], ...] = (
     ("damper_arm", "E_L", "spring/damper lower-arm mount"),
 )
 POINT_NAMES: tuple[str, ...] = tuple(name for name, _, _ in HARDPOINTS)
+#: Points a corner may leave out; their coordinates are NaN then, and what needs them absent.
+OPTIONAL_POINTS: tuple[str, ...] = ("damper_body", "damper_arm")
 AXES: tuple[str, ...] = ("x", "y", "z")
 
 #: Scalar wheel data: name, the paper's symbol, unit inside ``p``.
@@ -38,6 +40,23 @@ WHEEL_DATA: tuple[tuple[str, str, str], ...] = (
     ("static_toe", "δ0", "rad"),
     ("static_camber", "γ0", "rad"),
     ("tire_radius", "R_T", "mm"),
+)
+
+#: Settings of the corner and its car that the characteristics read: the rack's direction, the
+#: side (+1 left, −1 right, so that one expression serves both), the definitions chosen
+#: (0/1 flags) and the vehicle data (NaN when the layout has no ``vehicle:`` block).
+SETTINGS: tuple[tuple[str, int, str, str], ...] = (
+    ("rack_axis", 3, "a_rs", "-"),
+    ("side", 1, "σ", "-"),
+    ("stroke_at_contact", 1, "", "-"),
+    ("camber_front_view", 1, "", "-"),
+    ("wheelbase", 1, "WB", "mm"),
+    ("cg_height", 1, "h", "mm"),
+    ("front_brake_fraction", 1, "f_b", "-"),
+    ("front_drive_fraction", 1, "f_d", "-"),
+    ("brakes_inboard", 1, "", "-"),
+    ("rear_axle", 1, "", "-"),
+    ("rack_travel_per_revolution", 1, "c_rs", "mm"),
 )
 
 
@@ -50,6 +69,7 @@ class Field:
     size: int
     symbol: str
     unit: str
+    kind: str = "point"      # "point" (a hardpoint), "wheel" (wheel data) or "setting"
 
     @property
     def slice(self) -> slice:
@@ -59,10 +79,10 @@ class Field:
 class ParameterSpec:
     """Named slices of a parameter vector: points (3 entries) and scalars (1 entry)."""
 
-    def __init__(self, fields: Sequence[tuple[str, int, str, str]]):
+    def __init__(self, fields: Sequence[tuple[str, int, str, str, str]]):
         built, offset = [], 0
-        for name, size, symbol, unit in fields:
-            built.append(Field(name, offset, size, symbol, unit))
+        for name, size, symbol, unit, kind in fields:
+            built.append(Field(name, offset, size, symbol, unit, kind))
             offset += size
         self.fields: tuple[Field, ...] = tuple(built)
         self.size = offset
@@ -91,7 +111,11 @@ class ParameterSpec:
         return f.offset
 
     def points(self) -> tuple[str, ...]:
-        return tuple(f.name for f in self.fields if f.size == 3)
+        return tuple(f.name for f in self.fields if f.kind == "point")
+
+    def design_fields(self) -> tuple[Field, ...]:
+        """The hardpoints and the wheel data: what a design may change (not the settings)."""
+        return tuple(f for f in self.fields if f.kind != "setting")
 
     def coordinates(self) -> tuple[str, ...]:
         """Every ``point.axis`` name, in vector order."""
@@ -109,6 +133,7 @@ class ParameterSpec:
         return {f.name: float(p[f.offset]) if f.size == 1 else p[f.slice].copy() for f in self.fields}
 
 
-#: The corner's parameter vector: the 11 hardpoints, then the wheel data.
-CORNER = ParameterSpec([(name, 3, symbol, "mm") for name, symbol, _ in HARDPOINTS]
-                       + [(name, 1, symbol, unit) for name, symbol, unit in WHEEL_DATA])
+#: The corner's parameter vector: the 11 hardpoints, the wheel data, then the settings.
+CORNER = ParameterSpec([(name, 3, symbol, "mm", "point") for name, symbol, _ in HARDPOINTS]
+                       + [(name, 1, symbol, unit, "wheel") for name, symbol, unit in WHEEL_DATA]
+                       + [(*setting, "setting") for setting in SETTINGS])

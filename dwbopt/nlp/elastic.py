@@ -15,7 +15,8 @@ import casadi as ca
 import numpy as np
 
 from .. import interrupts
-from ..analysis.analyze import Analysis, analyze
+from ..analysis.analyze import Analysis
+from ..analysis.axle import analyze_with_axle
 from ..model.layout import Layout
 from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options
 from .limits import classify
@@ -89,7 +90,7 @@ def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
     problem = tr.problem
     layout = problem.start.with_params(np.asarray(tr.params(x)).ravel(), problem.name).replace(
         description="closest layout to the hard constraints (dwbopt's elastic mode)", source="")
-    reanalysis = analyze(layout, problem.grid)
+    reanalysis = analyze_with_axle(layout, problem.grid, bool(problem.axle_points.size))
     result = ElasticResult(status, STATUS_TEXT.get(status, status), status in SUCCESS,
                            float(sol["f"]), layout, reanalysis)
     if reanalysis.failures:

@@ -16,8 +16,9 @@ import casadi as ca
 import numpy as np
 
 from .. import interrupts
-from ..analysis.analyze import Analysis, analyze
-from ..characteristics.catalogue import BY_NAME, QUANTITY_NAMES
+from ..analysis.analyze import Analysis
+from ..analysis.axle import analyze_with_axle
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
 from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
@@ -111,9 +112,11 @@ def solve(problem: Problem, compile: bool = False) -> Solution:
 
 
 def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
-                        progress: Callable[[int, float, float], None] | None = None) -> Solution:
+                        progress: Callable[[int, float, float], None] | None = None,
+                        elastic: bool = True) -> Solution:
     """Solve an NLP already built (``solver`` may be reused across solves of ``tr``);
-    ``progress`` is told every iteration when the solver is built here."""
+    ``progress`` is told every iteration when the solver is built here; ``elastic``: look for
+    the closest layout when no layout is feasible (a multistart does not)."""
     wall0 = time.perf_counter()
     solver = solver or make_solver(tr, progress=progress)
     t0 = time.perf_counter()
@@ -140,9 +143,16 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     layout = problem.start.with_params(params, problem.name).replace(
         description=f"solved by dwbopt from {origin}", source="")
     out = np.asarray(tr.values(x))
-    nlp_values = {name: out[ROW[name]] for name in QUANTITY_NAMES}
+    axle = problem.axle_points
+    reanalysis = analyze_with_axle(layout, problem.grid, bool(axle.size))
+    nlp_values = {name: out[ROW[name]] for name in reanalysis.quantities}
+    if axle.size:
+        axle_out = np.asarray(tr.axle_values(x))
+        for i, name in enumerate(AXLE_QUANTITY_NAMES):
+            full = np.full(problem.grid.size, np.nan)
+            full[axle] = axle_out[i]
+            nlp_values[name] = full
     closure = float(np.abs(out[0:2]).max())
-    reanalysis = analyze(layout, problem.grid)
     diff = recheck_difference(reanalysis, nlp_values)
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                       int(stats.get("iter_count", -1)), solver_seconds,
@@ -150,7 +160,7 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                       nlp_values, closure, diff, reanalysis, lam_x, lam_g)
     result.limits = limits(result)
     result.binding = binding(result, g)
-    if not result.success and status in INFEASIBLE and problem.constraints:
+    if elastic and not result.success and status in INFEASIBLE and problem.constraints:
         units = [BY_NAME[c.quantity].unit_text for c in problem.constraints
                  for _ in c.selection.indices(problem.grid)]
         result.elastic = solve_elastic(tr, units)
@@ -183,7 +193,7 @@ def recheck_difference(result: Analysis, nlp_values: dict[str, np.ndarray]) -> f
     if result.failures:
         return float("inf")
     worst = 0.0
-    for name in QUANTITY_NAMES:
+    for name in result.quantities + tuple(n for n in AXLE_QUANTITY_NAMES if n in result.values):
         a, b = result[name], nlp_values[name]
         finite = np.isfinite(a) & np.isfinite(b)
         scale = np.maximum(1.0, np.abs(a[finite]))

@@ -1,14 +1,15 @@
 """The design NLP with structured derivatives: its set-up does not grow with the grid.
 
-Every grid point couples only the free coordinates ``pf`` and its own state angles ``q_j``.
-The points are grouped by what they need (closures and stroke only; plus the quantities of
-their targets and hard constraints).  For each group, small SX functions of
-``(pf, q_j, point data)`` give the point's rows of g, its dense Jacobian, its share of the
-objective and of its gradient, and its share of the Lagrangian's Hessian in three blocks
-(pf–pf, pf–q_j, q_j–q_j).  Mapped over the group's points, they are assembled into IPOPT's
-sparse Jacobian and Hessian by index gathers whose sparsity is known in advance, and handed to
-``nlpsol`` as its ``grad_f``, ``jac_g`` and ``hess_lag``: no expansion of the whole NLP and no
-sparsity detection.
+Every grid point couples only the free coordinates ``pf`` and its own state angles ``q_j``
+(at an axle point with the opposite corner's ``q'_k`` too: six states).  The points are
+grouped by what they need (closures and stroke only; plus the quantities of their targets and
+hard constraints; stroke or roll points; with or without the opposite corner).  For each
+group, small SX functions of ``(pf, q_j, point data)`` give the point's rows of g, its dense
+Jacobian, its share of the objective and of its gradient, and its share of the Lagrangian's
+Hessian in three blocks (pf–pf, pf–q_j, q_j–q_j).  Mapped over the group's points, they are
+assembled into IPOPT's sparse Jacobian and Hessian by index gathers whose sparsity is known
+in advance, and handed to ``nlpsol`` as its ``grad_f``, ``jac_g`` and ``hess_lag``: no
+expansion of the whole NLP and no sparsity detection.
 
 The base layout and every point's data (rack, stroke, target values and weights) are NLP
 parameters, so one built solver serves every solve of the same structure (other starts, other
@@ -31,7 +32,11 @@ from .compiled import compiled
 from .transcription import (
     RowLayout,
     Transcription,
+    axle_quantity_exprs,
+    free_map,
     grid_values_function,
+    mirror_signs,
+    n_variables,
     row_layout,
     start_and_bounds,
     target_values,
@@ -44,17 +49,26 @@ PARALLEL = "serial"
 
 @dataclass
 class _Point:
-    rows: list[int]          # global rows of g: kingpin, tie rod, stroke, then constraints
+    rows: list[int]          # global rows of g: kingpin, tie rod, position (and the opposite
+    #                          corner's three), then constraints
     constrained: list[str]   # the quantities of its constraint rows
     targets: list[tuple[str, float, float]]   # (quantity, target value, weight factor)
+    roll: bool = False       # a roll point: its position row is the roll angle
+    mirror: int = -1         # its index among the axle points (−1: none)
 
 
 def _points(problem: Problem, targets: list[np.ndarray]) -> tuple[list[_Point], RowLayout]:
     """Every point's rows of g (in the shared row layout) and its targets (``targets``: each
     target's values, :func:`target_values`)."""
     layout = row_layout(problem)
-    n = problem.grid.size
-    points = [_Point([j, n + j, 2 * n + j], [], []) for j in range(n)]
+    grid = problem.grid
+    n = grid.size
+    points = [_Point([j, n + j, 2 * n + j], [], [], bool(j >= grid.block_size)) for j in range(n)]
+    axle = problem.axle_points
+    k = len(axle)
+    for i, j in enumerate(axle):
+        points[j].mirror = i
+        points[j].rows += [3 * n + i, 3 * n + k + i, 3 * n + 2 * k + i]
     for row, j, quantity in layout.constrained:
         points[j].rows.append(row)
         points[j].constrained.append(quantity)
@@ -73,30 +87,36 @@ class _Group:
     points: np.ndarray
     constrained: tuple[str, ...]
     targets: tuple[str, ...]
+    mirror: bool
     g: ca.Function
     grad: ca.Function
     jac: ca.Function
     hess: ca.Function
 
 
-def _point_functions(problem: Problem, constrained: tuple[str, ...],
-                     targets: tuple[str, ...]) -> list[ca.Function]:
+def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tuple[str, ...],
+                     roll: bool, mirror: bool) -> list[ca.Function]:
     """One point's SX functions: its rows of g; its objective share and gradient; its rows and
-    their Jacobian; its share of the Lagrangian's Hessian in three blocks."""
+    their Jacobian; its share of the Lagrangian's Hessian in three blocks.  ``roll``: the
+    position row is the roll angle; ``mirror``: the point carries the opposite corner too."""
     nf = len(problem.free)
-    pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", 3), ca.SX.sym("base", CORNER.size)
+    nq = 6 if mirror else 3
+    pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", nq), ca.SX.sym("base", CORNER.size)
     nt = len(targets)
-    data = ca.SX.sym("d", 2 + 2 * nt)     # rack, stroke, target values, weight factors
-    rack, stroke, tv, fac = data[0], data[1], data[2:2 + nt], data[2 + nt:]
-    keep = np.ones(CORNER.size)
-    select = np.zeros((CORNER.size, nf))
-    for j, f in enumerate(problem.free):
-        keep[f.index] = 0.0
-        select[f.index, j] = 1.0
+    data = ca.SX.sym("d", 2 + 2 * nt)     # rack, stroke (or roll), target values, weight factors
+    rack, position, tv, fac = data[0], data[1], data[2:2 + nt], data[2 + nt:]
+    keep, select = free_map(problem)
     p = base * ca.DM(keep) + ca.DM(select) @ pf
-    exprs = characteristic_exprs(p, q, rack)
-    closures = km.loop_closures(p, q, rack)
-    g = ca.vertcat(closures, exprs["wheel_stroke"] - stroke, *[exprs[c] for c in constrained])
+    exprs = characteristic_exprs(p, q[:3], rack)
+    at = exprs["roll_angle"] if roll else exprs["wheel_stroke"]
+    g_parts = [km.loop_closures(p, q[:3], rack), at - position]
+    if mirror:
+        p_mirror = p * ca.DM(mirror_signs())
+        theirs = characteristic_exprs(p_mirror, q[3:], rack)
+        g_parts += [km.loop_closures(p_mirror, q[3:], rack), theirs["wheel_stroke"] - position]
+        exprs = exprs | axle_quantity_exprs(p, q[:3], q[3:], rack, problem.start.side,
+                                            problem.start.conventions.axle_settings())
+    g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     f = ca.SX(0)
     for k, name in enumerate(targets):
         f += fac[k] * (exprs[name] - tv[k]) ** 2
@@ -129,27 +149,31 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     ``compile``, the point functions come from the compile cache (:mod:`.compiled`)."""
     grid = problem.grid
     n, nf = grid.size, len(problem.free)
-    nx = nf + 3 * n
+    nx = n_variables(problem)
+    n_mirror = len(problem.axle_points)
     targets = target_values(problem)
     points, layout = _points(problem, targets)
     m = len(layout.rows)
 
     keys: dict[tuple, list[int]] = {}
     for j, pt in enumerate(points):
-        keys.setdefault((tuple(pt.constrained), tuple(t[0] for t in pt.targets)), []).append(j)
+        key = (tuple(pt.constrained), tuple(t[0] for t in pt.targets), pt.roll, pt.mirror >= 0)
+        keys.setdefault(key, []).append(j)
     groups = []
-    for (constrained, aims), members in keys.items():
-        point = _point_functions(problem, constrained, aims)
+    for (constrained, aims, roll, mirror), members in keys.items():
+        point = _point_functions(problem, constrained, aims, roll, mirror)
         if compile:
             free = ",".join(f.name for f in problem.free)
-            point = compiled(point, f"{free}|{constrained}|{aims}")
+            settings = f"{problem.start.side}|{problem.start.conventions}" if mirror else ""
+            point = compiled(point, f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}")
         fns = _mapped(point, len(members))
-        groups.append(_Group(np.array(members), constrained, aims, *fns))
+        groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
     # Parameters: the base layout, then each group's point data, column by column.
+    positions = np.where(grid.is_roll, grid.point_rolls, grid.point_strokes)
     data_values = []
     for grp in groups:
-        d = np.array([[grid.point_racks[j], grid.point_strokes[j]]
+        d = np.array([[grid.point_racks[j], positions[j]]
                       + [t[1] for t in points[j].targets] + [t[2] for t in points[j].targets]
                       for j in grp.points]).T
         data_values.append(d)
@@ -157,7 +181,8 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     p = ca.MX.sym("p", CORNER.size + sum(sizes))
     x = ca.MX.sym("x", nx)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", m)
-    pf, qs = x[:nf], ca.reshape(x[nf:], 3, n)
+    pf, qs = x[:nf], ca.reshape(x[nf:nf + 3 * n], 3, n)
+    q_mirror = ca.reshape(x[nf + 3 * n:], 3, n_mirror)
     base = p[:CORNER.size]
 
     offset = CORNER.size
@@ -167,14 +192,21 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     jac_nz, jac_r, jac_c = [], [], []
     hpp, hpq, hqq = 0, [], []
     hpq_r, hpq_c, hqq_r, hqq_c = [], [], [], []
-    iu, ju = np.triu_indices(3)
     for grp, size, d in zip(groups, sizes, data_values, strict=True):
-        n_g, m_g = len(grp.points), 3 + len(grp.constrained)
+        nq = 6 if grp.mirror else 3
+        iu, ju = np.triu_indices(nq)
+        n_g, m_g = len(grp.points), nq + len(grp.constrained)
         data = ca.reshape(p[offset:offset + size], d.shape[0], n_g)
         offset += size
         q = qs[:, grp.points.tolist()]
         row_ids = np.array([points[j].rows for j in grp.points]).T        # m_g × n_g
         q_cols = nf + 3 * grp.points[None, :] + np.arange(3)[:, None]     # 3 × n_g
+        if grp.mirror:
+            k = np.array([points[j].mirror for j in grp.points])
+            q = ca.vertcat(q, q_mirror[:, k.tolist()])
+            # The opposite corner's states come after every design state: the local upper
+            # triangle stays the global one.
+            q_cols = np.vstack([q_cols, nf + 3 * n + 3 * k[None, :] + np.arange(3)[:, None]])
 
         g_parts.append(ca.vec(grp.g(pf, q, base, data)))
         g_rows.append(row_ids.T.ravel())
@@ -187,7 +219,7 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
 
         _, jac = grp.jac(pf, q, base, data)       # m_g × (nz·n_g), point k in columns k·nz…
         jac_nz.append(ca.vec(jac))
-        nz = nf + 3
+        nz = nf + nq
         cols = np.concatenate([np.repeat(np.arange(nf)[:, None], n_g, 1), q_cols])  # nz × n_g
         jac_r.append(np.broadcast_to(row_ids[:, None, :], (m_g, nz, n_g)).transpose(2, 1, 0).ravel())
         jac_c.append(np.broadcast_to(cols[None, :, :], (m_g, nz, n_g)).transpose(2, 1, 0).ravel())
@@ -195,11 +227,11 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
         lam = ca.reshape(lam_g[row_ids.T.ravel().tolist()], m_g, n_g)
         h_pp, h_pq, h_qq = grp.hess(pf, q, base, data, lam_f, lam)
         hpp += h_pp
-        hpq.append(ca.vec(h_pq))                  # nf × (3·n_g)
-        hpq_r.append(np.tile(np.arange(nf), 3 * n_g))
+        hpq.append(ca.vec(h_pq))                  # nf × (nq·n_g)
+        hpq_r.append(np.tile(np.arange(nf), nq * n_g))
         hpq_c.append(np.repeat(q_cols.T.ravel(), nf))
-        # Upper triangles of the 3 × 3 blocks, picked from vec(h_qq) in one gather.
-        pick = ((3 * np.arange(n_g)[:, None] + ju[None, :]) * 3 + iu[None, :]).ravel()
+        # Upper triangles of the nq × nq blocks, picked from vec(h_qq) in one gather.
+        pick = ((nq * np.arange(n_g)[:, None] + ju[None, :]) * nq + iu[None, :]).ravel()
         hqq.append(ca.vec(h_qq)[pick.tolist()])
         hqq_r.append(q_cols[iu].T.ravel())
         hqq_c.append(q_cols[ju].T.ravel())
@@ -230,8 +262,8 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     }
     x0, lbx, ubx = start_and_bounds(problem)
     p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
-    values, params = grid_values_function(problem, x)
+    values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
-                         derivatives=derivatives)
+                         derivatives=derivatives, axle_values=axle_values)

@@ -1,22 +1,29 @@
 """The design problem as one nonlinear program (simultaneous formulation).
 
-Decision variables ``x = [free hardpoint coordinates; q_1; …; q_N]``, ``q_j = [θ_L, θ_U, θ_P]``
-the state angles of grid point j.  At every grid point (wheel stroke s_j, rack x_j):
+Decision variables ``x = [free hardpoint coordinates; q_1; …; q_N; q'_1; …; q'_K]``,
+``q_j = [θ_L, θ_U, θ_P]`` the state angles of grid point j and ``q'_k`` those of the opposite
+corner (the design corner's mirror image) at the K points where an axle quantity is asked for
+(:attr:`dwbopt.problem.problem.Problem.axle_points`).  At every grid point (wheel stroke s_j,
+rack x_j):
 
 * loop closures g(p, q_j, x_j) = 0 from :func:`dwbopt.model.kinematics.loop_closures`, with L
   and l_T functions of the free hardpoints at the design position;
-* stroke definition Z_W(p, q_j, x_j) − Z_W0(p) = s_j.
+* the position: stroke definition Z_W(p, q_j, x_j) − Z_W0(p) = s_j, or at a roll point the
+  roll towards the corner, roll_angle(p, q_j) = φ_j;
+* at the axle points the same for the opposite corner, with the mirrored parameters.
 
 Characteristics, including the stroke derivatives obtained by implicit differentiation of
 the closures, come from :func:`dwbopt.characteristics.corner.characteristic_exprs` — the same
-expressions as ``analyze``.  Objective: Σ weight·Σ (value − target)² (or the mean over the
-target's points, with ``normalise: mean``).  Hard constraints:
-bounds on characteristics at their grid points.  Packaging: box bounds on the free
-coordinates.  The per-point model is one SX function, mapped over the grid and expanded.
+expressions as ``analyze``; the axle quantities from
+:func:`dwbopt.characteristics.axle.axle_exprs` of both corners.  Objective: Σ weight·Σ
+(value − target)² (or the mean over the target's points, with ``normalise: mean``).  Hard
+constraints: bounds on characteristics at their grid points.  Packaging: box bounds on the
+free coordinates.
 
 The rows of g come in named blocks (:attr:`Transcription.blocks`): ``kingpin_loop``,
-``tie_rod_loop`` and ``stroke`` (one row per grid point each, in grid order), then
-``constraints.K`` (one row per selected point of hard constraint K).
+``tie_rod_loop`` and ``stroke`` (one row per grid point each, in grid order), then the
+opposite corner's ``mirror_kingpin_loop``, ``mirror_tie_rod_loop`` and ``mirror_stroke`` (one
+row per axle point), then ``constraints.K`` (one row per selected point of hard constraint K).
 """
 
 from __future__ import annotations
@@ -28,7 +35,9 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.analyze import analyze, analyze_points
-from ..characteristics.catalogue import QUANTITY_NAMES
+from ..analysis.axle import analyze_with_axle
+from ..characteristics.axle import axle_exprs
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
 from ..errors import GeometryError
 from ..model import kinematics as km
@@ -40,9 +49,35 @@ from ..problem.problem import LayoutReference, Problem
 STATE_BOX = 0.5
 
 
+def mirror_signs() -> np.ndarray:
+    """The parameter vector's signs for the mirror image in X = 0: every point's X and the
+    side flip; the rack axis (one body), wheel data and vehicle stay."""
+    signs = np.ones(CORNER.size)
+    for name in CORNER.points():
+        signs[CORNER.index(f"{name}.x")] = -1.0
+    signs[CORNER.index("side")] = -1.0
+    return signs
+
+
+def axle_quantity_exprs(p: ca.SX, q: ca.SX, q_mirror: ca.SX, rack: ca.SX, side: str,
+                        conventions: tuple[float, float]) -> dict[str, ca.SX]:
+    """The axle quantities at one state of the design corner (parameters ``p``, states ``q``)
+    and its mirror image (states ``q_mirror``); ``side`` is the design corner's."""
+    p_mirror = p * ca.DM(mirror_signs())
+    mine = characteristic_exprs(p, q, rack)
+    theirs = characteristic_exprs(p_mirror, q_mirror, rack)
+    left, right = (mine, theirs) if side == "left" else (theirs, mine)
+    track = (km.side(p) * km.design_contact_point(p)[0]
+             + km.side(p_mirror) * km.design_contact_point(p_mirror)[0])
+    return axle_exprs(left["heading_angle"], right["heading_angle"], left["heading_rate"],
+                      right["heading_rate"], rack, track, km.setting(p, "wheelbase"),
+                      km.setting(p, "rack_travel_per_revolution"), *conventions)
+
+
 @lru_cache(maxsize=1)
 def point_function() -> ca.Function:
-    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic]."""
+    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic] (the
+    characteristics' rows are :data:`ROW`)."""
     p, q, rack = km.symbols()
     exprs = characteristic_exprs(p, q, rack)
     out = ca.vertcat(km.loop_closures(p, q, rack), exprs["wheel_stroke"],
@@ -79,11 +114,13 @@ class Transcription:
     params: ca.Function     # x → full parameter vector p
     p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
+    axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(free coordinates, q as 3 × N)."""
+        """(free coordinates, q as 3 × N) — the design corner's states."""
         x = np.asarray(x, float).ravel()
-        return x[:self.n_free], x[self.n_free:].reshape(-1, 3).T
+        n = self.problem.grid.size
+        return x[:self.n_free], x[self.n_free:self.n_free + 3 * n].reshape(-1, 3).T
 
     @property
     def n_variables(self) -> int:
@@ -98,15 +135,27 @@ def _where(problem: Problem) -> str:
     return problem.source or problem.name
 
 
-def initial_states(problem: Problem) -> np.ndarray:
-    """Closed-form analysis of the start layout at every grid point (3 × N)."""
-    result = analyze(problem.start, problem.grid)
+def _require(problem: Problem, result) -> None:
     if result.failures:
         raise GeometryError(f"{_where(problem)}: the start layout cannot assemble at "
                             f"{result.failures[0].describe()}"
                             + (f" (and {len(result.failures) - 1} more states)"
                                if len(result.failures) > 1 else ""))
-    return result.q
+
+
+def initial_states(problem: Problem) -> np.ndarray:
+    """Closed-form analysis of the start layout at every grid point (3 × N), then of its
+    mirror image at the axle points (3 × K)."""
+    result = analyze(problem.start, problem.grid)
+    _require(problem, result)
+    axle = problem.axle_points
+    if not axle.size:
+        return result.q
+    grid = problem.grid
+    mirror = analyze_points(problem.start.mirrored(), grid.point_racks[axle],
+                            strokes=grid.point_strokes[axle])
+    _require(problem, mirror)
+    return np.hstack([result.q, mirror.q])
 
 
 def start_and_bounds(problem: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -125,13 +174,13 @@ def target_values(problem: Problem) -> list[np.ndarray]:
     for i, t in enumerate(problem.targets):
         idx = t.selection.indices(problem.grid)
         if isinstance(t.target, LayoutReference):
-            ref = analyze_points(t.target.layout, problem.grid.point_racks[idx],
-                                 strokes=problem.grid.point_strokes[idx])
+            ref = analyze_with_axle(t.target.layout, problem.grid,
+                                    t.quantity in AXLE_QUANTITY_NAMES)
             if ref.failures:
                 raise GeometryError(f"{_where(problem)}: targets.{i}.target.layout: layout "
                                     f"{t.target.label or t.target.layout.name} cannot assemble at "
                                     f"{ref.failures[0].describe()}")
-            out.append(ref[t.quantity])
+            out.append(ref[t.quantity][idx])
         elif isinstance(t.target, tuple):
             out.append(np.array(t.target, dtype=float))
         else:
@@ -139,23 +188,70 @@ def target_values(problem: Problem) -> list[np.ndarray]:
     return out
 
 
-def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX]:
-    """(every point's outputs of :func:`point_function`, the model's parameter vector) at x."""
-    n_free, n = len(problem.free), problem.grid.size
-    base = problem.start.params()
-    select = np.zeros((CORNER.size, n_free))
+def free_map(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """(keep, select): p = base·keep + select·pf puts the free coordinates pf into the base
+    layout's parameter vector."""
+    keep = np.ones(CORNER.size)
+    select = np.zeros((CORNER.size, len(problem.free)))
     for j, f in enumerate(problem.free):
+        keep[f.index] = 0.0
         select[f.index, j] = 1.0
-        base[f.index] = 0.0
-    p = ca.DM(base) + ca.DM(select) @ x[:n_free]
-    q = ca.reshape(x[n_free:], 3, n)
-    return point_function().map(n)(p, q, ca.DM(problem.grid.point_racks).T), p
+    return keep, select
 
 
-def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Function]:
-    """x → every point's outputs, and x → the model's parameter vector."""
-    out, p = _grid_outputs(problem, x)
-    return ca.Function("grid_values", [x], [out]), ca.Function("params", [x], [p])
+def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | None]:
+    """(every point's outputs of :func:`point_function`, the model's parameter vector, the
+    axle quantities at the axle points or None) at x."""
+    n_free, n = len(problem.free), problem.grid.size
+    keep, select = free_map(problem)
+    p = ca.DM(problem.start.params() * keep) + ca.DM(select) @ x[:n_free]
+    q = ca.reshape(x[n_free:n_free + 3 * n], 3, n)
+    racks = problem.grid.point_racks
+    out = point_function().map(n)(p, q, ca.DM(racks).T)
+    axle = problem.axle_points
+    if not axle.size:
+        return out, p, None
+    k = len(axle)
+    q_mirror = ca.reshape(x[n_free + 3 * n:], 3, k)
+    axle_fn = axle_function(problem.start.side, problem.start.conventions.axle_settings())
+    values = axle_fn.map(k)(p, q[:, axle.tolist()], q_mirror, ca.DM(racks[axle]).T)
+    return out, p, values
+
+
+@lru_cache(maxsize=4)
+def axle_function(side: str, conventions: tuple[float, float]) -> ca.Function:
+    """(p, q, q', x_rs) → the axle quantities (:data:`AXLE_QUANTITY_NAMES` order)."""
+    p, q, rack = km.symbols()
+    q_mirror = ca.SX.sym("q_mirror", 3)
+    exprs = axle_quantity_exprs(p, q, q_mirror, rack, side, conventions)
+    return ca.Function("axle_point", [p, q, q_mirror, rack],
+                       [ca.vertcat(*[exprs[name] for name in AXLE_QUANTITY_NAMES])])
+
+
+#: Row of :func:`axle_function`'s output for each axle quantity.
+AXLE_ROW = {name: i for i, name in enumerate(AXLE_QUANTITY_NAMES)}
+
+
+def mirror_outputs(problem: Problem, x: ca.MX, p: ca.MX) -> ca.MX:
+    """The opposite corner's outputs of :func:`point_function` at the axle points."""
+    n_free, n = len(problem.free), problem.grid.size
+    axle = problem.axle_points
+    q_mirror = ca.reshape(x[n_free + 3 * n:], 3, len(axle))
+    return point_function().map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
+                                           ca.DM(problem.grid.point_racks[axle]).T)
+
+
+def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Function,
+                                                                ca.Function | None]:
+    """x → every point's outputs, x → the model's parameter vector, and x → the axle
+    quantities at the axle points (None without any)."""
+    out, p, axle = _grid_outputs(problem, x)
+    return (ca.Function("grid_values", [x], [out]), ca.Function("params", [x], [p]),
+            None if axle is None else ca.Function("axle_values", [x], [axle]))
+
+
+def n_variables(problem: Problem) -> int:
+    return len(problem.free) + 3 * (problem.grid.size + len(problem.axle_points))
 
 
 @dataclass
@@ -177,10 +273,18 @@ LOOPS = (("kingpin_loop", "closure", "kingpin loop"), ("tie_rod_loop", "closure"
 def row_layout(problem: Problem) -> RowLayout:
     grid = problem.grid
     n = grid.size
-    rows, blocks, lbg, ubg, constrained = [], {}, [0.0] * (3 * n), [0.0] * (3 * n), []
-    for k, (block, kind, what) in enumerate(LOOPS):
-        blocks[block] = slice(k * n, (k + 1) * n)
-        rows += [ConstraintRow(kind, f"{what} at {grid.label(j)}") for j in range(n)]
+    axle = problem.axle_points
+    rows, blocks, constrained = [], {}, []
+    for prefix, points, whose in (("", range(n), ""), ("mirror_", axle, "opposite corner's ")):
+        if not len(points):
+            continue
+        for block, kind, what in LOOPS:
+            start = len(rows)
+            for j in points:
+                label = what if block != "stroke" or j < grid.block_size else "roll"
+                rows.append(ConstraintRow(kind, f"{whose}{label} at {grid.label(int(j))}"))
+            blocks[prefix + block] = slice(start, len(rows))
+    lbg, ubg = [0.0] * len(rows), [0.0] * len(rows)
     for i, c in enumerate(problem.constraints):
         start = len(rows)
         for j in c.selection.indices(grid):
@@ -192,31 +296,57 @@ def row_layout(problem: Problem) -> RowLayout:
     return RowLayout(rows, blocks, np.array(lbg), np.array(ubg), constrained)
 
 
-def transcribe_expanded(problem: Problem) -> Transcription:
+def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None) -> Transcription:
     """The NLP of ``problem`` built whole, for CasADi to expand and differentiate: the
     baseline of the structured construction (:func:`dwbopt.nlp.structured.transcribe`), kept
-    for the bench and as a cross-check."""
+    for the bench and as a cross-check.
+
+    With ``between = (A, B)``: the ε-constraint NLP of a Pareto front, minimise the targets of
+    group A with those of group B as one more row, block ``epsilon``, ≤ ε (ε is its upper bound,
+    ``ubg``, +inf as built)."""
     grid = problem.grid
     n_free, n = len(problem.free), grid.size
-    x = ca.MX.sym("x", n_free + 3 * n)
-    out, p = _grid_outputs(problem, x)
+    x = ca.MX.sym("x", n_variables(problem))
+    out, p, axle_out = _grid_outputs(problem, x)
+    axle = problem.axle_points
+    where = {int(j): k for k, j in enumerate(axle)}
+
+    def value(quantity: str, j: int) -> ca.MX:
+        if quantity in AXLE_ROW:
+            return axle_out[AXLE_ROW[quantity], where[j]]
+        return out[ROW[quantity], j]
+
+    def position(outputs: ca.MX, j: int, column: int) -> ca.MX:
+        if j >= grid.block_size:
+            return outputs[ROW["roll_angle"], column] - grid.point_rolls[j]
+        return outputs[2, column] - grid.point_strokes[j]
 
     layout = row_layout(problem)
-    strokes = grid.point_strokes
     g_parts = ([out[0, j] for j in range(n)] + [out[1, j] for j in range(n)]
-               + [out[2, j] - strokes[j] for j in range(n)]
-               + [out[ROW[quantity], j] for _, j, quantity in layout.constrained])
+               + [position(out, j, j) for j in range(n)])
+    if axle.size:
+        mirrored = mirror_outputs(problem, x, p)
+        k = len(axle)
+        g_parts += ([mirrored[0, i] for i in range(k)] + [mirrored[1, i] for i in range(k)]
+                    + [position(mirrored, int(j), i) for i, j in enumerate(axle)])
+    g_parts += [value(quantity, j) for _, j, quantity in layout.constrained]
 
     targets = target_values(problem)
-    objective = ca.MX(0)
+    terms = {"main": ca.MX(0), "epsilon": ca.MX(0)}
     for t, values in zip(problem.targets, targets, strict=True):
         idx = t.selection.indices(grid)
-        vals = ca.horzcat(*[out[ROW[t.quantity], int(j)] for j in idx])
-        objective += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
+        vals = ca.horzcat(*[value(t.quantity, int(j)) for j in idx])
+        side = "epsilon" if between is not None and t.group == between[1] else "main"
+        terms[side] += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
 
     x0, lbx, ubx = start_and_bounds(problem)
-    nlp = {"x": x, "f": objective, "g": ca.vertcat(*g_parts)}
-    values = ca.Function("grid_values", [x], [out])
-    params = ca.Function("params", [x], [p])
-    return Transcription(problem, nlp, x0, lbx, ubx, layout.lbg, layout.ubg, layout.rows,
-                         layout.blocks, targets, n_free, values, params)
+    lbg, ubg, rows, blocks = layout.lbg, layout.ubg, layout.rows, layout.blocks
+    if between is not None:
+        g_parts.append(terms["epsilon"])
+        blocks = {**blocks, "epsilon": slice(len(rows), len(rows) + 1)}
+        rows = [*rows, ConstraintRow("characteristic", f"targets of group {between[1]} ≤ ε")]
+        lbg, ubg = np.append(lbg, -np.inf), np.append(ubg, np.inf)
+    nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
+    values, params, axle_values = grid_values_function(problem, x)
+    return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
+                         values, params, axle_values=axle_values)

@@ -18,7 +18,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..characteristics.catalogue import QUANTITY_NAMES
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES, unavailable
 from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
 from ..model.layout import Layout
@@ -119,22 +119,26 @@ class Selection:
 
     stroke: float | tuple[float, ...] | None = None
     rack: float | tuple[float, ...] | None = None
+    roll: float | tuple[float, ...] | None = None   # roll points instead (deg)
 
     def __post_init__(self) -> None:
-        for key in ("stroke", "rack"):
+        for key in ("stroke", "rack", "roll"):
             v = getattr(self, key)
             if v is not None and not isinstance(v, (int, float)):
                 object.__setattr__(self, key, tuple(float(x) for x in v))
 
     def indices(self, grid: Grid) -> np.ndarray:
-        """Point indices on ``grid``, rack by rack, strokes in the given order."""
-        return grid.select(_values(self.stroke), _values(self.rack))
+        """Point indices on ``grid``, rack by rack, strokes in the given order; or the roll
+        points named by ``roll``."""
+        return grid.select(_values(self.stroke), _values(self.rack), _values(self.roll))
 
     @property
     def label(self) -> str:
         def text(v):
             return f"{v:g}" if isinstance(v, (int, float)) else "[" + ", ".join(f"{x:g}" for x in v) + "]"
 
+        if self.roll is not None:
+            return f"roll {text(self.roll)}"
         label_s = "all strokes" if self.stroke is None else f"stroke {text(self.stroke)}"
         label_r = "all racks" if self.rack is None else f"rack {text(self.rack)}"
         return f"{label_s}, {label_r}"
@@ -163,6 +167,7 @@ class Target:
     selection: Selection = field(default_factory=Selection)
     weight: float = 1.0
     normalise: str | None = None
+    group: str = "main"     # the goal it belongs to, for Pareto fronts between two goals
 
     def __post_init__(self) -> None:
         if not isinstance(self.target, (int, float, LayoutReference)):
@@ -184,6 +189,29 @@ class Target:
 
 
 @dataclass(frozen=True)
+class ProblemReference:
+    """A layout given as the solution of another problem (solved when it is needed)."""
+
+    problem: Problem
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class Pareto:
+    """A Pareto front between two target groups: minimise the targets of ``between[0]`` with
+    those of ``between[1]`` held at or below ε, over ``points`` values of ε; ``show`` marks
+    other layouts (given, or as another problem's solution) on the front's figure."""
+
+    between: tuple[str, str]
+    points: int = 11
+    show: tuple[LayoutReference | ProblemReference, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "between", tuple(self.between))
+        object.__setattr__(self, "show", tuple(self.show))
+
+
+@dataclass(frozen=True)
 class Constraint:
     """A hard bound lower ≤ value ≤ upper at every selected point (None: no bound there)."""
 
@@ -191,6 +219,10 @@ class Constraint:
     selection: Selection = field(default_factory=Selection)
     lower: float | None = None
     upper: float | None = None
+
+
+def _rebuild(cls: type, fields: dict):
+    return cls(**fields)
 
 
 @dataclass(frozen=True)
@@ -209,6 +241,7 @@ class Problem:
     description: str = ""
     source: str = ""    # the problem file, if it came from one
     normalise: str = "sum"   # the targets' default: "sum" or "mean" (see Target)
+    pareto: Pareto | None = None
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
@@ -230,6 +263,8 @@ class Problem:
             self._check_constraint(("constraints", i), c)
         if not self.targets and not self.constraints:
             raise ProblemError((), "has neither targets nor constraints; nothing to design for")
+        if self.pareto is not None:
+            self._check_pareto(self.pareto)
         self._check_solver()
 
     # -- validation: every fault a ProblemError naming the field as a problem file would ----
@@ -249,6 +284,13 @@ class Problem:
             why = coordinate_error(f.name)
             if why:
                 raise ProblemError(kp, why)
+            if f.name.split(".")[0] not in self.start.hardpoints:
+                raise ProblemError(kp, f"the layout has no {f.name.split('.')[0]} (its damper "
+                                   "points are left out)")
+            if self.start.other is not None:
+                raise ProblemError(kp, "the start layout is an asymmetric axle (corners: left, "
+                                   "right); a design moves one corner and its mirror image, so "
+                                   "start from a layout with one 'corner:'")
             if f.name in self.fixed:
                 raise ProblemError(kp, f"{f.name} is both set (held fixed) and free")
             if f.name in seen:
@@ -264,10 +306,13 @@ class Problem:
                                    f"[{f.lower:g}, {f.upper:g}]")
 
     def _indices(self, keypath: tuple, selection: Selection) -> np.ndarray:
-        for axis in ("stroke", "rack"):
+        for axis in ("stroke", "rack", "roll"):
             if getattr(selection, axis) == ():
                 raise ProblemError(keypath + (axis,), "an empty list selects no grid point; leave "
                                    "the key out to select every one")
+        if selection.roll is not None and (selection.stroke is not None or selection.rack is not None):
+            raise ProblemError(keypath + ("roll",), "selects roll points, which have no stroke or "
+                               "rack of their own: give either roll or stroke/rack")
         try:
             return selection.indices(self.grid)
         except SelectionError as exc:
@@ -277,14 +322,21 @@ class Problem:
                 where += (given.index(exc.value),)
             raise ProblemError(where, str(exc)) from None
 
-    @staticmethod
-    def _check_quantity(keypath: tuple, name: str) -> None:
-        if name not in QUANTITY_NAMES:
+    def _check_quantity(self, keypath: tuple, name: str, selection: Selection) -> None:
+        names = QUANTITY_NAMES + AXLE_QUANTITY_NAMES
+        if name not in names:
             raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
-                               f"{did_you_mean(name, QUANTITY_NAMES)}")
+                               f"{did_you_mean(name, names)}")
+        if name in AXLE_QUANTITY_NAMES and selection.roll is not None:
+            raise ProblemError(keypath + ("roll",), f"{name} is a quantity of the axle in "
+                               "steering, at stroke and rack points, not at roll points")
+        why = unavailable(name, self.start)
+        if why:
+            raise ProblemError(keypath + ("quantity",), f"{name} cannot be a target or "
+                               f"constraint here: {why}")
 
     def _check_target(self, kp: tuple, t: Target) -> None:
-        self._check_quantity(kp, t.quantity)
+        self._check_quantity(kp, t.quantity, t.selection)
         if t.normalise is not None and t.normalise not in NORMALISE:
             raise ProblemError(kp + ("normalise",), f"'{t.normalise}' is not one of {', '.join(NORMALISE)}")
         n = len(self._indices(kp, t.selection))
@@ -294,8 +346,24 @@ class Problem:
             raise ProblemError(kp + ("target",),
                                f"lists {len(t.target)} values for {n} selected grid points")
 
+    def _check_pareto(self, pareto: Pareto) -> None:
+        groups = {t.group for t in self.targets}
+        if len(pareto.between) != 2 or pareto.between[0] == pareto.between[1]:
+            raise ProblemError(("pareto", "between"), "names two different target groups")
+        for i, name in enumerate(pareto.between):
+            if name not in groups:
+                raise ProblemError(("pareto", "between", i), f"no target is in group '{name}'"
+                                   f"{did_you_mean(name, sorted(groups))}")
+        others = sorted(groups - set(pareto.between))
+        if others:
+            raise ProblemError(("pareto", "between"), f"the targets of group '{others[0]}' would "
+                               "belong to neither side of the front: put every target in one of "
+                               "the two groups")
+        if not 2 <= pareto.points <= 200:
+            raise ProblemError(("pareto", "points"), f"between 2 and 200 points, got {pareto.points}")
+
     def _check_constraint(self, kp: tuple, c: Constraint) -> None:
-        self._check_quantity(kp, c.quantity)
+        self._check_quantity(kp, c.quantity, c.selection)
         self._indices(kp, c.selection)
         if c.lower is None and c.upper is None:
             raise ProblemError(kp, "needs 'min', 'max' or both")
@@ -322,13 +390,33 @@ class Problem:
         """How reports name the problem: its file's name, or its name if built in Python."""
         return PurePath(self.source).name if self.source else self.name
 
+    def __reduce__(self):
+        """Pickled as its fields (read-only mappings do not pickle), for worker processes; the
+        start is the one before the free coordinates' own start values were applied (they
+        apply again)."""
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        fields["solver"], fields["fixed"] = dict(self.solver), dict(self.fixed)
+        return (_rebuild, (type(self), fields))
+
     def start_values(self) -> np.ndarray:
         """The free coordinates' values in the start layout."""
         return np.array([self.start.coordinate(f.name) for f in self.free])
 
-    def regrid(self, strokes: object | None = None, racks: object | None = None) -> Problem:
-        """The same problem on other stroke and/or rack values (selections must still hit)."""
-        return dataclasses.replace(self, grid=self.grid.regrid(strokes, racks))
+    def regrid(self, strokes: object | None = None, racks: object | None = None,
+               rolls: object | None = None) -> Problem:
+        """The same problem on other stroke, rack and/or roll values (selections must still
+        hit)."""
+        return dataclasses.replace(self, grid=self.grid.regrid(strokes, racks, rolls))
+
+    @property
+    def axle_points(self) -> np.ndarray:
+        """The grid points where a target or constraint asks for an axle quantity: there the
+        NLP carries the opposite corner too (sorted point indices)."""
+        points: set[int] = set()
+        for item in (*self.targets, *self.constraints):
+            if item.quantity in AXLE_QUANTITY_NAMES:
+                points.update(int(j) for j in item.selection.indices(self.grid))
+        return np.array(sorted(points), dtype=int)
 
     def replace(self, **changes: object) -> Problem:
         return dataclasses.replace(self, **changes)

@@ -5,17 +5,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..analysis.analyze import LayoutAnalysis
-from ..characteristics.catalogue import BY_NAME
+import numpy as np
+
+from ..analysis.summary import LayoutAnalysis
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
 from ..io import tables
-from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
+from .document import Bullets, Column, Document, Paragraph, Section, Table, render_markdown
 from .html import write_html
 
 #: The design-position values shown first, in this order.
-STATIC_ROWS = ("caster", "kpi", "caster_trail", "scrub_radius", "roll_centre_height",
-               "roll_centre_height_paper", "camber_gain", "bump_steer", "track",
-               "side_view_ic_y", "side_view_ic_z", "side_view_swing_arm_angle", "spring_length",
-               "lever_ratio")
+STATIC_ROWS = ("caster", "kpi", "caster_trail", "mechanical_trail_normal", "scrub_radius",
+               "kingpin_offset_at_wheel_centre", "roll_centre_height", "roll_centre_height_paper",
+               "camber_gain", "bump_steer", "track", "front_view_ic_x", "front_view_ic_z",
+               "front_view_swing_arm_length", "side_view_ic_y", "side_view_ic_z",
+               "side_view_swing_arm_angle", "anti_dive", "anti_lift", "anti_squat",
+               "spring_length", "lever_ratio")
 
 
 def summary_document(result: LayoutAnalysis) -> Document:
@@ -23,7 +27,7 @@ def summary_document(result: LayoutAnalysis) -> Document:
     up = result.upright
     doc = Document(f"{result.layout.name}: kinematic summary")
     static = Table([Column("characteristic"), Column("value", numeric=True), Column("unit")])
-    for key in STATIC_ROWS:
+    for key in (k for k in STATIC_ROWS if k in result.design):  # what this layout has
         static.add(key, f"{result.design[key]:.4f}", BY_NAME[key].unit)
     steer = Table([Column("rack stroke", "mm", True), Column("steer angle", "deg", True)])
     for r, s in result.steer_at_zero_arm.items():
@@ -43,10 +47,63 @@ def summary_document(result: LayoutAnalysis) -> Document:
                   f"{up['kingpin_length']:.3f} mm, tie-rod length l_T = "
                   f"{up['tie_rod_length']:.3f} mm."),
     ]
-    if result.analysis.failures:
-        doc.section("States that cannot be assembled").blocks.append(
-            Bullets([f.describe() for f in result.analysis.failures]))
+    if result.axle is not None:
+        doc.blocks.append(axle_section(result))
+    if result.roll is not None:
+        doc.blocks.append(roll_section(result))
+    failures = [f.describe() for f in result.analysis.failures]
+    if result.roll is not None:
+        failures += result.roll.failures
+    if failures:
+        doc.section("States that cannot be assembled").blocks.append(Bullets(failures))
     return doc
+
+
+def _value(v: float, fmt: str) -> str:
+    return "undefined" if not np.isfinite(v) else format(v, fmt)
+
+
+def axle_section(result: LayoutAnalysis) -> Section:
+    """The axle over the steering sweep (``axle.csv``): a few racks of it."""
+    v = result.axle.values
+    racks = v["rack_stroke"]
+    section = Section("The axle in steering (zero wheel stroke)")
+    columns = [Column("rack stroke", "mm", True)] + [
+        Column(BY_NAME[q].name.replace("_", " "), BY_NAME[q].unit_text, True)
+        for q in AXLE_QUANTITY_NAMES if q in v]
+    table = Table(columns)
+    picks = sorted({int(np.argmin(np.abs(racks - r))) for r in
+                    np.linspace(racks.min(), racks.max(), 9)}) if racks.size else []
+    for i in picks:
+        table.add(f"{racks[i]:g}", *(_value(v[q][i], ".3f") for q in AXLE_QUANTITY_NAMES if q in v))
+    section.blocks += [Paragraph("Steer angles positive to the left (a left turn has both "
+                                 "positive); Ackermann and the turning radius are undefined "
+                                 "within 0.5° of straight ahead. Every rack stroke of the sweep "
+                                 "is in `axle.csv`."), table]
+    return section
+
+
+def roll_section(result: LayoutAnalysis) -> Section:
+    """The axle in body roll (``roll.csv``)."""
+    v = result.roll.values
+    section = Section("The axle in body roll (rack 0)")
+    table = Table([Column("roll", "deg", True), Column("stroke left", "mm", True),
+                   Column("stroke right", "mm", True), Column("ground camber left", "deg", True),
+                   Column("ground camber right", "deg", True), Column("roll centre X", "mm", True),
+                   Column("roll centre height", "mm", True), Column("roll camber", "deg/deg", True),
+                   Column("roll steer", "deg/deg", True)])
+    for i in range(len(v["roll"])):
+        table.add(*(f"{v[k][i]:.3f}" for k in ("roll", "stroke_left", "stroke_right",
+                                              "ground_camber_left", "ground_camber_right",
+                                              "roll_centre_x", "roll_centre_height")),
+                  f"{v['roll_camber'][i]:.4f}", f"{v['roll_steer'][i]:.4f}")
+    section.blocks += [Paragraph("Roll positive when the left side of the body rises (a left "
+                                 "turn): both contact points on the ground line through the "
+                                 "design ground point on the centre plane; the roll centre where "
+                                 "the wheels' normals to their contact paths meet, its height "
+                                 "above the rolled ground; roll camber and roll steer of the "
+                                 "outer wheel (the right one for roll ≥ 0) per degree."), table]
+    return section
 
 
 def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True) -> None:
@@ -55,6 +112,10 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
     tables.write_csv(folder / "characteristics.csv", result.analysis.values)
     tables.write_csv(folder / "steering.csv", result.steering.values)
     tables.write_key_values(folder / "upright.csv", result.upright)
+    if result.axle is not None:
+        tables.write_table(folder / "axle.csv", result.axle.values, tables.axle_columns())
+    if result.roll is not None:
+        tables.write_table(folder / "roll.csv", result.roll.values, tables.ROLL_CSV)
     doc = summary_document(result)
     (folder / "summary.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
@@ -63,4 +124,7 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
         plots.standard_figures([(result.layout.name, result.analysis.values)],
                                [(result.layout.name, result.steering.values)], folder,
                                result.design["half_track"])
+        if result.roll is not None and len(result.roll.values["roll"]):
+            plots.roll_figure([(result.layout.name, result.roll.values)], folder / "roll.png",
+                              "Body roll: camber to the ground and the roll centre")
     write_html(doc, folder)

@@ -39,9 +39,10 @@ class Mark:
 
     quantity: str
     kind: str                   # "target", "min" or "max"
-    strokes: np.ndarray
+    strokes: np.ndarray         # NaN at roll points
     racks: np.ndarray
     values: np.ndarray
+    rolls: np.ndarray | None = None   # the roll points' rolls (NaN elsewhere)
 
 
 def axis_label(name: str) -> str:
@@ -87,7 +88,7 @@ def _marks(ax, marks: list[Mark], quantity: str, racks: list[float], offset) -> 
         for m in marks:
             if m.quantity != quantity or m.kind != kind:
                 continue
-            keep = np.isin(np.round(m.racks, 9), np.round(racks, 9))
+            keep = np.isin(np.round(m.racks, 9), np.round(racks, 9)) & np.isfinite(m.strokes)
             xs += list(m.values[keep] - offset(m.racks[keep]))
             ys += list(m.strokes[keep])
         if xs:
@@ -184,11 +185,135 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
     versus_stroke(datasets, "roll_centre_height", out("roll_centre_height.png"),
                   "Kinematic roll-centre height versus wheel stroke", marks=marks)
     shown = {"toe_change", "camber", "caster_trail", "roll_centre_height"}
-    for quantity in sorted({m.quantity for m in marks} - shown):
+    on_strokes = {m.quantity for m in marks if m.quantity in datasets[0][1]
+                  and np.isfinite(m.strokes).any()}
+    for quantity in sorted(on_strokes - shown):
         name = f"{quantity}.png"
         versus_stroke(datasets, quantity, out(name),
                       f"{quantity.replace('_', ' ').capitalize()} versus wheel stroke", marks=marks)
     return written
+
+
+def roll_figure(datasets: list[Dataset], path: Path, title: str) -> Figure:
+    """Body roll: both ground cambers (left) and the roll centre's height and lateral position
+    (right) against the roll angle; ``values`` as :func:`dwbopt.analysis.axle.roll_axle` gives."""
+    fig = Figure(figsize=(10.0, 4.6), dpi=110)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.26, top=0.88, wspace=0.32)
+    fig.suptitle(title)
+    camber, centre = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    lateral = centre.twinx()
+    for i, (label, v) in enumerate(datasets):
+        colour = COLOURS[i % len(COLOURS)]
+        camber.plot(v["roll"], v["ground_camber_left"], color=colour, linestyle="-",
+                    label=f"{label}, left wheel")
+        camber.plot(v["roll"], v["ground_camber_right"], color=colour, linestyle="--",
+                    label=f"{label}, right wheel")
+        centre.plot(v["roll"], v["roll_centre_height"], color=colour, linestyle="-",
+                    label=f"{label}, height")
+        lateral.plot(v["roll"], v["roll_centre_x"], color=colour, linestyle=":",
+                     label=f"{label}, X (right axis)")
+    for ax in (camber, centre):
+        ax.grid(True, color="#dddddd", linewidth=0.6)
+        ax.axvline(0, color="#888888", linewidth=0.6)
+        ax.set_xlabel("body roll [deg] (left side up +, a left turn)")
+    camber.set_ylabel("camber to the ground [deg] (top outward +)")
+    centre.set_ylabel("roll centre above the ground [mm]")
+    lateral.set_ylabel("roll centre X [mm] (left +)")
+    handles = camber.get_legend_handles_labels()
+    more = [centre.get_legend_handles_labels(), lateral.get_legend_handles_labels()]
+    for ax, (h, lab) in ((camber, handles), (centre, (more[0][0] + more[1][0], more[0][1] + more[1][1]))):
+        ax.legend(h, lab, fontsize=7, frameon=False, loc="upper center",
+                  bbox_to_anchor=(0.5, -0.16), ncol=2)
+    fig.savefig(path, pil_kwargs={"compress_level": 3})
+    return fig
+
+
+def versus(datasets: list[Dataset], along: str, quantity: str, path: Path, title: str,
+           xlabel: str, marks: list[Mark] = (), mark_at: str = "racks") -> Figure:
+    """``quantity`` against ``along`` (a rack sweep's ``rack_stroke``, a roll sweep's ``roll``),
+    one line per dataset; marks at their ``racks`` or ``rolls``."""
+    fig, ax = _new(title)
+    for i, (label, v) in enumerate(datasets):
+        order = np.argsort(v[along])
+        ax.plot(v[along][order], v[quantity][order], color=COLOURS[i % len(COLOURS)],
+                linestyle=STYLES[i % len(STYLES)], linewidth=1.4, label=label)
+    style = {"target": ("x", "target"), "min": ("^", "lower limit"), "max": ("v", "upper limit")}
+    for kind, (marker, label) in style.items():
+        xs, ys = [], []
+        for m in marks:
+            at = m.racks if mark_at == "racks" else m.rolls
+            if m.quantity == quantity and m.kind == kind and at is not None:
+                keep = np.isfinite(at)
+                xs += list(at[keep])
+                ys += list(m.values[keep])
+        if xs:
+            ax.plot(xs, ys, linestyle="none", marker=marker, color="black", markersize=6, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(axis_label(quantity))
+    _save(fig, ax, path)
+    return fig
+
+
+def objective_per_start(exploration, path: Path) -> Figure:
+    """Each start's final objective (log scale where it spans decades), coloured by the optimum
+    it reached; starts that reached none at the top, as crosses."""
+    fig, ax = _new(f"{exploration.problem.name}: objective reached from each start")
+    outcomes = exploration.outcomes
+    good = [o for o in outcomes if o.success]
+    for k, opt in enumerate(exploration.optima[:len(COLOURS)]):
+        xs = [o.index for o in good if exploration.which[o.index] == k]
+        ys = [o.objective for o in good if exploration.which[o.index] == k]
+        ax.plot(xs, ys, linestyle="none", marker="o", markersize=4, color=COLOURS[k],
+                label=f"optimum {k + 1}: {opt.objective:.6g} ({len(opt.members)} starts)")
+    rest = [o for o in good if exploration.which[o.index] >= len(COLOURS)]
+    if rest:
+        ax.plot([o.index for o in rest], [o.objective for o in rest], linestyle="none", marker="o",
+                markersize=4, color="#999999", label="other optima")
+    failed = [o.index for o in outcomes if not o.success]
+    values = [o.objective for o in good if o.objective > 0]
+    if values and max(values) / min(values) > 100:
+        ax.set_yscale("log")
+    if failed:
+        top = max(values) if values else 1.0
+        ax.plot(failed, [top] * len(failed), linestyle="none", marker="x", color="black",
+                label=f"not converged ({len(failed)})")
+    ax.set_xlabel("start (0: the problem's own start)")
+    ax.set_ylabel("objective at the end of the solve")
+    _save(fig, ax, path)
+    return fig
+
+
+def front_figure(front, path: Path) -> Figure:
+    """Goal A against goal B: the front's points joined, the dropped ones hollow, and the
+    start and shown layouts as markers (log scales where a goal spans decades)."""
+    a, b = front.between
+    fig, ax = _new(f"{front.problem.name}: Pareto front")
+    kept = front.kept
+    ax.plot([p.goal_b for p in kept], [p.goal_a for p in kept], color=COLOURS[0], marker="o",
+            markersize=4, linewidth=1.2, label="front")
+    dominated = [p for p in front.points if p.verified and p.dominated]
+    if dominated:
+        ax.plot([p.goal_b for p in dominated], [p.goal_a for p in dominated], linestyle="none",
+                marker="o", markerfacecolor="none", color=COLOURS[0], label="dominated points")
+    symbols = ("s", "D", "^", "v", "P", "*")
+    for i, m in enumerate(front.marks):
+        if np.isfinite(m.goal_a) and np.isfinite(m.goal_b):
+            ax.plot([m.goal_b], [m.goal_a], linestyle="none", marker=symbols[i % len(symbols)],
+                    markersize=7, color=COLOURS[(i + 1) % len(COLOURS)], label=m.label)
+    xs = [p.goal_b for p in kept] + [m.goal_b for m in front.marks if np.isfinite(m.goal_b)]
+    ys = [p.goal_a for p in kept] + [m.goal_a for m in front.marks if np.isfinite(m.goal_a)]
+    for values, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
+        positive = [v for v in values if v > 0]
+        if positive and max(positive) / min(positive) > 100:
+            # A goal met exactly (a target layout's own) sits at 0: linear near it, log beyond.
+            if len(positive) == len(values):
+                setter("log")
+            else:
+                setter("symlog", linthresh=min(positive))
+    ax.set_xlabel(f"{b} (its targets' share of the objective)")
+    ax.set_ylabel(f"{a} (its targets' share of the objective)")
+    _save(fig, ax, path)
+    return fig
 
 
 def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path, title: str,

@@ -8,14 +8,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.analyze import Analysis, analyze, steering_sweep
-from ..characteristics.catalogue import BY_NAME
+from ..analysis.analyze import Analysis, analyze_rolls, steering_racks, steering_sweep
+from ..analysis.axle import analyze_with_axle, steer_axle
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
 from ..io import tables
 from ..io.layout_file import layout_yaml
+from ..model.axle import axle_of
 from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
 from ..nlp.solution import RECHECK_TOL, Solution
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
+
+STEERING_AXIS = "rack stroke [mm] (both inner tie-rod joints towards +X, the left)"
 
 
 def _unit(quantity: str) -> str:
@@ -38,8 +42,11 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
     for key, value in (
             ("problem file", f"`{problem.origin}`"),
             ("free coordinates", len(problem.free)),
-            ("grid", f"{len(grid.strokes)} wheel strokes × {len(grid.racks)} rack strokes "
-                     f"= {grid.size} points"),
+            ("grid", f"{len(grid.strokes)} wheel strokes × {len(grid.racks)} rack strokes"
+                     + (f" + {len(grid.rolls)} roll points" if len(grid.rolls) else "")
+                     + f" = {grid.size} points"
+                     + (f"; the opposite corner too at {len(problem.axle_points)}"
+                        if len(problem.axle_points) else "")),
             ("NLP size", f"{tr.n_variables} variables, {tr.n_constraints} constraints"),
             ("iterations", solution.iterations),
             ("objective", f"{solution.objective:.6g}"),
@@ -173,7 +180,7 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True) -> 
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder); the
     figures unless ``plots_too`` is false."""
     problem = solution.problem
-    start = analyze(problem.start, problem.grid)
+    start = analyze_with_axle(problem.start, problem.grid, bool(problem.axle_points.size))
     solved = solution.reanalysis
     (folder / "solution.yaml").write_text(solution_header(solution) + layout_yaml(solution.layout),
                                           encoding="utf-8")
@@ -201,13 +208,13 @@ def marks(solution: Solution) -> list:
     for t, values in zip(problem.targets, tr.target_values, strict=True):
         idx = t.selection.indices(grid)
         out.append(Mark(t.quantity, "target", grid.point_strokes[idx], grid.point_racks[idx],
-                              np.asarray(values, float)))
+                        np.asarray(values, float), grid.point_rolls[idx]))
     for c in problem.constraints:
         idx = c.selection.indices(grid)
         for kind, value in (("min", c.lower), ("max", c.upper)):
             if value is not None:
-                out.append(Mark(c.quantity, kind, grid.point_strokes[idx],
-                                      grid.point_racks[idx], np.full(len(idx), value)))
+                out.append(Mark(c.quantity, kind, grid.point_strokes[idx], grid.point_racks[idx],
+                                np.full(len(idx), value), grid.point_rolls[idx]))
     return out
 
 
@@ -215,11 +222,40 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     from . import plots  # matplotlib only for the commands that plot
 
     problem = solution.problem
-    racks = problem.grid.racks.tolist()
-    datasets = [("start", start.values)]
+    grid = problem.grid
+    racks = grid.racks.tolist()
+    block = grid.block_size     # the stroke × rack points; the roll points have figures of their own
+
+    def cut(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        return {k: v[:block] for k, v in values.items()}
+
+    layouts = [("start", problem.start)]
+    datasets = [("start", cut(start.values))]
     steering = [("start", steering_sweep(problem.start, racks, False).values)]
     if not solution.reanalysis.failures:
-        datasets.append(("solution", solution.reanalysis.values))
+        layouts.append(("solution", solution.layout))
+        datasets.append(("solution", cut(solution.reanalysis.values)))
         steering.append(("solution", steering_sweep(solution.layout, racks, False).values))
-    half_track = float(np.interp(0.0, start["wheel_stroke"], start["half_track"]))
-    plots.standard_figures(datasets, steering, folder, half_track, marks(solution))
+    half_track = float(np.interp(0.0, datasets[0][1]["wheel_stroke"], datasets[0][1]["half_track"]))
+    all_marks = marks(solution)
+    plots.standard_figures(datasets, steering, folder, half_track, all_marks)
+    axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES})
+    if axle_marked:
+        sweep = steering_racks(racks)
+        axles = [(label, steer_axle(axle_of(layout), sweep).values) for label, layout in layouts]
+        for quantity in axle_marked:
+            plots.versus(axles, "rack_stroke", quantity, folder / f"{quantity}.png",
+                         f"{quantity.replace('_', ' ').capitalize()} versus rack stroke "
+                         "(wheel stroke 0)", STEERING_AXIS, all_marks)
+    roll_marked = sorted({m.quantity for m in all_marks if m.rolls is not None
+                          and np.isfinite(m.rolls).any()})
+    if roll_marked:
+        reach = 1.5 * float(np.max(np.abs(grid.rolls)))
+        sweep = np.linspace(-reach, reach, 31)
+        rolled = [(label, analyze_rolls(layout, sweep)) for label, layout in layouts]
+        rolled = [(label, a.values | {"roll": sweep[a.assembled]}) for label, a in rolled]
+        for quantity in roll_marked:
+            plots.versus(rolled, "roll", quantity, folder / f"{quantity}_in_roll.png",
+                         f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
+                         "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
+                         all_marks, mark_at="rolls")

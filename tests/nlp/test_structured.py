@@ -21,34 +21,36 @@ def flagship():
     return read_problem(example("mori2014_offset_redesign.yaml")).regrid(strokes=[-60, -20, 0, 20, 60])
 
 
-def reference_functions(tr):
-    """CasADi's own AD of the plain (expanded) construction."""
-    x = tr.nlp["x"]
-    f, g = tr.nlp["f"], tr.nlp["g"]
+def assert_derivatives_match(structured, plain, seed: int, points: int,
+                             inside: tuple[float, float] = (0.2, 0.8)) -> None:
+    """The structured construction's grad_f, jac_g and hess_lag equal CasADi's AD of the
+    plain (expanded) one at random points of the box, to 1e-9 of their size."""
+    x = plain.nlp["x"]
+    f, g = plain.nlp["f"], plain.nlp["g"]
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
     lagrangian = lam_f * f + ca.dot(lam_g, g)
-    return (ca.Function("f", [x], [f, ca.gradient(f, x)]).expand(),
-            ca.Function("g", [x], [g, ca.jacobian(g, x)]).expand(),
-            ca.Function("h", [x, lam_f, lam_g], [ca.triu(ca.hessian(lagrangian, x)[0])]).expand())
+    ref_f = ca.Function("f", [x], [f, ca.gradient(f, x)]).expand()
+    ref_g = ca.Function("g", [x], [g, ca.jacobian(g, x)]).expand()
+    ref_h = ca.Function("h", [x, lam_f, lam_g], [ca.triu(ca.hessian(lagrangian, x)[0])]).expand()
+    d = structured.derivatives
+    rng = np.random.default_rng(seed)
+    for _ in range(points):
+        x = plain.lbx + rng.uniform(*inside, plain.n_variables) * (plain.ubx - plain.lbx)
+        lf, lg = rng.uniform(0.5, 2.0), rng.normal(size=plain.n_constraints)
+        pairs = [(d["grad_f"](x, structured.p0), ref_f(x)), (d["jac_g"](x, structured.p0), ref_g(x)),
+                 ((d["hess_lag"](x, structured.p0, lf, lg),), (ref_h(x, lf, lg),))]
+        for got, want in pairs:
+            for a, b in zip(got, want, strict=True):
+                a, b = np.asarray(ca.DM(a)), np.asarray(ca.DM(b))
+                scale = max(1.0, np.abs(b).max())
+                assert np.abs(a - b).max() <= 1e-9 * scale
 
 
 def test_derivatives_equal_ad_of_the_plain_construction(flagship):
     structured, plain = transcribe(flagship), transcribe_expanded(flagship)
     assert structured.rows == plain.rows and structured.blocks == plain.blocks
     np.testing.assert_array_equal(structured.lbg, plain.lbg)
-    ref_f, ref_g, ref_h = reference_functions(plain)
-    d = structured.derivatives
-    rng = np.random.default_rng(3)
-    for _ in range(4):
-        x = plain.lbx + rng.uniform(0.2, 0.8, plain.n_variables) * (plain.ubx - plain.lbx)
-        lam_f, lam_g = rng.uniform(0.5, 2.0), rng.normal(size=plain.n_constraints)
-        pairs = [(d["grad_f"](x, structured.p0), ref_f(x)), (d["jac_g"](x, structured.p0), ref_g(x)),
-                 ((d["hess_lag"](x, structured.p0, lam_f, lam_g),), (ref_h(x, lam_f, lam_g),))]
-        for got, want in pairs:
-            for a, b in zip(got, want, strict=True):
-                a, b = np.asarray(ca.DM(a)), np.asarray(ca.DM(b))
-                scale = max(1.0, np.abs(b).max())
-                assert np.abs(a - b).max() <= 1e-9 * scale
+    assert_derivatives_match(structured, plain, seed=3, points=4)
 
 
 def test_one_built_solver_serves_many_solves_and_finds_the_same_optimum(flagship):

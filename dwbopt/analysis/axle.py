@@ -1,0 +1,190 @@
+"""Analysis of the axle: both corners on one rack, steered and rolled.
+
+* :func:`steer_axle`: both wheels at zero wheel stroke over a rack sweep, with the axle
+  quantities of :mod:`dwbopt.characteristics.axle` (Ackermann, turning radius, steering-wheel
+  angle and ratio).
+* :func:`roll_axle`: body roll φ (deg, positive when the left side rises, as in a left turn)
+  with both contact points on the ground line through the design ground point on the centre
+  plane, tilted by φ: Z = Z_g − X·tan φ in the body frame.  Each wheel's stroke follows from its
+  contact point lying on that line (:func:`dwbopt.analysis.analyze.analyze_rolls`).
+* :func:`axle_grid_values`: the axle quantities at a grid's stroke × rack points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..characteristics.axle import AXLE_INPUTS, AXLE_PARAMETERS, axle_exprs
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, available_axle
+from ..model.axle import Axle, axle_of
+from ..model.layout import Layout
+from ..problem.grid import Grid
+from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls
+
+
+@lru_cache(maxsize=1)
+def axle_function() -> ca.Function:
+    """(inputs of :data:`AXLE_INPUTS`, the :data:`AXLE_PARAMETERS`) → the axle quantities in
+    catalogue order."""
+    inputs = [ca.SX.sym(name) for name in AXLE_INPUTS]
+    params = [ca.SX.sym(name) for name in AXLE_PARAMETERS]
+    exprs = axle_exprs(*inputs, *params)
+    return ca.Function("axle", [ca.vertcat(*inputs), ca.vertcat(*params)],
+                       [ca.vertcat(*[exprs[n] for n in AXLE_QUANTITY_NAMES])])
+
+
+def axle_parameters(axle: Axle) -> np.ndarray:
+    """The values of :data:`AXLE_PARAMETERS` for ``axle`` (NaN for missing vehicle data)."""
+    v, nan = axle.vehicle, float("nan")
+    return np.array([design_track(axle), v.wheelbase or nan, v.rack_travel_per_revolution or nan,
+                     *axle.left.conventions.axle_settings()])
+
+
+def design_track(axle: Axle) -> float:
+    """T: the design track at the contact points, left plus right half track."""
+    return float(sum(analyze(c, Grid([0.0], [0.0]))["half_track"][0] for c in (axle.left, axle.right)))
+
+
+def axle_values(axle: Axle, left: dict[str, np.ndarray], right: dict[str, np.ndarray],
+                rack: np.ndarray) -> dict[str, np.ndarray]:
+    """The axle quantities from both wheels' values at the same states."""
+    inputs = np.vstack([left["heading_angle"], right["heading_angle"], left["heading_rate"],
+                        right["heading_rate"], rack])
+    n = inputs.shape[1]
+    if n == 0:
+        return {name: np.zeros(0) for name in available_axle(axle.left)}
+    raw = np.asarray(axle_function().map(n)(inputs, axle_parameters(axle)))
+    keep = available_axle(axle.left)
+    return {name: raw[i] for i, name in enumerate(AXLE_QUANTITY_NAMES) if name in keep}
+
+
+@dataclass
+class AxleSteering:
+    """Both wheels over a rack sweep at zero wheel stroke."""
+
+    axle: Axle
+    rack: np.ndarray
+    left: Analysis
+    right: Analysis
+    values: dict[str, np.ndarray]     # rack_stroke, the axle quantities
+    failures: list[Failure] = field(default_factory=list)
+
+
+def steer_axle(axle: Axle, racks: np.ndarray) -> AxleSteering:
+    """Both wheels at zero wheel stroke at each rack stroke where both assemble."""
+    racks = np.unique(np.asarray(racks, dtype=float))
+    left, right = (analyze(c, Grid.steering(racks)) for c in (axle.left, axle.right))
+    both = np.intersect1d(left.rack, right.rack)
+    li, ri = np.searchsorted(left.rack, both), np.searchsorted(right.rack, both)
+    lv = {k: v[li] for k, v in left.values.items()}
+    rv = {k: v[ri] for k, v in right.values.items()}
+    values = {"rack_stroke": both} | axle_values(axle, lv, rv, both)
+    return AxleSteering(axle, both, left, right, values, left.failures + right.failures)
+
+
+def _ground_z(layout: Layout) -> float:
+    return float(analyze(layout, Grid([0.0], [0.0]))["contact_point_z"][0])
+
+
+def axle_grid_values(layout: Layout, grid: Grid, analysis: Analysis | None = None
+                     ) -> tuple[dict[str, np.ndarray], list[Failure]]:
+    """The axle quantities at every stroke × rack point of ``grid`` (NaN at the roll points
+    and where either corner does not assemble), from ``layout``'s analysis (made here if not
+    given) and its opposite corner's at the same states."""
+    axle = axle_of(layout)
+    other = axle.right if layout.side == "left" else axle.left
+    n = grid.block_size
+    mine = analysis if analysis is not None else analyze(layout, grid)
+    theirs = analyze_points(other, grid.point_racks[:n], strokes=grid.point_strokes[:n])
+    both = mine.assembled[:n] & theirs.assembled
+    pick_mine = np.cumsum(mine.assembled[:n]) - 1
+    pick_theirs = np.cumsum(theirs.assembled) - 1
+    rows = np.flatnonzero(both)
+    side = {layout.side: {k: v[pick_mine[rows]] for k, v in mine.values.items()},
+            other.side: {k: v[pick_theirs[rows]] for k, v in theirs.values.items()}}
+    got = axle_values(axle, side["left"], side["right"], grid.point_racks[rows])
+    out = {}
+    for name, v in got.items():
+        full = np.full(grid.size, np.nan)
+        full[rows] = v
+        out[name] = full
+    return out, theirs.failures
+
+
+def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
+    """:func:`analyze` on ``grid``, with the axle quantities (:func:`axle_grid_values`) among
+    the values when ``axle``; the opposite corner's failures count as the analysis' own."""
+    analysis = analyze(layout, grid)
+    if not axle:
+        return analysis
+    values, failures = axle_grid_values(layout, grid, analysis)
+    if analysis.failures or failures:
+        return Analysis(layout, analysis.values, analysis.q, analysis.rack,
+                        analysis.failures + [_opposite(f) for f in failures], analysis.assembled)
+    return Analysis(layout, analysis.values | values, analysis.q, analysis.rack, [], analysis.assembled)
+
+
+def _opposite(failure: Failure) -> Failure:
+    return Failure(failure.wheel_stroke, failure.lower_arm_angle, failure.rack,
+                   f"the opposite corner: {failure.reason}", failure.roll)
+
+
+ROLL_COLUMNS = ("roll", "stroke_left", "stroke_right", "ground_camber_left", "ground_camber_right",
+                "steer_angle_left", "steer_angle_right", "roll_centre_x", "roll_centre_height",
+                "roll_camber", "roll_steer")
+
+
+@dataclass
+class AxleRoll:
+    """Both wheels in body roll (:func:`roll_axle`)."""
+
+    axle: Axle
+    values: dict[str, np.ndarray]       # ROLL_COLUMNS over the rolls that assemble
+    failures: list[str] = field(default_factory=list)
+
+
+def roll_axle(axle: Axle, roll_deg: np.ndarray) -> AxleRoll:
+    """Both wheels at each body roll φ (deg), at rack 0.
+
+    Per roll: both strokes; both ground cambers (γ − φ left, γ + φ right); both steer angles;
+    the axle's kinematic roll centre, where the two wheels' front-view lines through their
+    contact points normal to their paths meet (X in the body frame, height above the rolled
+    ground line); and the outer wheel's (the right one for φ ≥ 0) roll camber and roll steer
+    per degree of roll."""
+    phi = np.asarray(roll_deg, dtype=float)
+    heights = (_ground_z(axle.left), _ground_z(axle.right))
+    if abs(heights[0] - heights[1]) > 1e-6:
+        return AxleRoll(axle, {c: np.zeros(0) for c in ROLL_COLUMNS},
+                        [f"the design contact points are at different heights (Z {heights[0]:g} "
+                         f"and {heights[1]:g} mm): the rolled ground line is not defined"])
+    left, right = analyze_rolls(axle.left, -phi), analyze_rolls(axle.right, phi)
+    if left.failures or right.failures:
+        failures = [f"body roll {-f.roll:g} deg, left wheel: {f.reason}" for f in left.failures]
+        failures += [f"body roll {f.roll:g} deg, right wheel: {f.reason}" for f in right.failures]
+        return AxleRoll(axle, {c: np.zeros(0) for c in ROLL_COLUMNS}, failures)
+    # The roll centre: solve n_L·P = n_L·R_L and n_R·P = n_R·R_R, n the path direction.
+    n_l = np.stack([left["contact_x_rate"], left["contact_z_rate"]], axis=1)
+    n_r = np.stack([right["contact_x_rate"], right["contact_z_rate"]], axis=1)
+    r_l = np.stack([left["contact_point_x"], left["contact_point_z"]], axis=1)
+    r_r = np.stack([right["contact_point_x"], right["contact_point_z"]], axis=1)
+    matrix = np.stack([n_l, n_r], axis=1)
+    rhs = np.stack([np.sum(n_l * r_l, 1), np.sum(n_r * r_r, 1)], axis=1)
+    centre = np.linalg.solve(matrix, rhs[..., None])[..., 0]
+    z_g = heights[0]
+    t = np.radians(phi)
+    height = centre[:, 0] * np.sin(t) + (centre[:, 1] - z_g) * np.cos(t)
+    outer = phi >= 0
+    values = {
+        "roll": phi, "stroke_left": left["wheel_stroke"], "stroke_right": right["wheel_stroke"],
+        "ground_camber_left": left["roll_ground_camber"],
+        "ground_camber_right": right["roll_ground_camber"],
+        "steer_angle_left": left["heading_angle"], "steer_angle_right": right["heading_angle"],
+        "roll_centre_x": centre[:, 0], "roll_centre_height": height,
+        "roll_camber": np.where(outer, right["roll_camber"], left["roll_camber"]),
+        "roll_steer": np.where(outer, right["roll_steer"], left["roll_steer"]),
+    }
+    return AxleRoll(axle, values)

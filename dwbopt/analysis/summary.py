@@ -1,0 +1,51 @@
+"""Everything ``dwbopt analyze`` reports of one layout: the corner over the grid, the design
+position, the steering sweep and the upright, and with vehicle data or rolls, the axle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model.axle import axle_of
+from ..model.layout import Layout
+from ..model.vehicle import Vehicle
+from ..problem.grid import Grid
+from .analyze import (
+    Analysis,
+    analyze,
+    design_values,
+    steer_at_zero_arm_angle,
+    steering_sweep,
+    upright_table,
+)
+from .axle import AxleRoll, AxleSteering, roll_axle, steer_axle
+
+
+@dataclass
+class LayoutAnalysis:
+    """What ``dwbopt analyze`` reports of one layout."""
+
+    layout: Layout
+    grid: Grid
+    analysis: Analysis                  # every grid point
+    design: dict[str, float]            # at the design position
+    steer_at_zero_arm: dict[float, float]
+    steering: Analysis                  # the steering sweep
+    upright: dict[str, float]
+    axle: AxleSteering | None = None    # over the sweep's racks, with a vehicle block
+    roll: AxleRoll | None = None        # when rolls are asked for
+
+
+def analyze_layout(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) -> LayoutAnalysis:
+    """Everything ``dwbopt analyze`` reports: the grid, the design position, the steer angles
+    at θ_L = 0, the steering sweep and the upright; with a ``vehicle:`` block the axle over
+    the sweep, and with ``rolls`` (deg) the axle in body roll."""
+    racks = grid.racks.tolist()
+    sweep = steering_sweep(layout, racks, grid.by == "lower_arm_angle")
+    axle = axle_of(layout)
+    has_vehicle = layout.vehicle != Vehicle()
+    return LayoutAnalysis(layout, grid, analyze(layout, grid), design_values(layout),
+                          steer_at_zero_arm_angle(layout, racks), sweep, upright_table(layout),
+                          steer_axle(axle, sweep.rack) if has_vehicle else None,
+                          roll_axle(axle, rolls) if rolls is not None else None)

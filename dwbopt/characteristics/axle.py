@@ -1,0 +1,58 @@
+"""Quantities of the axle at one rack stroke: both wheels at once, in CasADi.
+
+Inputs are the two corners' characteristics at the same wheel stroke and rack (from
+:mod:`dwbopt.characteristics.corner`), so the same expressions serve the axle analysis and
+the design NLP.  Steer angles are positive when the wheel's heading turns to the left (a left
+turn has both positive).
+
+* ackermann = 100·(δ_in − δ_out)/(δ_in − δ_out,ideal) %, δ_in the inner wheel (the left one in
+  a left turn), δ_out,ideal = atan(WB / (WB / tan δ_in + T)), T the design track at the
+  contact points and WB the wheelbase; NaN (undefined) where |δ_mean| < 0.5°.  With the
+  ``mean_steer`` convention (Lotus SHARK): 100·(δ_in − δ_out)/(δ_in,ideal − δ_out,ideal), the
+  ideal pair turning about the centre at R = WB / tan δ_mean: atan(WB / (R ∓ T/2)).
+* turning_radius = WB / sin δ_out (mm), the outer front wheel's path about the turning
+  centre on the rear axle line; NaN where |δ_mean| < 0.5°.  With ``axle_centre`` (Lotus):
+  (WB / tan δ_in + WB / tan δ_out)/2, the axle centre's distance to that line.
+* steering_wheel_angle = 360°·x_rs / c_rs, c_rs the rack travel per steering-wheel turn;
+  steering_ratio = |d steering_wheel_angle / d δ_mean|, δ_mean = (δ_left + δ_right)/2.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+DEG = 180.0 / ca.pi
+
+#: Below this mean steer angle (deg) Ackermann and the turning radius are undefined.
+STRAIGHT_AHEAD_DEG = 0.5
+
+AXLE_INPUTS = ("heading_left", "heading_right", "heading_rate_left", "heading_rate_right", "rack")
+AXLE_PARAMETERS = ("track", "wheelbase", "rack_travel_per_revolution", "ackermann_mean_steer",
+                   "turning_radius_axle_centre")
+
+
+def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate_right: ca.SX,
+               rack: ca.SX, track: ca.SX, wheelbase: ca.SX, travel: ca.SX,
+               mean_steer: ca.SX = 0, axle_centre: ca.SX = 0) -> dict[str, ca.SX]:
+    """The axle quantities (degrees, mm) from the two wheels' heading angles (deg) and their
+    rates per mm of rack (deg/mm); ``mean_steer`` and ``axle_centre`` (0/1) choose Lotus'
+    definitions of Ackermann and the turning radius."""
+    mean = (heading_left + heading_right) / 2
+    left_turn = mean >= 0
+    inner = ca.if_else(left_turn, heading_left, -heading_right) / DEG
+    outer = ca.if_else(left_turn, heading_right, -heading_left) / DEG
+    ideal = ca.atan(wheelbase / (wheelbase / ca.tan(inner) + track))
+    by_inner = 100 * (inner - outer) / (inner - ideal)
+    centre = wheelbase / ca.tan(ca.fabs(mean) / DEG)
+    ideal_pair = ca.atan(wheelbase / (centre - track / 2)) - ca.atan(wheelbase / (centre + track / 2))
+    by_mean = 100 * (inner - outer) / ideal_pair
+    radius = ((1 - axle_centre) * wheelbase / ca.sin(outer)
+              + axle_centre * (wheelbase / ca.tan(inner) + wheelbase / ca.tan(outer)) / 2)
+    turning = ca.fabs(mean) >= STRAIGHT_AHEAD_DEG
+    nan = ca.SX(float("nan"))
+    ratio = 360.0 / travel / ca.fabs((rate_left + rate_right) / 2)
+    return {"steer_angle_left": heading_left, "steer_angle_right": heading_right,
+            "steer_angle_mean": mean,
+            "ackermann": ca.if_else(turning, (1 - mean_steer) * by_inner + mean_steer * by_mean, nan),
+            "turning_radius": ca.if_else(turning, radius, nan),
+            "steering_wheel_angle": 360.0 * rack / travel, "steering_ratio": ratio}

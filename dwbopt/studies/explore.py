@@ -1,0 +1,211 @@
+"""Multistart: the design space of one problem from many starts (``dwbopt explore``).
+
+The starts are the problem's own start and N scrambled-Sobol points inside the packaging box
+of the free coordinates, reproducible from the seed.  Each start gets the closed-form analysis
+of its layout for the initial states (a start that cannot assemble is reported and skipped)
+and one solve with the one solver its worker built (the bare IPOPT call: status, iterations,
+objective and coordinates come back).  The converged starts are clustered into distinct optima
+by objective and coordinates; each optimum is then solved again here from its best start, as
+``dwbopt solve`` would, and re-verified by the closed-form re-analysis of its layout.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import pickle
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import interrupts
+from ..errors import GeometryError
+from ..model.layout import Layout
+from ..nlp.compiled import wanted
+from ..nlp.ipopt import STATUS_TEXT, SUCCESS, make_solver
+from ..nlp.solution import Solution, solve_transcription
+from ..nlp.structured import transcribe
+from ..nlp.transcription import start_and_bounds
+from ..problem.problem import Problem
+from .engine import run_tasks
+
+#: Two converged starts reach the same optimum when their objectives agree to this (relative,
+#: of max(1, |objective|)) and every free coordinate to OPTIMUM_MM.
+OPTIMUM_RTOL = 1e-6
+OPTIMUM_MM = 1e-3
+
+
+def sobol_starts(problem: Problem, n: int, seed: int) -> np.ndarray:
+    """(n + 1) × free: the problem's own start, then n scrambled-Sobol points in the box."""
+    from scipy.stats import qmc
+
+    lo = np.array([f.lower for f in problem.free])
+    hi = np.array([f.upper for f in problem.free])
+    own = problem.start_values()[None, :]
+    if n == 0:
+        return own
+    with warnings.catch_warnings():   # any n: the first n points of the sequence
+        warnings.simplefilter("ignore", UserWarning)
+        points = qmc.Sobol(len(problem.free), scramble=True, seed=seed).random(n)
+    return np.vstack([own, qmc.scale(points, lo, hi)])
+
+
+def starting_at(problem: Problem, values: np.ndarray) -> Problem:
+    """The problem with its free coordinates starting at ``values`` (their own start values
+    dropped; a value IPOPT left a hair outside its box is put back on the bound)."""
+    free = tuple(dataclasses.replace(f, start=None) for f in problem.free)
+    layout = problem.start.with_coordinates({f.name: float(np.clip(v, f.lower, f.upper))
+                                             for f, v in zip(free, values, strict=True)})
+    return dataclasses.replace(problem, start=layout, free=free)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """One start's solve."""
+
+    index: int
+    start: np.ndarray           # the free coordinates' start values
+    status: str                 # IPOPT's status, or "Cannot_Assemble"
+    success: bool               # IPOPT converged
+    iterations: int
+    objective: float
+    solution: np.ndarray        # the free coordinates at the end
+    reason: str = ""
+
+    @property
+    def assembled(self) -> bool:
+        return self.status != "Cannot_Assemble"
+
+
+_BUILT: dict[str, tuple] = {}
+
+
+def _built(problem: Problem):
+    """The transcription and solver of ``problem``, built once per process."""
+    key = hashlib.sha256(pickle.dumps(problem)).hexdigest()
+    if key not in _BUILT:
+        tr = transcribe(problem, compile=wanted())
+        _BUILT.clear()            # one problem at a time per worker
+        _BUILT[key] = (tr, make_solver(tr))
+    return _BUILT[key]
+
+
+def solve_start(problem: Problem, values: np.ndarray, elastic: bool = False) -> tuple[Solution | None, str]:
+    """The solve from one start with the process' built solver: (solution, why not)."""
+    tr, solver = _built(problem)
+    try:
+        x0, lbx, ubx = start_and_bounds(starting_at(problem, values))
+    except GeometryError as exc:
+        return None, str(exc).split(": ", 1)[-1]
+    return solve_transcription(dataclasses.replace(tr, x0=x0, lbx=lbx, ubx=ubx), solver,
+                               elastic=elastic), ""
+
+
+def start_task(problem: Problem, task: tuple[int, np.ndarray]) -> Outcome:
+    """One start on a worker (``engine.run_tasks``): the bare IPOPT call with the worker's
+    built solver, from the closed-form states of the start's layout."""
+    index, values = task
+    nf = len(problem.free)
+    tr, solver = _built(problem)
+    try:
+        x0, lbx, ubx = start_and_bounds(starting_at(problem, values))
+    except GeometryError as exc:
+        nan = np.full(nf, np.nan)
+        return Outcome(index, values, "Cannot_Assemble", False, 0, float("nan"), nan,
+                       str(exc).split(": ", 1)[-1])
+    with interrupts.deferred():
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=tr.lbg, ubg=tr.ubg, p=tr.p0)
+    stats = solver.stats()
+    status = stats.get("return_status", "unknown")
+    x = np.asarray(sol["x"]).ravel()
+    return Outcome(index, values, status, status in SUCCESS, int(stats.get("iter_count", -1)),
+                   float(sol["f"]), x[:nf].copy(), STATUS_TEXT.get(status, status))
+
+
+@dataclass
+class Optimum:
+    """A distinct optimum: the best member's objective and coordinates, and its basin."""
+
+    objective: float
+    solution: np.ndarray
+    members: list[int]          # start indices that reached it
+    representative: int         # the start that reached it with the lowest objective
+    verified: bool = False      # its solve again, confirmed by the closed-form re-analysis
+    check: str = ""             # that solve's message
+
+
+@dataclass
+class Exploration:
+    problem: Problem
+    seed: int
+    starts: np.ndarray
+    outcomes: list[Outcome]
+    optima: list[Optimum]       # the verified ones, best first; then any that did not verify
+    seconds: float              # running the starts (each worker's build included)
+    startup_seconds: float      # starting the cluster (or connecting to it)
+    workers: str                # "2 local workers" or the scheduler's address
+    which: dict[int, int] = field(default_factory=dict)   # start index → optimum index
+
+    best_solution: Solution | None = None    # the best optimum's full solve
+
+    @property
+    def best(self) -> Optimum | None:
+        return self.optima[0] if self.optima and self.optima[0].verified else None
+
+    def layout(self, optimum: Optimum, name: str) -> Layout:
+        values = {f.name: float(v) for f, v in zip(self.problem.free, optimum.solution, strict=True)}
+        return self.problem.start.with_coordinates(values).replace(name=name, source="")
+
+    def failures(self) -> dict[str, int]:
+        """Starts whose solve did not converge, counted by status."""
+        out: dict[str, int] = {}
+        for o in self.outcomes:
+            if not o.success:
+                out[o.status] = out.get(o.status, 0) + 1
+        return out
+
+
+def cluster(outcomes: list[Outcome]) -> tuple[list[Optimum], dict[int, int]]:
+    """The distinct optima among the converged outcomes, best first, and each start's optimum."""
+    good = sorted((o for o in outcomes if o.success), key=lambda o: (o.objective, o.index))
+    optima: list[Optimum] = []
+    which: dict[int, int] = {}
+    for o in good:
+        for k, opt in enumerate(optima):
+            same_f = abs(o.objective - opt.objective) <= OPTIMUM_RTOL * max(1.0, abs(opt.objective))
+            if same_f and np.max(np.abs(o.solution - opt.solution), initial=0.0) <= OPTIMUM_MM:
+                opt.members.append(o.index)
+                which[o.index] = k
+                break
+        else:
+            which[o.index] = len(optima)
+            optima.append(Optimum(o.objective, o.solution, [o.index], o.index))
+    for opt in optima:
+        opt.members.sort()
+    return optima, which
+
+
+def explore(problem: Problem, n_starts: int = 64, seed: int = 0, workers: int | None = None,
+            scheduler: str | None = None, progress: bool | None = None) -> Exploration:
+    """Solve ``problem`` from its own start and ``n_starts`` Sobol starts, on Dask."""
+    from .engine import default_workers
+
+    starts = sobol_starts(problem, n_starts, seed)
+    run = run_tasks(start_task, list(enumerate(starts)), shared=problem, workers=workers,
+                    scheduler=scheduler, label="starts", progress=progress)
+    optima, which = cluster(run.results)
+    best_solution = None
+    for opt in optima:      # each distinct optimum solved again here, and re-verified
+        solution, why = solve_start(problem, starts[opt.representative], elastic=False)
+        opt.verified = solution is not None and solution.verified
+        opt.check = why if solution is None else solution.message
+        if opt.verified and best_solution is None:
+            best_solution = solution
+    order = sorted(range(len(optima)), key=lambda k: (not optima[k].verified, optima[k].objective))
+    renumber = {old: new for new, old in enumerate(order)}
+    optima = [optima[k] for k in order]
+    which = {i: renumber[k] for i, k in which.items()}
+    where = scheduler or f"{workers or default_workers()} local workers"
+    return Exploration(problem, seed, starts, run.results, optima, run.run_seconds,
+                       run.startup_seconds, where, which, best_solution)

@@ -1,0 +1,236 @@
+"""Pareto fronts between two target groups by the ε-constraint method (``dwbopt pareto``).
+
+Minimise the targets of group A subject to those of group B ≤ ε, for ε from B's own minimum to
+B at A's minimum (:func:`epsilon_values`).  One NLP is built
+(:func:`dwbopt.nlp.transcription.transcribe_expanded` with its ``epsilon`` row); ε is that
+row's upper bound, so every point reuses the built solver.  The points run in chains of
+:data:`CHAIN` neighbours on Dask, each point warm-started from its neighbour and each chain
+from the nearer of the two end solutions, so the front does not depend on how many workers
+trace it.  Every point is re-verified by the closed-form re-analysis; dominated and failed
+points are dropped and reported.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import pickle
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.axle import analyze_with_axle
+from ..errors import GeometryError
+from ..model.layout import Layout
+from ..nlp.ipopt import make_solver
+from ..nlp.solution import Solution, solve, solve_transcription
+from ..nlp.transcription import start_and_bounds, transcribe_expanded
+from ..problem.problem import LayoutReference, Problem
+from .engine import default_workers, run_tasks
+from .explore import starting_at
+
+#: Points per task: neighbours warm-start each other within a chain.
+CHAIN = 4
+#: A point is dominated when another is at least this much better in one goal and no worse in
+#: the other (relative to max(1, |goal|)).
+DOMINANCE_RTOL = 1e-9
+
+
+def goal(problem: Problem, values: dict[str, np.ndarray], target_values: list[np.ndarray],
+         group: str) -> float:
+    """The part of the objective from the targets of ``group``, at the grid values ``values``."""
+    total = 0.0
+    for t, wanted in zip(problem.targets, target_values, strict=True):
+        if t.group != group:
+            continue
+        idx = t.selection.indices(problem.grid)
+        dev = np.asarray(values[t.quantity])[idx] - np.asarray(wanted)
+        total += t.factor(len(idx), problem.normalise) * float(np.sum(dev**2))
+    return total
+
+
+_BUILT: dict[str, tuple] = {}
+
+
+def _built(problem: Problem, between: tuple[str, str]):
+    key = hashlib.sha256(pickle.dumps((problem, between))).hexdigest()
+    if key not in _BUILT:
+        tr = transcribe_expanded(problem, between)
+        _BUILT[key] = (tr, make_solver(tr))
+    return _BUILT[key]
+
+
+def solve_point(problem: Problem, between: tuple[str, str], epsilon: float,
+                warm: np.ndarray | None) -> tuple[Solution | None, str]:
+    """Minimise group A with group B ≤ ``epsilon``: the state boxes around the closed-form
+    states of the layout of ``warm`` (a neighbour's NLP variables; None: the problem's start),
+    and ``warm`` itself as the first guess."""
+    tr, solver = _built(problem, between)
+    free = warm[:len(problem.free)] if warm is not None else problem.start_values()
+    try:
+        x0, lbx, ubx = start_and_bounds(starting_at(problem, free))
+    except GeometryError as exc:
+        return None, str(exc).split(": ", 1)[-1]
+    if warm is not None:
+        x0 = np.clip(warm, lbx, ubx)
+    ubg = tr.ubg.copy()
+    ubg[tr.blocks["epsilon"]] = epsilon
+    return solve_transcription(dataclasses.replace(tr, x0=x0, lbx=lbx, ubx=ubx, ubg=ubg), solver,
+                               elastic=False), ""
+
+
+@dataclass
+class FrontPoint:
+    index: int
+    epsilon: float
+    status: str
+    verified: bool
+    iterations: int
+    goal_a: float            # from the closed-form re-analysis of the point's layout
+    goal_b: float
+    free: np.ndarray
+    message: str = ""
+    dominated: bool = False
+
+    @property
+    def kept(self) -> bool:
+        return self.verified and not self.dominated
+
+
+def _point(problem: Problem, between: tuple[str, str], index: int, epsilon: float,
+           solution: Solution | None, why: str) -> FrontPoint:
+    nf = len(problem.free)
+    if solution is None:
+        return FrontPoint(index, epsilon, "Cannot_Assemble", False, 0, np.nan, np.nan,
+                          np.full(nf, np.nan), why)
+    values = solution.values
+    tv = solution.transcription.target_values
+    return FrontPoint(index, epsilon, solution.status, solution.verified, solution.iterations,
+                      goal(problem, values, tv, between[0]), goal(problem, values, tv, between[1]),
+                      solution.x[:nf].copy(), solution.message)
+
+
+def chain_task(shared: tuple, task: tuple) -> list[FrontPoint]:
+    """A chain of neighbouring points on a worker: each warm-started from the one before."""
+    problem, between, anchors = shared
+    indices, epsilons, anchor = task
+    warm = anchors[anchor]
+    out = []
+    for index, epsilon in zip(indices, epsilons, strict=True):
+        solution, why = solve_point(problem, between, epsilon, warm)
+        out.append(_point(problem, between, index, epsilon, solution, why))
+        if solution is not None and solution.success:
+            warm = solution.x
+    return out
+
+
+@dataclass
+class Mark:
+    """A layout drawn on the front: the start, a given layout, another problem's solution."""
+
+    label: str
+    goal_a: float
+    goal_b: float
+    dominated_by: int | None     # a front point that beats it in both goals, if any
+    note: str = ""
+
+
+@dataclass
+class Front:
+    problem: Problem
+    between: tuple[str, str]
+    points: list[FrontPoint]      # every ε, in order
+    marks: list[Mark]
+    seconds: float
+    workers: str
+
+    @property
+    def kept(self) -> list[FrontPoint]:
+        return sorted((p for p in self.points if p.kept), key=lambda p: p.goal_b)
+
+    def layout(self, point: FrontPoint, name: str) -> Layout:
+        values = {f.name: float(v) for f, v in zip(self.problem.free, point.free, strict=True)}
+        return self.problem.start.with_coordinates(values).replace(name=name, source="")
+
+
+def _beats(a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """a dominates b: no worse in both goals, better in one (beyond rounding)."""
+    tol = [DOMINANCE_RTOL * max(1.0, abs(v)) for v in b]
+    no_worse = a[0] <= b[0] + tol[0] and a[1] <= b[1] + tol[1]
+    better = a[0] < b[0] - tol[0] or a[1] < b[1] - tol[1]
+    return no_worse and better
+
+
+def _mark_layout(problem: Problem, layout: Layout, label: str, target_values, between,
+                 front: list[FrontPoint]) -> Mark:
+    analysis = analyze_with_axle(layout, problem.grid, bool(problem.axle_points.size))
+    if analysis.failures:
+        return Mark(label, np.nan, np.nan, None, f"cannot assemble at {analysis.failures[0].describe()}")
+    a = goal(problem, analysis.values, target_values, between[0])
+    b = goal(problem, analysis.values, target_values, between[1])
+    beaten = next((p.index for p in front if _beats((p.goal_a, p.goal_b), (a, b))), None)
+    return Mark(label, a, b, beaten)
+
+
+def epsilon_values(low: float, high: float, n: int) -> np.ndarray:
+    """ε from B's own minimum to B at A's minimum: evenly spaced, or geometrically when the
+    range spans more than two decades (a front usually bends sharply near B's minimum, and
+    even steps would leave that knee empty)."""
+    if low > 0 and high / low > 100:
+        return np.geomspace(low, high, n)
+    return np.linspace(low, high, n)
+
+
+def trace(problem: Problem, points: int | None = None, workers: int | None = None,
+          scheduler: str | None = None, progress: bool | None = None) -> Front:
+    """The front of ``problem.pareto`` over ``points`` values of ε (default the block's)."""
+    pareto = problem.pareto
+    if pareto is None:
+        raise ValueError(f"{problem.origin}: the problem has no 'pareto:' block")
+    between = pareto.between
+    n = points or pareto.points
+    t0 = time.perf_counter()
+    a_min, why_a = solve_point(problem, between, np.inf, None)
+    b_min, why_b = solve_point(problem, (between[1], between[0]), np.inf, None)
+    ends = {}
+    for name, solution, why in (("A", a_min, why_a), ("B", b_min, why_b)):
+        if solution is None or not solution.verified:
+            raise GeometryError(f"{problem.origin}: the front's end at the minimum of group "
+                                f"{between[0] if name == 'A' else between[1]} cannot be solved: "
+                                f"{why or solution.message}")
+        ends[name] = solution
+    tv = a_min.transcription.target_values
+    b_lo = goal(problem, b_min.values, tv, between[1])
+    b_hi = goal(problem, a_min.values, tv, between[1])
+    epsilons = epsilon_values(b_lo, b_hi, n)
+    tasks = []
+    for start in range(0, n, CHAIN):
+        idx = list(range(start, min(n, start + CHAIN)))
+        near_b = np.mean(epsilons[idx]) < 0.5 * (b_lo + b_hi)
+        order = idx if near_b else idx[::-1]       # walk away from the nearer end
+        tasks.append((order, [float(epsilons[i]) for i in order], "B" if near_b else "A"))
+    anchors = {name: solution.x for name, solution in ends.items()}
+    run = run_tasks(chain_task, tasks, shared=(problem, between, anchors), workers=workers,
+                    scheduler=scheduler, label="front points", progress=progress)
+    found = sorted((p for chain in run.results for p in chain), key=lambda p: p.index)
+    good = [p for p in found if p.verified]
+    for p in good:
+        p.dominated = any(_beats((q.goal_a, q.goal_b), (p.goal_a, p.goal_b)) for q in good if q is not p)
+    kept = [p for p in good if not p.dominated]
+    marks = [_mark_layout(problem, problem.start, "start", tv, between, kept)]
+    referenced = {t.target.label or t.target.layout.name: t.target for t in problem.targets
+                  if isinstance(t.target, LayoutReference)}
+    for label, ref in referenced.items():     # the layouts targets are taken from
+        marks.append(_mark_layout(problem, ref.layout, f"target layout {label}", tv, between, kept))
+    for item in pareto.show:
+        if isinstance(item, LayoutReference):
+            marks.append(_mark_layout(problem, item.layout, item.label, tv, between, kept))
+        else:
+            solved = solve(item.problem)
+            if not solved.verified:
+                marks.append(Mark(item.label, np.nan, np.nan, None, f"not solved: {solved.message}"))
+                continue
+            marks.append(_mark_layout(problem, solved.layout, item.label, tv, between, kept))
+    where = scheduler or f"{workers or default_workers()} local workers"
+    return Front(problem, between, found, marks, time.perf_counter() - t0, where)
