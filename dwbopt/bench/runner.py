@@ -349,6 +349,7 @@ def bench_explore(n_starts: int, workers: int = 2) -> dict:
     n = len(e.outcomes)
     return {"starts": n, "workers": workers, "seconds": e.seconds, "startup_s": e.startup_seconds,
             "solves_per_s": n / e.seconds, "optima": len(e.optima),
+            "per_start_ms": 1000 * e.per_start_seconds,
             "best_objective": e.optima[0].objective if e.optima else None,
             "converged": sum(o.success for o in e.outcomes)}
 
@@ -478,7 +479,8 @@ def bench_markdown(data: dict) -> str:
                   f"{ex['starts']} starts (the problem's own and scrambled-Sobol ones), each from "
                   f"the closed-form states of its layout, on {ex['workers']} worker processes: "
                   f"**{ex['solves_per_s']:.1f} solves per second** ({ex['seconds']:.2f} s, each "
-                  f"worker's build included, after {ex['startup_s']:.2f} s to start the cluster); "
+                  f"worker's build included, after {ex['startup_s']:.2f} s to start the cluster; "
+                  f"a start takes {ex.get('per_start_ms', float('nan')):.1f} ms on its worker); "
                   f"{ex['converged']} converged, {ex['optima']} distinct optim"
                   f"{'um' if ex['optima'] == 1 else 'a'}, the best {_fmt(ex['best_objective'], 9)}.",
                   ""]

@@ -25,8 +25,9 @@ def explore_document(e: Exploration, best: Solution | None) -> Document:
         f"The problem's own start and {n - 1} scrambled-Sobol starts inside the packaging box "
         f"(seed {e.seed}), each solved by IPOPT with the solver its worker built once, on "
         f"{e.workers}: {e.seconds:.2f} s for the starts ({n / e.seconds:.1f} solves per second, "
-        f"each worker's build included) after {e.startup_seconds:.2f} s to start the cluster. "
-        "Starts reach the "
+        f"each worker's build included) after {e.startup_seconds:.2f} s to start the cluster; "
+        f"a start takes {1000 * e.per_start_seconds:.1f} ms on its worker (median: the closed-form "
+        "states of its layout and the solve). Starts reach the "
         "same optimum when their objectives agree to 1e-6 (relative) and every free coordinate "
         "to 0.001 mm; each optimum is then solved again from its best start and confirmed by "
         "the closed-form re-analysis of its layout."))

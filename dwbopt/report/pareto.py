@@ -31,12 +31,17 @@ def pareto_document(front: Front) -> Document:
         "sum or mean of squared deviations), from the closed-form re-analysis of the point's "
         "layout. Dominated and failed points are dropped from the front."))
     table = Table([Column("point"), Column("ε", numeric=True), Column(a, numeric=True),
-                   Column(b, numeric=True), Column("on the front"), Column("layout")])
+                   Column(b, numeric=True), Column(f"price of ε ({a} per unit of {b})", numeric=True),
+                   Column("on the front"), Column("what else binds")])
     for p in front.points:
         state = "yes" if p.kept else ("dominated" if p.verified else f"no: {p.message or p.status}")
-        table.add(str(p.index + 1), f"{p.epsilon:.6g}", _g(p.goal_a), _g(p.goal_b), state,
-                  f"`point-{p.index + 1}/solution.yaml`" if p.kept else "")
+        table.add(str(p.index + 1), f"{p.epsilon:.6g}", _g(p.goal_a), _g(p.goal_b), _g(p.price),
+                  state, "; ".join(p.binding) or "nothing")
     doc.section("Points").blocks.append(table)
+    doc.blocks.append(Paragraph(
+        f"The price of ε is IPOPT's multiplier of the ε row: how much `{a}` falls per unit of "
+        f"`{b}` allowed, the front's slope at the point. Every point's layout is "
+        "`point-K/solution.yaml`."))
     marks = Table([Column("layout"), Column(a, numeric=True), Column(b, numeric=True),
                    Column("against the front")])
     for m in front.marks:

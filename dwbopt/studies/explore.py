@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import pickle
+import time
 import warnings
 from dataclasses import dataclass, field
 
@@ -72,6 +73,7 @@ class Outcome:
     objective: float
     solution: np.ndarray        # the free coordinates at the end
     reason: str = ""
+    seconds: float = 0.0        # on its worker: the start's analysis and solve (no build)
 
     @property
     def assembled(self) -> bool:
@@ -108,19 +110,21 @@ def start_task(problem: Problem, task: tuple[int, np.ndarray]) -> Outcome:
     index, values = task
     nf = len(problem.free)
     tr, solver = _built(problem)
+    t0 = time.perf_counter()
     try:
         x0, lbx, ubx = start_and_bounds(starting_at(problem, values))
     except GeometryError as exc:
         nan = np.full(nf, np.nan)
         return Outcome(index, values, "Cannot_Assemble", False, 0, float("nan"), nan,
-                       str(exc).split(": ", 1)[-1])
+                       str(exc).split(": ", 1)[-1], time.perf_counter() - t0)
     with interrupts.deferred():
         sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=tr.lbg, ubg=tr.ubg, p=tr.p0)
     stats = solver.stats()
     status = stats.get("return_status", "unknown")
     x = np.asarray(sol["x"]).ravel()
     return Outcome(index, values, status, status in SUCCESS, int(stats.get("iter_count", -1)),
-                   float(sol["f"]), x[:nf].copy(), STATUS_TEXT.get(status, status))
+                   float(sol["f"]), x[:nf].copy(), STATUS_TEXT.get(status, status),
+                   time.perf_counter() - t0)
 
 
 @dataclass
@@ -156,6 +160,11 @@ class Exploration:
     def layout(self, optimum: Optimum, name: str) -> Layout:
         values = {f.name: float(v) for f, v in zip(self.problem.free, optimum.solution, strict=True)}
         return self.problem.start.with_coordinates(values).replace(name=name, source="")
+
+    @property
+    def per_start_seconds(self) -> float:
+        """The median time of one start on its worker, its analysis and solve (no build)."""
+        return float(np.median([o.seconds for o in self.outcomes]))
 
     def failures(self) -> dict[str, int]:
         """Starts whose solve did not converge, counted by status."""

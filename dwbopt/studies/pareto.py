@@ -92,6 +92,8 @@ class FrontPoint:
     free: np.ndarray
     message: str = ""
     dominated: bool = False
+    price: float = float("nan")     # −d goal_a / d ε: what one more unit of goal B buys in A
+    binding: tuple[str, ...] = ()   # the point's active limits, ranked by price
 
     @property
     def kept(self) -> bool:
@@ -105,10 +107,15 @@ def _point(problem: Problem, between: tuple[str, str], index: int, epsilon: floa
         return FrontPoint(index, epsilon, "Cannot_Assemble", False, 0, np.nan, np.nan,
                           np.full(nf, np.nan), why)
     values = solution.values
-    tv = solution.transcription.target_values
+    tr = solution.transcription
+    tv = tr.target_values
+    # IPOPT's multiplier of the ε row: the front's slope there (the price of ε).
+    price = float(solution.lam_g[tr.blocks["epsilon"]][0]) if solution.lam_g.size else float("nan")
+    binding = tuple(f"{b.label}: {b.detail}" for b in solution.binding
+                    if not b.label.startswith("targets of group"))[:3]
     return FrontPoint(index, epsilon, solution.status, solution.verified, solution.iterations,
                       goal(problem, values, tv, between[0]), goal(problem, values, tv, between[1]),
-                      solution.x[:nf].copy(), solution.message)
+                      solution.x[:nf].copy(), solution.message, price=price, binding=binding)
 
 
 def chain_task(shared: tuple, task: tuple) -> list[FrontPoint]:
