@@ -354,6 +354,25 @@ def bench_explore(n_starts: int, workers: int = 2) -> dict:
             "converged": sum(o.success for o in e.outcomes)}
 
 
+def bench_tolerance(samples: int) -> dict:
+    """Monte Carlo throughput of ``dwbopt tolerance``: the paper's offset layout with the shipped
+    tolerances over 13 wheel strokes, compiled where a compiler is installed."""
+    import numpy as np
+
+    from ..io.tolerance_file import read_tolerances
+    from ..problem.grid import Grid
+    from ..studies.tolerance import tolerance_study
+
+    layout = read_layout(example(LAYOUT))
+    tol = read_tolerances(example("mori2014_tolerances.yaml"))
+    grid = Grid(np.arange(-60.0, 61.0, 10.0), [0.0])
+    study = tolerance_study(layout, grid, tol, samples=samples, linearity=())
+    n = samples * grid.size
+    return {"samples": samples, "states": grid.size, "seconds": study.seconds,
+            "sample_states_per_s": n / study.seconds, "compiled": compiler() is not None,
+            "quantities": len(study.quantities)}
+
+
 OPTION_SETS = {
     "SX, expand, exact Hessian (default)": {"expand": True, "opts": {}},
     "MX, no expand, exact Hessian": {"expand": False, "opts": {}},
@@ -484,8 +503,15 @@ def bench_markdown(data: dict) -> str:
                   f"{ex['converged']} converged, {ex['optima']} distinct optim"
                   f"{'um' if ex['optima'] == 1 else 'a'}, the best {_fmt(ex['best_objective'], 9)}.",
                   ""]
-    lines += [
-              "## `dwbopt solve` of the flagship, whole processes side by side", "",
+    tl = data.get("tolerance")
+    if tl:
+        lines += ["## Tolerance Monte Carlo (`dwbopt tolerance`, the paper's offset layout)", "",
+                  f"{tl['samples']:,} sampled layouts × {tl['states']} wheel strokes, "
+                  f"{tl['quantities']} characteristics each, "
+                  f"{'compiled' if tl['compiled'] else 'in CasADi VM'}: "
+                  f"**{tl['sample_states_per_s']:,.0f} sample-states per second** "
+                  f"({tl['seconds']:.2f} s).", ""]
+    lines += ["## `dwbopt solve` of the flagship, whole processes side by side", "",
               "| run | seconds | ratio to the expanded construction |", "|---|---:|---:|"]
     pr = data["process"]
     first = pr["expanded construction"]
@@ -535,6 +561,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         multistart = bench_multistart(16 if quick else 128)
         print("dwbopt bench: explore on a local Dask cluster ...", flush=True)
         explored = bench_explore(31 if quick else 255)
+        print("dwbopt bench: tolerance Monte Carlo ...", flush=True)
+        tolerance = bench_tolerance(1000 if quick else 10_000)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3)
         print("dwbopt bench: peak memory ...", flush=True)
@@ -543,7 +571,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
                 "design": design, "scaling": scaling, "multistart": multistart,
-                "explore": explored, "process": process,
+                "explore": explored, "tolerance": tolerance, "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")

@@ -262,6 +262,51 @@ def run_pareto(path: Path, points: int | None, workers: int | None, scheduler: s
     return 0
 
 
+def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: list[float],
+                  quantities: list[str] | None, samples: int, seed: int, workers: int | None,
+                  scheduler: str | None, out: str | None, force: bool = False,
+                  plots: bool = True) -> int:
+    import numpy as np
+
+    from ..characteristics.catalogue import QUANTITY_NAMES
+    from ..errors import did_you_mean
+    from ..io.layout_file import read_layout
+    from ..io.tolerance_file import read_tolerances
+    from ..report.tolerance import write_tolerance
+    from ..studies.tolerance import DEFAULT_QUANTITIES, tolerance_study
+
+    for name in quantities or []:
+        if name not in QUANTITY_NAMES:
+            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
+                             f"{did_you_mean(name, QUANTITY_NAMES)}")
+    layout = read_layout(path)
+    tol = read_tolerances(tolerances, tuple(layout.hardpoints))
+    grid = _grid(strokes, None, racks)
+    if grid.size * samples > 50_000_000:
+        raise InputError("command line", "--samples", f"{grid.size * samples:,} sample-states; at "
+                         "most 50,000,000")
+    chosen = tuple(quantities or (q for q in DEFAULT_QUANTITIES if q in QUANTITY_NAMES))
+    with OutputFolder(_folder(out, f"{layout.name}-tolerance"), "tolerance", (path, tolerances),
+                      force) as output:
+        folder = output.given
+        study = tolerance_study(layout, grid, tol, samples, seed, chosen, workers=workers,
+                                scheduler=scheduler)
+        with output.writing() as tmp:
+            write_tolerance(study, tmp, plots)
+    i = int(np.argmax(np.abs(grid.point_strokes))) if grid.size > 1 else 0
+    print(f"{layout.name}: {samples:,} samples × {grid.size} states in {study.seconds:.2f} s "
+          f"({samples * grid.size / study.seconds:,.0f} sample-states/s); at {grid.label(i)}:")
+    for k, name in enumerate(study.quantities):
+        print(f"  {name:<20s} RSS σ {study.rss[k, i]:.4g}, Monte Carlo σ {study.std[k, i]:.4g}, "
+              f"linear worst ±{study.worst[k, i]:.4g}")
+    print(f"wrote {folder}/")
+    if np.any(study.failed > 0):
+        print(f"dwbopt: error: {path}: up to {100 * study.failed.max():.2f} % of the samples cannot "
+              "assemble (see report.md)", file=sys.stderr)
+        return 1
+    return 0
+
+
 def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..analysis.compare import compare
     from ..io.layout_file import read_layout

@@ -74,6 +74,18 @@ def _pareto(args: argparse.Namespace) -> int:
                                args.out, args.force, not args.no_plots)
 
 
+def _tolerance(args: argparse.Namespace) -> int:
+    quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
+    if args.samples < 100:
+        raise InputError("command line", "--samples", f"at least 100, got {args.samples}")
+    if args.workers is not None and args.workers < 1:
+        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    return commands.run_tolerance(Path(args.file), Path(args.tolerances),
+                                  parse_range(args.stroke, "--stroke"), parse_range(args.rack, "--rack"),
+                                  quantities, args.samples, args.seed, args.workers, args.scheduler,
+                                  args.out, args.force, not args.no_plots)
+
+
 def _sensitivity(args: argparse.Namespace) -> int:
     quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
     return commands.run_sensitivity(Path(args.file), parse_range(args.stroke, "--stroke"),
@@ -83,6 +95,16 @@ def _sensitivity(args: argparse.Namespace) -> int:
 def _bench(args: argparse.Namespace) -> int:
     sizes = parse_range(args.sizes, "--sizes") if args.sizes else None
     return commands.run_bench(args.quick, args.out, args.states, args.budget, sizes, args.force)
+
+
+def _cluster_options(parser: argparse.ArgumentParser,
+                     workers_help: str = "local worker processes (default: the machine's cores)"
+                     ) -> None:
+    """``--workers N`` or ``--scheduler ADDRESS``: where a study's tasks run on Dask."""
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None, help=workers_help)
+    where.add_argument("--scheduler", default=None,
+                       help="an existing Dask cluster's scheduler, tcp://HOST:PORT")
 
 
 FORCE_HELP = ("replace the output folder even if it holds another command's results or results "
@@ -132,11 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="scrambled-Sobol starts in the packaging box, besides the problem's own "
                     "(default 64)")
     ex.add_argument("--seed", type=int, default=0, help="the Sobol sequence's seed (default 0)")
-    where = ex.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None,
-                       help="local worker processes (default: the machine's cores)")
-    where.add_argument("--scheduler", default=None,
-                       help="an existing Dask cluster's scheduler, tcp://HOST:PORT")
+    _cluster_options(ex)
     ex.set_defaults(func=_explore)
 
     pa = sub.add_parser("pareto", help="the Pareto front between a problem's two target groups, "
@@ -144,12 +162,22 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("file", help="problem YAML file with a 'pareto:' block")
     pa.add_argument("--points", type=int, default=None,
                     help="points on the front (default: the problem's pareto.points)")
-    where = pa.add_mutually_exclusive_group()
-    where.add_argument("--workers", type=int, default=None,
-                       help="local worker processes (default: the machine's cores)")
-    where.add_argument("--scheduler", default=None,
-                       help="an existing Dask cluster's scheduler, tcp://HOST:PORT")
+    _cluster_options(pa)
     pa.set_defaults(func=_pareto)
+
+    to = sub.add_parser("tolerance", help="how far the characteristics spread with hardpoint "
+                        "tolerances: linear stack and Monte Carlo")
+    to.add_argument("file", help="layout (or solution) YAML file")
+    to.add_argument("--tolerances", required=True, help="tolerance YAML file (± mm per point or "
+                    "coordinate, and a distribution)")
+    to.add_argument("--stroke", default="-60:60:10", help="wheel strokes in mm (default -60:60:10)")
+    to.add_argument("--rack", default="0", help="rack strokes in mm (default 0)")
+    to.add_argument("--quantities", default=None, help="a comma list (default: toe, camber, caster, "
+                    "kpi, caster_trail, scrub_radius, track, roll_centre_height)")
+    to.add_argument("--samples", type=int, default=10_000, help="Monte Carlo samples (default 10000)")
+    to.add_argument("--seed", type=int, default=0, help="the samples' seed (default 0)")
+    _cluster_options(to, 'split the samples across local Dask workers')
+    to.set_defaults(func=_tolerance)
 
     se = sub.add_parser("sensitivity", help="exact derivatives of every characteristic with "
                         "respect to every hardpoint coordinate")
@@ -172,11 +200,12 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--no-compile", action="store_true",
                        help="keep the NLP's point functions in CasADi's virtual machine (no C "
                        "compiler, no compile cache)")
-    for p in (a, s, c, st, ex, pa):
+    for p in (a, s, c, st, ex, pa, to):
         p.add_argument("--no-plots", action="store_true", help="write no PNG figures")
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
                        (ex, "results/<name>-explore/"), (pa, "results/<name>/"),
+                       (to, "results/<name>-tolerance/"),
                        (b, "results/bench/")):
         p.add_argument("--out", default=None, help=f"output folder (default {default})")
         p.add_argument("--force", action="store_true", help=FORCE_HELP)
@@ -276,16 +305,24 @@ def _run(argv: list[str] | None) -> int:
         _say(f"dwbopt: error: {exc}")
         return exc.exit_code
     except (KeyboardInterrupt, interrupts.Interrupted):
-        if result_folder.COMMITTED:
-            _say(f"dwbopt: interrupted after writing {result_folder.COMMITTED[-1]} completely")
-        else:
-            _say("dwbopt: interrupted; previous results were left untouched")
-        return interrupts.EXIT_CODE
+        return _interrupted()
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return exc.code if isinstance(exc.code, int) else 2
     except Exception as exc:  # a bug, not bad input: still one line, unless debugging
+        if interrupts.received() is not None:
+            # The stop arrived inside a C extension's import or call, which turned it into its
+            # own error (an import's "initialization failed"): it is still the stop.
+            return _interrupted()
         if os.environ.get("DWBOPT_DEBUG"):
             raise
         _say(f"dwbopt: internal error: {type(exc).__name__}: {exc} (set DWBOPT_DEBUG=1 for the "
              "traceback and please report it)")
         return 1
+
+
+def _interrupted() -> int:
+    if result_folder.COMMITTED:
+        _say(f"dwbopt: interrupted after writing {result_folder.COMMITTED[-1]} completely")
+    else:
+        _say("dwbopt: interrupted; previous results were left untouched")
+    return interrupts.EXIT_CODE

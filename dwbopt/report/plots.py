@@ -316,6 +316,31 @@ def front_figure(front, path: Path) -> Figure:
     return fig
 
 
+def band_figure(study, quantity: str, path: Path) -> Figure:
+    """``quantity`` against wheel stroke (vertical, as the paper draws it): the nominal curve,
+    the Monte Carlo 0.135–99.865 % band and the linear ±3σ, one colour per rack stroke."""
+    k = study.quantities.index(quantity)
+    fig, ax = _new(f"{quantity.replace('_', ' ').capitalize()} with its tolerance band")
+    grid = study.grid
+    for j, rack in enumerate(grid.racks):
+        idx = np.flatnonzero(np.isclose(grid.point_racks, rack))
+        order = idx[np.argsort(grid.point_strokes[idx])]
+        s = grid.point_strokes[order]
+        colour = COLOURS[j % len(COLOURS)]
+        label = f"rack {rack:g} mm"
+        ax.plot(study.nominal[k, order], s, color=colour, linewidth=1.4, label=f"nominal, {label}")
+        ax.fill_betweenx(s, study.quantiles[k, order, 0], study.quantiles[k, order, 2], color=colour,
+                         alpha=0.2, label=f"Monte Carlo 0.135–99.865 %, {label}")
+        for sign in (-1, 1):
+            ax.plot(study.nominal[k, order] + sign * 3 * study.rss[k, order], s, color=colour,
+                    linestyle="--", linewidth=0.9, label=f"linear ±3σ, {label}" if sign > 0 else None)
+    ax.axhline(0, color="#888888", linewidth=0.6)
+    ax.set_xlabel(axis_label(quantity))
+    ax.set_ylabel("wheel stroke [mm] (bump +)")
+    _save(fig, ax, path)
+    return fig
+
+
 def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path, title: str,
              colour_label: str) -> Figure:
     """A quantities × parameters map, diverging around 0, clipped at the 95th percentile of

@@ -1,0 +1,168 @@
+"""Tolerance stacks: how far the characteristics spread when every hardpoint is only within its
+tolerance (``dwbopt tolerance``).
+
+* Linear, from the exact sensitivities (:mod:`dwbopt.analysis.sensitivity`): the worst case
+  Σ |∂q/∂p_i|·t_i and the RSS standard deviation √Σ (∂q/∂p_i·σ_i)², and each coordinate's
+  share of that variance.
+* Monte Carlo: sampled layouts through one CasADi function of (parameters, nominal θ_L, rack,
+  stroke) that takes :data:`NEWTON` unrolled Newton steps on the stroke from the nominal arm
+  angle and evaluates the characteristics; compiled through the compile cache where a C
+  compiler is installed, mapped over all sample-states on two threads, and split across Dask
+  workers for large sample counts.  A sample-state whose loops cannot close, or whose stroke
+  is not reached, counts as one that cannot assemble.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..analysis.analyze import analyze, require_assembled
+from ..analysis.functions import characteristics_function, closed_form_function, output_names
+from ..analysis.sensitivity import sensitivity
+from ..model import kinematics as km
+from ..model.layout import Layout
+from ..nlp.compiled import compiled, wanted
+from ..problem.grid import Grid
+from ..problem.tolerances import Tolerances
+from .engine import run_tasks
+
+#: Newton steps from the nominal arm angle: the stroke error falls from ~t to ~t⁸/r⁷.
+NEWTON = 4
+#: A sample-state whose stroke is off by more than this (mm) did not converge.
+STROKE_TOL = 1e-7
+#: Above this many sample-states, the Monte Carlo is split across Dask workers.
+SPLIT_ABOVE = 2_000_000
+QUANTILES = (0.00135, 0.5, 0.99865)
+DEFAULT_QUANTITIES = ("toe", "camber", "caster", "kpi", "caster_trail", "scrub_radius", "track",
+                      "roll_centre_height")
+
+
+@lru_cache(maxsize=8)
+def sample_function(quantities: tuple[str, ...], compile: bool) -> ca.Function:
+    """(p, θ_L nominal, rack, stroke) → [quantities; stroke error; worst |reach|] for one
+    sample-state (see the module's text)."""
+    p, _, rack = km.symbols()
+    theta0, stroke = ca.SX.sym("theta0"), ca.SX.sym("stroke")
+    closed = closed_form_function()
+    theta = theta0
+    for _ in range(NEWTON):
+        _, _, s, ds = closed(p, theta, rack)
+        theta = theta - (s - stroke) / ds
+    q, reach, s, _ = closed(p, theta, rack)
+    rows = [output_names().index(n) for n in quantities]
+    values = characteristics_function()(p, q, rack)
+    out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
+    # Common subexpressions merged: the Newton steps repeat every hardpoint-only expression
+    # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
+    fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke], [out],
+                     ["p", "theta0", "rack", "stroke"], ["out"], {"cse": True})
+    if compile:   # keyed by the function itself: any change to it is a new library
+        digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:16]
+        return compiled([fn], f"tolerance|{digest}")[0]
+    return fn
+
+
+def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
+    """Samples × states × (quantities + 2): the sample-states of ``deltas`` (samples × the
+    toleranced coordinates), as one mapped call (a Dask task, or local)."""
+    base, indices, theta0, racks, strokes, quantities, compile = shared
+    n_samples, n_states = len(deltas), len(strokes)
+    params = np.repeat(base[:, None], n_samples, axis=1)
+    params[indices, :] += deltas.T
+    # A sample's states share its parameters (not repeated per state); samples on two threads.
+    states = sample_function(quantities, compile).map("states", "serial", n_states, [0], [])
+    fn = states.map(n_samples, "thread", 2)
+    out = np.asarray(fn(params, np.tile(theta0, n_samples)[None, :],
+                        np.tile(racks, n_samples)[None, :], np.tile(strokes, n_samples)[None, :]))
+    return out.T.reshape(n_samples, n_states, -1)
+
+
+@dataclass
+class ToleranceStudy:
+    layout: Layout
+    grid: Grid
+    tolerances: Tolerances
+    quantities: tuple[str, ...]
+    nominal: np.ndarray            # quantity × state
+    worst: np.ndarray              # linear worst case, ± (quantity × state)
+    rss: np.ndarray                # linear standard deviation
+    contributions: np.ndarray      # quantity × state × coordinate: share of the linear variance
+    samples: int
+    seed: int
+    mean: np.ndarray
+    std: np.ndarray
+    quantiles: np.ndarray          # quantity × state × 3 (0.135 %, 50 %, 99.865 %)
+    failed: np.ndarray             # per state: share of samples that cannot assemble
+    seconds: float
+    linearity: list[tuple[float, np.ndarray]]   # (tolerance scale, MC std / RSS at the first state)
+
+    def top(self, k: int, i: int, n: int = 3) -> list[tuple[str, float]]:
+        shares = self.contributions[k, i]
+        order = np.argsort(-shares)[:n]
+        return [(self.tolerances.names[j], float(shares[j])) for j in order if shares[j] > 0]
+
+
+def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[str, ...],
+                 n: int, seed: int, compile: bool, workers: int | None, scheduler: str | None,
+                 nominal_q: np.ndarray) -> np.ndarray:
+    deltas = tol.sample(n, seed)
+    shared = (layout.params(), tol.indices, nominal_q[0] * layout.sign, grid.point_racks,
+              grid.point_strokes, quantities, compile)
+    if n * grid.size <= SPLIT_ABOVE and workers is None and scheduler is None:
+        return evaluate_samples(shared, deltas)
+    chunks = np.array_split(deltas, max(1, min(64, n * grid.size // 200_000)))
+    run = run_tasks(evaluate_samples, chunks, shared=shared, workers=workers, scheduler=scheduler,
+                    label="samples", progress=None)
+    return np.concatenate(run.results, axis=0)
+
+
+def _statistics(raw: np.ndarray, k: int):
+    values, error, reach = raw[..., :k], raw[..., k], raw[..., k + 1]
+    ok = (np.abs(error) < STROKE_TOL) & (reach <= 1.0) & np.all(np.isfinite(values), axis=-1)
+    masked = np.where(ok[..., None], values, np.nan)
+    mean = np.nanmean(masked, axis=0).T
+    std = np.nanstd(masked, axis=0, ddof=1).T
+    quantiles = np.moveaxis(np.nanquantile(masked, QUANTILES, axis=0), 0, -1).transpose(1, 0, 2)
+    return mean, std, quantiles, 1.0 - ok.mean(axis=0)
+
+
+def tolerance_study(layout: Layout, grid: Grid, tol: Tolerances, samples: int = 10_000,
+                    seed: int = 0, quantities: tuple[str, ...] = DEFAULT_QUANTITIES,
+                    compile: bool | None = None, workers: int | None = None,
+                    scheduler: str | None = None, linearity: tuple[float, ...] = (1, 10, 40, 100)
+                    ) -> ToleranceStudy:
+    """The linear stack and the Monte Carlo of ``layout`` on ``grid`` (see the module's text);
+    ``linearity``: tolerance scales at which the Monte Carlo is repeated (with fewer samples)
+    to show where the linear stack stops describing the spread."""
+    import time
+
+    compile = wanted() if compile is None else compile
+    quantities = tuple(quantities)
+    analysis = analyze(layout, grid)
+    require_assembled(analysis)
+    sens = sensitivity(layout, grid, list(quantities))
+    columns = [sens.parameters.index(n) for n in tol.names]
+    d = sens.d[:, :, columns]                                   # quantity × state × coordinate
+    worst = np.sum(np.abs(d) * tol.plus_minus, axis=-1)
+    var = (d * tol.sigma) ** 2
+    rss = np.sqrt(np.sum(var, axis=-1))
+    contributions = var / np.where(rss[..., None] > 0, rss[..., None] ** 2, 1.0)
+    t0 = time.perf_counter()
+    raw = _monte_carlo(layout, grid, tol, quantities, samples, seed, compile, workers, scheduler,
+                       analysis.q)
+    seconds = time.perf_counter() - t0
+    mean, std, quantiles, failed = _statistics(raw, len(quantities))
+    checks = []
+    for scale in linearity:
+        small = _monte_carlo(layout, grid.regrid(strokes=grid.strokes[:1], racks=grid.racks[:1]),
+                             tol.scaled(scale), quantities, min(samples, 4000), seed + 1, compile,
+                             None, None, analysis.q[:, :1])
+        _, s_std, _, _ = _statistics(small, len(quantities))
+        checks.append((scale, s_std[:, 0] / np.where(rss[:, 0] > 0, scale * rss[:, 0], np.nan)))
+    return ToleranceStudy(layout, grid, tol, quantities, sens.values, worst, rss, contributions,
+                          samples, seed, mean, std, quantiles, failed, seconds, checks)
