@@ -128,6 +128,30 @@ def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
     return Analysis(layout, analysis.values | values, analysis.q, analysis.rack, [], analysis.assembled)
 
 
+def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = False) -> Analysis:
+    """:func:`analyze_with_axle` at the grid points ``indices`` only (in their order): a
+    reference layout's values where a target needs them, not over the whole grid."""
+    indices = np.asarray(indices, dtype=int)
+    block = indices[indices < grid.block_size]
+    rolls = indices[indices >= grid.block_size]
+    if rolls.size and block.size:
+        raise ValueError("a selection is either stroke × rack points or roll points")
+    if rolls.size:
+        return analyze_rolls(layout, grid.point_rolls[rolls])
+    mine = analyze_points(layout, grid.point_racks[block], strokes=grid.point_strokes[block])
+    if not axle or mine.failures:
+        return mine
+    axle_pair = axle_of(layout)
+    other = axle_pair.right if layout.side == "left" else axle_pair.left
+    theirs = analyze_points(other, grid.point_racks[block], strokes=grid.point_strokes[block])
+    if theirs.failures:
+        return Analysis(layout, mine.values, mine.q, mine.rack,
+                        [_opposite(f) for f in theirs.failures], mine.assembled)
+    side = {layout.side: mine.values, other.side: theirs.values}
+    values = axle_values(axle_pair, side["left"], side["right"], grid.point_racks[block])
+    return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled)
+
+
 def _opposite(failure: Failure) -> Failure:
     return Failure(failure.wheel_stroke, failure.lower_arm_angle, failure.rack,
                    f"the opposite corner: {failure.reason}", failure.roll)

@@ -5,6 +5,7 @@ Heavy modules (CasADi's model, matplotlib) are imported by the command that need
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -304,6 +305,56 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
         print(f"dwbopt: error: {path}: up to {100 * study.failed.max():.2f} % of the samples cannot "
               "assemble (see report.md)", file=sys.stderr)
         return 1
+    return 0
+
+
+def _file_out(path: Path, force: bool) -> None:
+    if path.exists() and not force:
+        raise InputError("command line", "--to", f"'{path}' exists; give --force to replace it")
+    if not path.parent.is_dir():
+        raise InputError("command line", "--to", f"the folder '{path.parent}' does not exist")
+
+
+def _write_whole(path: Path, write) -> None:
+    """``write(tmp)`` into a file beside ``path``, then one rename: all of it or nothing."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def run_export(path: Path, to: Path, frame: str, origin: tuple[float, float, float],
+               decimals: int, force: bool = False) -> int:
+    from ..io.hardpoint_table import write_table
+    from ..io.layout_file import read_layout
+
+    if to.suffix.lower() not in (".csv", ".xlsx", ".yaml", ".yml"):
+        raise InputError("command line", "--to", f"'{to.suffix}' is not a table format "
+                         "(.csv, .xlsx, .yaml)")
+    _file_out(to, force)
+    layout = read_layout(path)
+    _write_whole(to, lambda tmp: write_table(layout, tmp, frame, origin, decimals))
+    boxed = f"; {len(layout.packaging)} free coordinates rounded into their packaging box" \
+        if layout.packaging else ""
+    print(f"wrote {to} ({len(layout.hardpoints) + 1} points, {frame} frame, {decimals} decimals{boxed})")
+    return 0
+
+
+def run_import(path: Path, to: Path, frame: str | None, origin: tuple[float, float, float] | None,
+               force: bool = False) -> int:
+    from ..io.hardpoint_table import read_table
+    from ..io.layout_file import layout_yaml
+
+    if not path.is_file():
+        raise InputError(str(path), None, "no such file")
+    _file_out(to, force)
+    layout = read_table(path, frame, origin)
+    _write_whole(to, lambda tmp: tmp.write_text(
+        f"# Imported by dwbopt from {path.name}\n" + layout_yaml(layout), encoding="utf-8"))
+    print(f"wrote {to} ({layout.side} corner, {len(layout.hardpoints)} points)")
     return 0
 
 

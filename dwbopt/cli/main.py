@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import logging
+import math
 import os
 import signal
 import sys
@@ -84,6 +85,30 @@ def _tolerance(args: argparse.Namespace) -> int:
                                   parse_range(args.stroke, "--stroke"), parse_range(args.rack, "--rack"),
                                   quantities, args.samples, args.seed, args.workers, args.scheduler,
                                   args.out, args.force, not args.no_plots)
+
+
+def _origin(text: str | None) -> tuple[float, float, float] | None:
+    if text is None:
+        return None
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise InputError("command line", "--origin", f"expected X,Y,Z in mm, got '{text}'")
+    return values
+
+
+def _export(args: argparse.Namespace) -> int:
+    if not 0 <= args.decimals <= 12:
+        raise InputError("command line", "--decimals", f"between 0 and 12, got {args.decimals}")
+    return commands.run_export(Path(args.file), Path(args.to), args.frame,
+                               _origin(args.origin) or (0.0, 0.0, 0.0), args.decimals, args.force)
+
+
+def _import(args: argparse.Namespace) -> int:
+    return commands.run_import(Path(args.file), Path(args.to), args.frame, _origin(args.origin),
+                               args.force)
 
 
 def _sensitivity(args: argparse.Namespace) -> int:
@@ -178,6 +203,30 @@ def build_parser() -> argparse.ArgumentParser:
     to.add_argument("--seed", type=int, default=0, help="the samples' seed (default 0)")
     _cluster_options(to, 'split the samples across local Dask workers')
     to.set_defaults(func=_tolerance)
+
+    frames = ("dwbopt", "iso8855", "sae", "lotus")
+    xp = sub.add_parser("export", help="a layout's hardpoint table for CAD (.csv, .xlsx, .yaml)")
+    xp.add_argument("file", help="layout (or solution) YAML file")
+    xp.add_argument("--to", required=True, help="the table, its format by suffix: .csv, .xlsx, .yaml")
+    xp.add_argument("--frame", choices=frames, default="dwbopt",
+                    help="the table's axes (default dwbopt: X left, Y rearward, Z up)")
+    xp.add_argument("--origin", default=None,
+                    help="the team's origin in dwbopt's frame, X,Y,Z in mm (default 0,0,0)")
+    xp.add_argument("--decimals", type=int, default=3,
+                    help="decimals of the coordinates (default 3); a solution's free coordinates "
+                    "round into their packaging box")
+    xp.add_argument("--force", action="store_true", help="replace an existing file")
+    xp.set_defaults(func=_export)
+
+    ip = sub.add_parser("import", help="a hardpoint table (.csv, .xlsx, .yaml) as a layout file")
+    ip.add_argument("file", help="the table: dwbopt's names, Lotus' names or numbers, open-kinematics' names")
+    ip.add_argument("--to", required=True, help="the layout YAML file to write")
+    ip.add_argument("--frame", choices=frames, default=None, help="the table's axes (default: the "
+                    "table's own 'frame' row, else dwbopt)")
+    ip.add_argument("--origin", default=None, help="the table's origin in dwbopt's frame, X,Y,Z mm "
+                    "(default: the table's own, else 0,0,0)")
+    ip.add_argument("--force", action="store_true", help="replace an existing file")
+    ip.set_defaults(func=_import)
 
     se = sub.add_parser("sensitivity", help="exact derivatives of every characteristic with "
                         "respect to every hardpoint coordinate")

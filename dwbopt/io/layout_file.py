@@ -9,6 +9,7 @@ it is on the car, at X < 0.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,9 @@ CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
 CORNER_OPTIONAL = ("spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis")
 #: A corner's hardpoints without the spindle point, which the wheel-centre form leaves out.
 BODY_POINTS = tuple(n for n in POINT_NAMES if n != "spindle_point")
-LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions")
+LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions", "packaging")
+#: Decimals of the free coordinates a solution writes (rounded into their packaging box).
+SOLUTION_DECIMALS = 6
 
 
 def _choice(doc: Document, keypath: tuple, value: object, choices: tuple[str, ...]) -> str:
@@ -175,10 +178,44 @@ def read_layout(path: str | Path) -> Layout:
                             "the rack is one body, both ends move along one axis")
         layout = corners["left"].replace(other=corners["right"])
     layout = with_car(doc, data, layout)
+    if "packaging" in data:
+        layout = layout.replace(packaging=_packaging(doc, data["packaging"], layout))
     if layout.other is not None:
         layout = layout.replace(other=layout.other.replace(vehicle=layout.vehicle,
                                                            conventions=layout.conventions))
     return layout.replace(description=str(data.get("description", "")))
+
+
+def _packaging(doc: Document, block: object, layout: Layout) -> dict[str, tuple[float, float]]:
+    """``packaging: {point.axis: [min, max]}``: a solution's packaging box."""
+    if not isinstance(block, dict):
+        raise doc.error(("packaging",), f"expected a mapping point.axis: [min, max], got "
+                        f"{schema.describe(block)}")
+    out = {}
+    for key, value in block.items():
+        kp = ("packaging", key)
+        point, _, axis = str(key).partition(".")
+        if point not in layout.hardpoints or axis not in ("x", "y", "z"):
+            raise doc.error(kp, "is not a coordinate point.axis of this layout")
+        if not isinstance(value, list) or len(value) != 2:
+            raise doc.error(kp, f"expected [min, max] in mm, got {schema.describe(value)}")
+        lo, hi = (schema.number(doc, kp + (i,), v) for i, v in enumerate(value))
+        if lo > hi:
+            raise doc.error(kp, f"min {lo:g} is greater than max {hi:g}")
+        out[key] = (lo, hi)
+    return out
+
+
+def inside(value: float, lower: float, upper: float, decimals: int) -> float:
+    """``value`` at ``decimals``, rounded towards the inside of [lower, upper] where the nearest
+    rounding would leave it."""
+    step = 10.0 ** -decimals
+    v = round(value, decimals)
+    if v > upper:
+        v = math.floor(upper / step + 1e-9) * step
+    if v < lower:
+        v = math.ceil(lower / step - 1e-9) * step
+    return round(v, decimals)
 
 
 def _clean(value: float) -> float | int:
@@ -188,13 +225,20 @@ def _clean(value: float) -> float | int:
 
 
 def corner_dict(layout: Layout) -> dict:
-    """One corner as the plain data of a ``corner:`` block, in the form it was given."""
+    """One corner as the plain data of a ``corner:`` block, in the form it was given; a
+    solution's free coordinates at :data:`SOLUTION_DECIMALS`, rounded into their box."""
     names = [n for n in POINT_NAMES if n in layout.hardpoints
              and not (layout.wheel_centre_given and n == "spindle_point")]
     corner: dict = {}
     if layout.side != "left":
         corner["side"] = layout.side
     corner["hardpoints"] = {n: [_clean(v) for v in layout.hardpoints[n]] for n in names}
+    for key, (lo, hi) in layout.packaging.items():
+        point, axis = key.split(".")
+        if point in corner["hardpoints"]:
+            i = "xyz".index(axis)
+            corner["hardpoints"][point][i] = _clean(
+                inside(float(layout.hardpoints[point][i]), lo, hi, SOLUTION_DECIMALS))
     if layout.wheel_centre_given:
         corner["wheel_centre"] = [_clean(v) for v in layout.wheel_centre]
     else:
@@ -230,6 +274,8 @@ def layout_dict(layout: Layout) -> dict:
         out["vehicle"] = block
     if not layout.conventions.is_default:
         out["conventions"] = {k: getattr(layout.conventions, k) for k in CONVENTION_CHOICES}
+    if layout.packaging:
+        out["packaging"] = {k: [_clean(lo), _clean(hi)] for k, (lo, hi) in layout.packaging.items()}
     return out
 
 

@@ -82,6 +82,9 @@ class Layout:
     conventions: Conventions = Conventions()
     wheel_centre_given: bool = False
     other: Layout | None = None
+    #: For a design's solution: each free coordinate's packaging box [min, max] (mm), so that
+    #: writing it rounds towards the inside of its box (metadata, not part of the value).
+    packaging: Mapping[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self) -> None:
         required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS]

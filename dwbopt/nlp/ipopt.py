@@ -92,18 +92,22 @@ class IterationMonitor(ca.Callback):
 
 
 def make_solver(tr: Transcription, expand: bool = True,
-                progress: Callable[[int, float, float], None] | None = None) -> ca.Function:
+                progress: Callable[[int, float, float], None] | None = None,
+                monitor: bool = True) -> ca.Function:
     """IPOPT with exact derivatives for ``tr``'s NLP; ``progress(iteration, objective,
     violation)`` is called after every iteration when given.  The iteration callback also
-    lets a signal stop the solve at the next iteration."""
+    lets a signal stop the solve at the next iteration; a worker of a study, which its
+    scheduler stops instead, leaves it out (``monitor=False``)."""
     opts = {"expand": expand, "print_time": False, "error_on_fail": False}
     if tr.derivatives:  # structured: the derivatives come ready, nothing to expand
         # no_nlp_grad: nlpsol would differentiate the whole NLP once more, only to post-process
         # the parameters' multipliers, which nothing here uses.
         opts.update({"expand": False, "no_nlp_grad": True, "calc_lam_p": False, **tr.derivatives})
     opts.update(ipopt_options(tr.problem.solver))
-    monitor = IterationMonitor(tr, progress)
-    opts["iteration_callback"] = monitor
+    if not monitor:
+        return ca.nlpsol("dwbopt", "ipopt", tr.nlp, opts)
+    watcher = IterationMonitor(tr, progress)
+    opts["iteration_callback"] = watcher
     solver = ca.nlpsol("dwbopt", "ipopt", tr.nlp, opts)
-    solver.monitor = monitor  # CasADi holds no Python reference of its own: keep it alive
+    solver.monitor = watcher  # CasADi holds no Python reference of its own: keep it alive
     return solver

@@ -141,7 +141,8 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     params = np.asarray(tr.params(x)).ravel()
     origin = problem.origin
     layout = problem.start.with_params(params, problem.name).replace(
-        description=f"solved by dwbopt from {origin}", source="")
+        description=f"solved by dwbopt from {origin}", source="",
+        packaging={f.name: (f.lower, f.upper) for f in problem.free})
     out = np.asarray(tr.values(x))
     axle = problem.axle_points
     reanalysis = analyze_with_axle(layout, problem.grid, bool(axle.size))

@@ -35,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.analyze import analyze, analyze_points
-from ..analysis.axle import analyze_with_axle
+from ..analysis.axle import analyze_at
 from ..characteristics.axle import axle_exprs
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
@@ -174,13 +174,12 @@ def target_values(problem: Problem) -> list[np.ndarray]:
     for i, t in enumerate(problem.targets):
         idx = t.selection.indices(problem.grid)
         if isinstance(t.target, LayoutReference):
-            ref = analyze_with_axle(t.target.layout, problem.grid,
-                                    t.quantity in AXLE_QUANTITY_NAMES)
+            ref = analyze_at(t.target.layout, problem.grid, idx, t.quantity in AXLE_QUANTITY_NAMES)
             if ref.failures:
                 raise GeometryError(f"{_where(problem)}: targets.{i}.target.layout: layout "
                                     f"{t.target.label or t.target.layout.name} cannot assemble at "
                                     f"{ref.failures[0].describe()}")
-            out.append(ref[t.quantity][idx])
+            out.append(ref[t.quantity])
         elif isinstance(t.target, tuple):
             out.append(np.array(t.target, dtype=float))
         else:

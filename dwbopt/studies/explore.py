@@ -89,7 +89,8 @@ def _built(problem: Problem):
     if key not in _BUILT:
         tr = transcribe(problem, compile=wanted())
         _BUILT.clear()            # one problem at a time per worker
-        _BUILT[key] = (tr, make_solver(tr))
+        # No iteration callback on a worker: the scheduler stops it, and it costs 12 % a solve.
+        _BUILT[key] = (tr, make_solver(tr, monitor=False))
     return _BUILT[key]
 
 

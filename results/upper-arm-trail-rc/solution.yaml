@@ -6,11 +6,11 @@ corner:
     lower_rear_pivot: [325, 190, -85]
     lower_ball_joint: [700, 10, -100]
     lower_front_pivot: [325, -210, -105]
-    upper_rear_pivot: [485, 205, 298.961481981]
-    upper_ball_joint: [635, 67.445985811, 325]
-    upper_front_pivot: [410, -25, 267.006398359]
+    upper_rear_pivot: [485, 205, 298.961482]
+    upper_ball_joint: [635, 67.445986, 325]
+    upper_front_pivot: [410, -25, 267.006398]
     tie_rod_outer: [685, 100, -25]
-    tie_rod_inner: [365, 125, -32.6187418]
+    tie_rod_inner: [365, 125, -32.618742]
     spindle_point: [670, 0, -1.745]
     damper_body: [525, 60, 520]
     damper_arm: [650, -10, -75]
@@ -19,3 +19,8 @@ corner:
   static_camber: -1
   tire_radius: 285
   tire_diameter: 628
+packaging:
+  upper_front_pivot.z: [260, 350]
+  upper_rear_pivot.z: [240, 330]
+  upper_ball_joint.y: [30, 80]
+  tie_rod_inner.z: [-60, 0]

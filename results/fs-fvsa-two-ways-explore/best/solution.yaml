@@ -8,7 +8,7 @@ corner:
     lower_front_pivot: [230, -180, 105]
     upper_rear_pivot: [290, 180, 296]
     upper_ball_joint: [545, 20, 385]
-    upper_front_pivot: [285, -150, 362.970492723]
+    upper_front_pivot: [285, -150, 362.970493]
     tie_rod_outer: [565, 68, 170]
     tie_rod_inner: [225, 75, 165]
     damper_body: [270, 40, 520]
@@ -24,3 +24,5 @@ vehicle:
   front_brake_fraction: 0.65
   front_drive_fraction: 0
   rack_travel_per_revolution: 90
+packaging:
+  upper_front_pivot.z: [300, 600]
