@@ -358,6 +358,31 @@ def run_import(path: Path, to: Path, frame: str | None, origin: tuple[float, flo
     return 0
 
 
+def run_view(path: Path, stroke: float, rack: float, animate: bool, out: str | None,
+             force: bool = False) -> int:
+    import numpy as np
+
+    from ..analysis.analyze import steering_travel
+    from ..io.layout_file import read_layout
+    from ..report.views import animation, pose, view_figures
+
+    layout = read_layout(path)
+    with OutputFolder(_folder(out, f"{layout.name}-view"), "view", (path,), force) as output:
+        folder = output.given
+        state = pose(layout, stroke, rack)
+        frames = 0
+        with output.writing() as tmp:
+            names = view_figures([state], tmp)
+            if animate:
+                lo, hi = steering_travel(layout)
+                frames = animation(layout, np.linspace(-60.0, 60.0, 13),
+                                   np.linspace(0.8 * lo, 0.8 * hi, 13),
+                                   tmp / "animation.gif")
+    print(f"wrote {folder}/ ({', '.join(names)}"
+          + (f", animation.gif with {frames} frames" if animate else "") + ")")
+    return 0
+
+
 def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..analysis.compare import compare
     from ..io.layout_file import read_layout

@@ -111,6 +111,16 @@ def _import(args: argparse.Namespace) -> int:
                                args.force)
 
 
+def _view(args: argparse.Namespace) -> int:
+    strokes = parse_range(args.stroke, "--stroke")
+    racks = parse_range(args.rack, "--rack")
+    if len(strokes) != 1 or len(racks) != 1:
+        raise InputError("command line", "--stroke/--rack", "the views are of one state: give one "
+                         "stroke and one rack stroke (--animate sweeps the ranges)")
+    return commands.run_view(Path(args.file), strokes[0], racks[0], args.animate, args.out,
+                             args.force)
+
+
 def _sensitivity(args: argparse.Namespace) -> int:
     quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
     return commands.run_sensitivity(Path(args.file), parse_range(args.stroke, "--stroke"),
@@ -204,6 +214,14 @@ def build_parser() -> argparse.ArgumentParser:
     _cluster_options(to, 'split the samples across local Dask workers')
     to.set_defaults(func=_tolerance)
 
+    vw = sub.add_parser("view", help="front, side, top and isometric pictures of the linkage")
+    vw.add_argument("file", help="layout (or solution) YAML file")
+    vw.add_argument("--stroke", default="0", help="the wheel stroke in mm (default 0)")
+    vw.add_argument("--rack", default="0", help="the rack stroke in mm (default 0)")
+    vw.add_argument("--animate", action="store_true",
+                    help="also animation.gif: the views over ±60 mm of stroke, then the rack's travel")
+    vw.set_defaults(func=_view)
+
     frames = ("dwbopt", "iso8855", "sae", "lotus")
     xp = sub.add_parser("export", help="a layout's hardpoint table for CAD (.csv, .xlsx, .yaml)")
     xp.add_argument("file", help="layout (or solution) YAML file")
@@ -254,7 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
                        (ex, "results/<name>-explore/"), (pa, "results/<name>/"),
-                       (to, "results/<name>-tolerance/"),
+                       (to, "results/<name>-tolerance/"), (vw, "results/<name>-view/"),
                        (b, "results/bench/")):
         p.add_argument("--out", default=None, help=f"output folder (default {default})")
         p.add_argument("--force", action="store_true", help=FORCE_HELP)

@@ -47,6 +47,7 @@ def summary_document(result: LayoutAnalysis) -> Document:
                   f"{up['kingpin_length']:.3f} mm, tie-rod length l_T = "
                   f"{up['tie_rod_length']:.3f} mm."),
     ]
+    doc.blocks.append(hardpoint_section(result.layout))
     if result.axle is not None:
         doc.blocks.append(axle_section(result))
     if result.roll is not None:
@@ -57,6 +58,17 @@ def summary_document(result: LayoutAnalysis) -> Document:
     if failures:
         doc.section("States that cannot be assembled").blocks.append(Bullets(failures))
     return doc
+
+
+def hardpoint_section(layout) -> Section:
+    """The layout's hardpoints and wheel centre (body frame), for the report and the page."""
+    table = Table([Column("point")] + [Column(a, "mm", True) for a in "xyz"])
+    for name, xyz in (*layout.hardpoints.items(), ("wheel_centre", layout.wheel_centre)):
+        table.add(name, *(f"{v:.3f}" for v in xyz))
+    section = Section(f"Hardpoints ({layout.side} corner; X to the left, Y rearward, Z up)")
+    section.blocks += [table, Paragraph("`view_front.png` … `view_iso.png`: the linkage at the "
+                                        "design position (`dwbopt view` for other states).")]
+    return section
 
 
 def _value(v: float, fmt: str) -> str:
@@ -124,6 +136,9 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
         plots.standard_figures([(result.layout.name, result.analysis.values)],
                                [(result.layout.name, result.steering.values)], folder,
                                result.design["half_track"])
+        from .views import pose, view_figures
+
+        view_figures([pose(result.layout)], folder)
         if result.roll is not None and len(result.roll.values["roll"]):
             plots.roll_figure([(result.layout.name, result.roll.values)], folder / "roll.png",
                               "Body roll: camber to the ground and the roll centre")

@@ -239,6 +239,9 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     half_track = float(np.interp(0.0, datasets[0][1]["wheel_stroke"], datasets[0][1]["half_track"]))
     all_marks = marks(solution)
     plots.standard_figures(datasets, steering, folder, half_track, all_marks)
+    from .views import pose, view_figures
+
+    view_figures([pose(layout, label=label) for label, layout in layouts], folder)
     axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES})
     if axle_marked:
         sweep = steering_racks(racks)

@@ -1,0 +1,202 @@
+"""Pictures of the linkage: front, side, top and isometric views at one state, and a GIF over
+the stroke and rack range (``dwbopt view``, and the views in the reports).
+
+Each view draws the arms (body pivots to ball joints), the upright (ball joints, steering arm,
+spindle to the wheel centre), the tie rod, the damper, the wheel's outline, the ground under
+the contact point, and the kingpin axis extended to the ground.  The front and side views add
+the instant-centre construction (the paper's: lines through the ball joints along the arms'
+view lines, and the contact point to their intersection).  Several layouts are overlaid, one
+colour each (a solve's start and solution).
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from ..analysis.analyze import analyze
+from ..characteristics.catalogue import STATE_POINTS
+from ..errors import GeometryError
+from ..model.layout import Layout
+from ..problem.grid import Grid
+
+COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400")
+VIEWS = {"front": (0, 2), "side": (1, 2), "top": (0, 1), "iso": None}
+AXIS_NAMES = "XYZ"
+#: Isometric projection: seen from the front-left, above (azimuth 35°, elevation 25°).
+_AZ, _EL = np.radians(35.0), np.radians(25.0)
+ISO = np.array([[np.cos(_AZ), -np.sin(_AZ), 0.0],
+                [np.sin(_AZ) * np.sin(_EL), np.cos(_AZ) * np.sin(_EL), np.cos(_EL)]])
+
+
+@dataclass
+class Pose:
+    """Every point of one layout at one state (mm, body frame)."""
+
+    label: str
+    points: dict[str, np.ndarray]
+    wheel: np.ndarray             # the tyre's outline, 3 × k
+    kingpin: np.ndarray           # upper ball joint → the ground, 3 × 2
+    ground_z: float
+    stroke: float
+    rack: float
+
+
+def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = "") -> Pose:
+    """The layout's points at (stroke, rack), from the closed-form analysis."""
+    a = analyze(layout, Grid([stroke], [rack]))
+    if a.failures:
+        raise GeometryError(f"{layout.name}: cannot assemble at {a.failures[0].describe()}")
+    moving = {n: np.array([a[f"{n}_{c}"][0] for c in "xyz"]) for n in STATE_POINTS}
+    points = {n: np.asarray(v, float) for n, v in layout.hardpoints.items()} | moving
+    if not layout.has_damper:
+        points.pop("damper_arm", None)
+    contact = np.array([a[f"contact_point_{c}"][0] for c in "xyz"])
+    points["contact_point"] = contact
+    w, wp = points["wheel_centre"], points["spindle_point"]
+    s = (w - wp) / np.linalg.norm(w - wp)
+    e1 = np.cross(s, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(s, e1)
+    t = np.linspace(0, 2 * np.pi, 73)
+    wheel = w[:, None] + layout.tire_radius * (np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t)))
+    b_l, b_u = points["lower_ball_joint"], points["upper_ball_joint"]
+    k = (b_u - b_l) / np.linalg.norm(b_u - b_l)
+    ground = contact[2]
+    foot = b_l + k * (ground - b_l[2]) / k[2]
+    return Pose(label or layout.name, points, wheel, np.stack([b_u, foot], axis=1), ground,
+                stroke, rack)
+
+
+MEMBERS = (("lower_front_pivot", "lower_ball_joint"), ("lower_rear_pivot", "lower_ball_joint"),
+           ("upper_front_pivot", "upper_ball_joint"), ("upper_rear_pivot", "upper_ball_joint"),
+           ("lower_ball_joint", "upper_ball_joint"), ("upper_ball_joint", "tie_rod_outer"),
+           ("tie_rod_outer", "lower_ball_joint"), ("spindle_point", "wheel_centre"),
+           ("tie_rod_inner", "tie_rod_outer"), ("damper_body", "damper_arm"))
+
+
+def _project(view: str, xyz: np.ndarray) -> np.ndarray:
+    if view == "iso":
+        return ISO @ xyz
+    i, j = VIEWS[view]
+    return xyz[[i, j]]
+
+
+def _line_2d(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    return np.cross(np.append(p, 1.0), np.append(q, 1.0))
+
+
+def _construction(ax, view: str, p: Pose, colour: str) -> None:
+    """The instant-centre construction in the front or side view."""
+    pts = p.points
+    if view == "front":
+        # The ball joints' lines through the feet of their perpendiculars on the arm axes.
+        def foot(joint, front, rear):
+            a = pts[rear] - pts[front]
+            a = a / np.linalg.norm(a)
+            return pts[front] + a * np.dot(pts[joint] - pts[front], a)
+        lines = [(pts[f"{arm}_ball_joint"], foot(f"{arm}_ball_joint", f"{arm}_front_pivot",
+                                                  f"{arm}_rear_pivot")) for arm in ("lower", "upper")]
+    else:
+        # Through each ball joint, parallel to its arm's pivot axis (the paper's ch. 3.5.5).
+        lines = [(pts[f"{arm}_ball_joint"], pts[f"{arm}_ball_joint"] + pts[f"{arm}_rear_pivot"]
+                  - pts[f"{arm}_front_pivot"]) for arm in ("lower", "upper")]
+    (a1, a2), (b1, b2) = [(_project(view, u), _project(view, v)) for u, v in lines]
+    ic = np.cross(_line_2d(a1, a2), _line_2d(b1, b2))
+    if abs(ic[2]) < 1e-12:
+        return                                      # parallel: the centre is at infinity
+    ic = ic[:2] / ic[2]
+    for start in (a1, b1, _project(view, pts["contact_point"])):
+        ax.plot([start[0], ic[0]], [start[1], ic[1]], color=colour, linewidth=0.6, linestyle=":")
+    ax.plot([ic[0]], [ic[1]], marker="+", color=colour, markersize=8)
+
+
+def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> None:
+    """One view of every pose (overlaid), with its axes' names."""
+    extent = []
+    for n, p in enumerate(poses):
+        colour = COLOURS[n % len(COLOURS)]
+        pts = p.points
+        for a, b in MEMBERS:
+            if a in pts and b in pts:
+                seg = _project(view, np.stack([pts[a], pts[b]], axis=1))
+                ax.plot(seg[0], seg[1], color=colour, linewidth=1.6 if "pivot" in a else 1.2,
+                        solid_capstyle="round", label=p.label if (a, b) == MEMBERS[0] else None)
+        wheel = _project(view, p.wheel)
+        ax.plot(wheel[0], wheel[1], color=colour, linewidth=0.8, alpha=0.7)
+        kp = _project(view, p.kingpin)
+        ax.plot(kp[0], kp[1], color=colour, linewidth=0.7, linestyle="--")
+        joints = np.stack([v for k, v in pts.items() if k != "contact_point"], axis=1)
+        j2 = _project(view, joints)
+        ax.plot(j2[0], j2[1], linestyle="none", marker="o", markersize=2.5, color=colour)
+        extent.append(np.hstack([j2, wheel]))
+        if construction and view in ("front", "side"):
+            _construction(ax, view, p, colour)
+    box = np.hstack(extent)
+    lo, hi = box.min(axis=1), box.max(axis=1)
+    margin = 0.08 * (hi - lo).max()
+    if view in ("front", "side"):
+        ax.axhline(poses[0].ground_z, color="#777777", linewidth=0.8)        # the ground
+    ax.set_xlim(lo[0] - margin, hi[0] + margin)
+    ax.set_ylim(lo[1] - margin, hi[1] + margin)
+    ax.set_aspect("equal", adjustable="box")
+    if view == "iso":
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_title("isometric (from the front left, above)", fontsize=9)
+    else:
+        i, j = VIEWS[view]
+        names = {"front": "front view (from ahead)", "side": "side view (from the left)",
+                 "top": "top view"}
+        ax.set_title(names[view], fontsize=9)
+        ax.set_xlabel(f"{AXIS_NAMES[i]} [mm]" + (" (left +)" if i == 0 else " (rearward +)"))
+        ax.set_ylabel(f"{AXIS_NAMES[j]} [mm]" + (" (up +)" if j == 2 else " (rearward +)"))
+    ax.grid(True, color="#eeeeee", linewidth=0.5)
+
+
+def view_figures(poses: list[Pose], folder: Path, prefix: str = "view") -> list[str]:
+    """``<prefix>_front.png`` … ``<prefix>_iso.png`` of ``poses``; the file names."""
+    names = []
+    for view in VIEWS:
+        fig = Figure(figsize=(6.4, 5.2), dpi=100)
+        ax = fig.add_subplot(1, 1, 1)
+        draw_view(ax, view, poses)
+        if len(poses) > 1:
+            ax.legend(fontsize=7, frameon=False, loc="best")
+        state = poses[0]
+        fig.suptitle(f"stroke {state.stroke:g} mm, rack {state.rack:g} mm", fontsize=9)
+        fig.tight_layout()
+        name = f"{prefix}_{view}.png"
+        fig.savefig(folder / name, pil_kwargs={"compress_level": 3})
+        names.append(name)
+    return names
+
+
+def animation(layout: Layout, strokes: np.ndarray, racks: np.ndarray, path: Path) -> int:
+    """A GIF: the four views over ``strokes`` at rack 0, then ``racks`` at stroke 0 (states
+    that cannot assemble are left out); the number of frames."""
+    from PIL import Image
+
+    states = [(float(s), 0.0) for s in strokes] + [(0.0, float(r)) for r in racks]
+    frames = []
+    for stroke, rack in states:
+        try:
+            p = pose(layout, stroke, rack)
+        except GeometryError:
+            continue
+        fig = Figure(figsize=(8.0, 6.4), dpi=70)
+        for k, view in enumerate(VIEWS):
+            draw_view(fig.add_subplot(2, 2, k + 1), view, [p], construction=False)
+        fig.suptitle(f"{layout.name}: stroke {stroke:g} mm, rack {rack:g} mm", fontsize=10)
+        fig.tight_layout()
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png")
+        frames.append(Image.open(buffer).convert("P", palette=Image.Palette.ADAPTIVE))
+    if not frames:
+        raise GeometryError(f"{layout.name}: no state of the animation assembles")
+    frames[0].save(path, save_all=True, append_images=frames[1:], duration=120, loop=0)
+    return len(frames)
