@@ -3,7 +3,7 @@ offset-caster study computed for each against the first."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,6 +30,7 @@ class Comparison:
 
     items: list[Compared]
     metrics: list[dict[str, float]]
+    grid: Grid = field(default_factory=lambda: COMPARISON_GRID)   # the states analysed
 
     @property
     def reference(self) -> Compared:
@@ -64,8 +65,58 @@ def metrics(c: Compared, reference: Compared) -> dict[str, float]:
     }
 
 
-def compare(layouts: list[Layout], labels: list[str] | None = None) -> Comparison:
-    """Analyse every layout over the comparison states; the first is the reference."""
+def compare(layouts: list[Layout], labels: list[str] | None = None,
+            grid: Grid = COMPARISON_GRID) -> Comparison:
+    """Analyse every layout over ``grid`` (default the paper's: −60…60 mm at racks 0, 25,
+    50 mm); the first is the reference.  The offset-caster study's figures (:func:`metrics`)
+    come with the paper's grid; another car's comparison has its rows from its own states
+    (:func:`state_rows`)."""
     labels = labels or [layout.name for layout in layouts]
-    items = [compared(layout, label) for layout, label in zip(layouts, labels, strict=True)]
-    return Comparison(items, [metrics(c, items[0]) for c in items])
+    items = [compared(layout, label, grid) for layout, label in zip(layouts, labels, strict=True)]
+    paper = grid == COMPARISON_GRID
+    return Comparison(items, [metrics(c, items[0]) if paper else {} for c in items], grid)
+
+
+def state_rows(comparison: Comparison) -> list[tuple[str, list[float]]]:
+    """The figures of a comparison at its own states: (label, a value per layout).
+
+    The steer angle at each rack stroke (θ_L = 0), the largest toe change and the camber at the
+    ends of the stroke range at rack 0 (or the first rack), the camber's RMS deviation from the
+    first layout there, and the ground camber at the largest stroke and rack."""
+    grid, items = comparison.grid, comparison.items
+    r0 = 0.0 if 0.0 in grid.racks else float(grid.racks[0])
+    lo, hi = float(grid.strokes.min()), float(grid.strokes.max())
+    rmax = float(grid.racks.max())
+    rows: list[tuple[str, list[float]]] = []
+    for r in (float(x) for x in sorted(grid.racks) if x != 0):
+        rows.append((f"steer angle at rack {r:g} mm, θ_L = 0 [deg]",
+                     [float(np.interp(r, c.steering.rack, c.steering["steer_angle"])) for c in items]))
+    at = [c.sweep.at_rack(r0) for c in items]
+    order = [np.argsort(a["wheel_stroke"]) for a in at]
+    rows.append((f"max |toe change|, {lo:g}…{hi:+g} mm, rack {r0:g} [deg]",
+                 [float(np.max(np.abs(a["toe_change"]))) for a in at]))
+    rows.append((f"camber at {lo:g} mm, rack {r0:g} [deg]",
+                 [float(a["camber"][o][0]) for a, o in zip(at, order, strict=True)]))
+    rows.append((f"camber at {hi:+g} mm, rack {r0:g} [deg]",
+                 [float(a["camber"][o][-1]) for a, o in zip(at, order, strict=True)]))
+    if len(items) > 1:
+        ref = at[0]["camber"][order[0]]
+        rows.append((f"camber RMS deviation from the first, rack {r0:g} [deg]",
+                     [float(np.sqrt(np.mean((a["camber"][o] - ref) ** 2)))
+                      for a, o in zip(at, order, strict=True)]))
+    top = [c.sweep.at_rack(rmax) for c in items]
+    rows.append((f"ground camber at {hi:+g} mm, rack {rmax:g} mm [deg]",
+                 [float(a["ground_camber"][np.argmax(a["wheel_stroke"])]) for a in top]))
+    return rows
+
+
+def moved_points(comparison: Comparison) -> list[tuple[str, list[float]]]:
+    """Every hardpoint that differs from the first layout's, and by how far (mm) in each."""
+    first = comparison.reference.layout.hardpoints
+    out = []
+    for name, xyz in first.items():
+        dist = [float(np.linalg.norm(np.asarray(c.layout.hardpoints[name]) - xyz))
+                if name in c.layout.hardpoints else float("nan") for c in comparison.items]
+        if any(d > 1e-9 for d in dist[1:]):
+            out.append((name, dist))
+    return out

@@ -383,8 +383,9 @@ def run_view(path: Path, stroke: float, rack: float, animate: bool, out: str | N
     return 0
 
 
-def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True) -> int:
-    from ..analysis.compare import compare
+def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: bool = True,
+                strokes: list[float] | None = None, racks: list[float] | None = None) -> int:
+    from ..analysis.compare import COMPARISON_GRID, compare
     from ..io.layout_file import read_layout
     from ..report.compare import write_comparison
     from ..report.document import render_markdown
@@ -394,9 +395,13 @@ def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: 
     # Two files with one name still get told apart.
     labels = [f"{label} ({Path(p).stem})" if labels.count(label) > 1 else label
               for label, p in zip(labels, paths, strict=True)]
+    grid = COMPARISON_GRID
+    if strokes is not None or racks is not None:
+        grid = _grid(strokes if strokes is not None else COMPARISON_GRID.strokes.tolist(), None,
+                     racks if racks is not None else COMPARISON_GRID.racks.tolist())
     folder = _folder(out, "comparison")
     with OutputFolder(folder, "compare", tuple(paths), force) as output:
-        comparison = compare(layouts, labels)
+        comparison = compare(layouts, labels, grid)
         with output.writing() as tmp:
             doc = write_comparison(comparison, tmp, plots=plots)
     print(render_markdown(doc))

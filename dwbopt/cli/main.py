@@ -48,8 +48,10 @@ def _solve(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace) -> int:
+    strokes = parse_range(args.stroke, "--stroke") if args.stroke is not None else None
+    racks = parse_range(args.rack, "--rack") if args.rack is not None else None
     return commands.run_compare([Path(f) for f in args.files], args.out, args.force,
-                                not args.no_plots)
+                                not args.no_plots, strokes, racks)
 
 
 def _study(args: argparse.Namespace) -> int:
@@ -176,6 +178,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     c = sub.add_parser("compare", help="layouts side by side in the paper's figures and a table")
     c.add_argument("files", nargs="+", help="layout or solution YAML files; the first is the reference")
+    c.add_argument("--stroke", default=None, help="wheel strokes in mm, START:STOP:STEP or a list "
+                   "(default -60:60:1, the paper's)")
+    c.add_argument("--rack", default=None, help="rack strokes in mm, a list (default 0,25,50, the "
+                   "paper's); steer angles are reported at each")
     c.set_defaults(func=_compare)
 
     st = sub.add_parser("study", help="solve a design problem and compare it with reference layouts")

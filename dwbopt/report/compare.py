@@ -1,79 +1,90 @@
 """What ``dwbopt compare`` writes: ``comparison.md`` with one column per layout and the
-differences from the first, and the paper's Fig. 14-16 and companions with the same axes for
-every layout."""
+differences from the first (and which hardpoints moved), and the paper's Fig. 14-16 and
+companions with the same axes for every layout, at the comparison's own states."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..analysis.compare import COMPARISON_GRID, Comparison
+from ..analysis.compare import Comparison, moved_points, state_rows
 from .document import Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 
-ROWS = (
-    ("caster", "static caster [deg]", "static"),
-    ("kpi", "static kingpin inclination [deg]", "static"),
-    ("caster_trail", "static caster trail [mm]", "static"),
-    ("scrub_radius", "static scrub radius [mm]", "static"),
-    ("roll_centre_height", "roll-centre height, kinematic [mm]", "static"),
-    ("roll_centre_height_paper", "roll-centre height, paper's eq. 65 [mm]", "static"),
-    ("side_view_ic_y", "side-view IC Y [mm]", "static"),
-    ("side_view_ic_z", "side-view IC Z [mm]", "static"),
-    ("side_view_swing_arm_angle", "side-view swing-arm angle [deg]", "static"),
-    ("camber_gain", "camber gain [deg/mm]", "static"),
-    ("lever_ratio", "lever ratio dZ_W/dL_SB", "static"),
-    ("steer_25", "steer angle at rack 25 mm, θ_L = 0 [deg]", "metric"),
-    ("steer_50", "steer angle at rack 50 mm, θ_L = 0 [deg]", "metric"),
-    ("max_toe_change", "max |toe change|, ±60 mm, rack 0 [deg]", "metric"),
-    ("camber_at_minus_60", "camber at −60 mm, rack 0 [deg]", "metric"),
-    ("camber_at_plus_60", "camber at +60 mm, rack 0 [deg]", "metric"),
-    ("camber_rms_deviation", "camber RMS deviation from the first, rack 0 [deg]", "metric"),
-    ("ground_camber_60_rack_50", "ground camber at +60 mm, rack 50 mm [deg]", "metric"),
+#: The design-position rows, from each layout's static values.
+STATIC_ROWS = (
+    ("caster", "static caster [deg]"),
+    ("kpi", "static kingpin inclination [deg]"),
+    ("caster_trail", "static caster trail [mm]"),
+    ("scrub_radius", "static scrub radius [mm]"),
+    ("roll_centre_height", "roll-centre height, kinematic [mm]"),
+    ("roll_centre_height_paper", "roll-centre height, paper's eq. 65 [mm]"),
+    ("side_view_ic_y", "side-view IC Y [mm]"),
+    ("side_view_ic_z", "side-view IC Z [mm]"),
+    ("side_view_swing_arm_angle", "side-view swing-arm angle [deg]"),
+    ("camber_gain", "camber gain [deg/mm]"),
+    ("lever_ratio", "lever ratio dZ_W/dL_SB"),
 )
 
 
+def _add(table: Table, label: str, vals: list[float], digits: int | None = None) -> None:
+    if digits is None:
+        digits = 3 if abs(vals[0]) < 1000 else 1
+    table.add(label, *[f"{v:.{digits}f}" for v in vals],
+              *[f"{v - vals[0]:+.{digits}f}" for v in vals[1:]])
+
+
 def comparison_document(comparison: Comparison, title: str = "Layout comparison") -> Document:
-    items, ref = comparison.items, comparison.reference
+    items, ref, grid = comparison.items, comparison.reference, comparison.grid
     table = Table([Column("")] + [Column(c.label, numeric=True) for c in items]
                   + [Column(f"Δ {c.label}", numeric=True) for c in items[1:]])
-    for key, label, kind in ROWS:
-        vals = [c.static[key] if kind == "static" else m[key]
-                for c, m in zip(items, comparison.metrics, strict=True)]
-        digits = 5 if key in ("camber_gain",) else 3 if abs(vals[0]) < 1000 else 1
-        table.add(label, *[f"{v:.{digits}f}" for v in vals],
-                  *[f"{v - vals[0]:+.{digits}f}" for v in vals[1:]])
-    return Document(title, [
-        Paragraph(f"Differences (Δ) are from the first layout, {ref.label}. Static values at the "
-                  "design position; sweeps over wheel stroke −60…+60 mm in 1 mm steps."),
-        table,
-        Paragraph("Files: " + ", ".join(f"{c.label} = `{c.layout.source or c.layout.name}`"
-                                        for c in items)),
-    ])
+    for key, label in STATIC_ROWS:
+        if all(key in c.static for c in items):     # a layout without a damper has no lever ratio
+            _add(table, label, [c.static[key] for c in items], 5 if key == "camber_gain" else None)
+    for label, vals in state_rows(comparison):
+        _add(table, label, vals)
+    blocks = [Paragraph(
+        (f"Differences (Δ) are from the first layout, {ref.label}. " if len(items) > 1 else "")
+        + "Static values at the design position; sweeps over wheel stroke "
+        f"{grid.strokes.min():g}…{grid.strokes.max():+g} mm at rack "
+        + ", ".join(f"{r:g}" for r in grid.racks) + " mm."), table]
+    moved = moved_points(comparison)
+    if moved:
+        points = Table([Column("hardpoint")] + [Column(f"{c.label} moved", "mm", True)
+                                                for c in items[1:]])
+        for name, dist in moved:
+            points.add(name, *(f"{d:.3f}" for d in dist[1:]))
+        blocks += [Paragraph(f"Hardpoints that differ from {ref.label}'s, and by how far:"), points]
+    blocks.append(Paragraph("Files: " + ", ".join(f"{c.label} = `{c.layout.source or c.layout.name}`"
+                                                  for c in items)))
+    return Document(title, blocks)
 
 
 def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
-    """The paper's Fig. 14-16 and companions, with the same axes for every layout."""
+    """The paper's Fig. 14-16 and companions, with the same axes for every layout, at the
+    comparison's own states."""
     from . import plots  # matplotlib only for the commands that plot
 
-    items = comparison.items
-    racks = COMPARISON_GRID.racks.tolist()
+    items, grid = comparison.items, comparison.grid
+    racks = grid.racks.tolist()
+    r0 = 0.0 if 0.0 in racks else racks[0]
     datasets = [(c.label, c.sweep.values) for c in items]
     steering = [(c.label, c.steering.values) for c in items]
-    rack0 = [(c.label, c.sweep.at_rack(0.0)) for c in items]
+    first = [(c.label, c.sweep.at_rack(r0)) for c in items]
     half_track = comparison.reference.static["half_track"]
-    plots.versus_stroke(rack0, "toe_change", folder / "fig14_toe_change.png",
-                        "Fig. 14: toe change versus wheel stroke (rack 0)", racks=[0.0])
+    at = ", ".join(f"{r:g}" for r in racks)
+    plots.versus_stroke(first, "toe_change", folder / "fig14_toe_change.png",
+                        f"Fig. 14: toe change versus wheel stroke (rack {r0:g})", racks=[r0])
     plots.versus_stroke(datasets, "camber", folder / "fig15_camber.png",
-                        "Fig. 15: camber versus wheel stroke at rack 0, 25, 50 mm",
+                        f"Fig. 15: camber versus wheel stroke at rack {at} mm",
                         racks=racks, zero_line=half_track)
     plots.camber_versus(steering, "steer_angle", folder / "fig16_camber_vs_steer.png",
                         "Fig. 16: camber versus tyre steer angle (θ_L = 0)")
     plots.camber_versus(steering, "rack_stroke", folder / "camber_vs_rack.png",
                         "Camber versus rack stroke (θ_L = 0)")
-    plots.versus_stroke(rack0, "caster_trail", folder / "caster_trail.png",
-                        "Caster trail versus wheel stroke (rack 0)", racks=[0.0])
-    plots.versus_stroke(rack0, "roll_centre_height", folder / "roll_centre_height.png",
-                        "Kinematic roll-centre height versus wheel stroke (rack 0)", racks=[0.0])
+    plots.versus_stroke(first, "caster_trail", folder / "caster_trail.png",
+                        f"Caster trail versus wheel stroke (rack {r0:g})", racks=[r0])
+    plots.versus_stroke(first, "roll_centre_height", folder / "roll_centre_height.png",
+                        f"Kinematic roll-centre height versus wheel stroke (rack {r0:g})", racks=[r0])
     return ["fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png",
             "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"]
 

@@ -83,3 +83,34 @@ def test_compare_two_layouts(tmp_path):
     for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png",
                  "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"):
         assert (out / name).stat().st_size > 0
+
+
+def test_compare_for_any_car_at_its_own_states(tmp_path):
+    from dwbopt.analysis.analyze import analyze, steer_at_zero_arm_angle
+    from dwbopt.io.layout_file import read_layout
+    from dwbopt.problem.grid import Grid
+
+    car = PROBLEMS / "fs_front_axle.yaml"
+    moved = tmp_path / "moved.yaml"
+    moved.write_text(car.read_text().replace("tie_rod_inner:     [225, 75, 165]",
+                                             "tie_rod_inner:     [225, 75, 160]"))
+    out = tmp_path / "cmp"
+    assert main(["compare", str(car), str(moved), "--stroke=-30:30:1", "--rack", "0,15",
+                 "--no-plots", "--out", str(out)]) == 0
+    text = (out / "comparison.md").read_text()
+    assert "rack 50" not in text and "rack 25" not in text
+    layout = read_layout(car)
+
+    def row(start):
+        import re
+        line = next(r for r in text.splitlines() if r.startswith(start))
+        return [float(c) for c in re.split(r"(?<!\\)\|", line.strip("|"))[1:]]
+    assert row("| steer angle at rack 15 mm")[0] == pytest.approx(
+        steer_at_zero_arm_angle(layout, [15.0])[15.0], abs=1e-3)
+    toe = analyze(layout, Grid(range(-30, 31), [0.0]))["toe_change"]
+    assert row("| max \\|toe change\\|, -30…+30 mm")[0] == pytest.approx(abs(toe).max(), abs=1e-3)
+    assert row("| tie_rod_inner") == [pytest.approx(5.0)]
+    # One file: a table with its own column only, no differences.
+    assert main(["compare", str(car), "--no-plots", "--out", str(tmp_path / "one")]) == 0
+    one = (tmp_path / "one" / "comparison.md").read_text()
+    assert "Δ" not in one and "RMS deviation" not in one
