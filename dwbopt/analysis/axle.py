@@ -7,7 +7,7 @@
   with both contact points on the ground line through the design ground point on the centre
   plane, tilted by φ: Z = Z_g − X·tan φ in the body frame.  Each wheel's stroke follows from its
   contact point lying on that line (:func:`dwbopt.analysis.analyze.analyze_rolls`).
-* :func:`axle_grid_values`: the axle quantities at a grid's stroke × rack points.
+* :func:`analyze_with_axle`, :func:`analyze_at`: a corner's analysis with the axle quantities.
 """
 
 from __future__ import annotations
@@ -90,42 +90,32 @@ def _ground_z(layout: Layout) -> float:
     return float(analyze(layout, Grid([0.0], [0.0]))["contact_point_z"][0])
 
 
-def axle_grid_values(layout: Layout, grid: Grid, analysis: Analysis | None = None
-                     ) -> tuple[dict[str, np.ndarray], list[Failure]]:
-    """The axle quantities at every stroke × rack point of ``grid`` (NaN at the roll points
-    and where either corner does not assemble), from ``layout``'s analysis (made here if not
-    given) and its opposite corner's at the same states."""
+def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.ndarray,
+               size: int) -> Analysis:
+    """``mine`` with the axle quantities at its first ``len(racks)`` states (stroke × rack
+    points), NaN up to ``size`` states: the opposite corner analysed at the same states.  Either
+    corner's failures are the result's."""
     axle = axle_of(layout)
     other = axle.right if layout.side == "left" else axle.left
-    n = grid.block_size
-    mine = analysis if analysis is not None else analyze(layout, grid)
-    theirs = analyze_points(other, grid.point_racks[:n], strokes=grid.point_strokes[:n])
-    both = mine.assembled[:n] & theirs.assembled
-    pick_mine = np.cumsum(mine.assembled[:n]) - 1
-    pick_theirs = np.cumsum(theirs.assembled) - 1
-    rows = np.flatnonzero(both)
-    side = {layout.side: {k: v[pick_mine[rows]] for k, v in mine.values.items()},
-            other.side: {k: v[pick_theirs[rows]] for k, v in theirs.values.items()}}
-    got = axle_values(axle, side["left"], side["right"], grid.point_racks[rows])
-    out = {}
-    for name, v in got.items():
-        full = np.full(grid.size, np.nan)
-        full[rows] = v
-        out[name] = full
-    return out, theirs.failures
+    theirs = analyze_points(other, racks, strokes=strokes)
+    failures = mine.failures + [_opposite(f) for f in theirs.failures]
+    if failures:
+        return Analysis(layout, mine.values, mine.q, mine.rack, failures, mine.assembled)
+    n = len(racks)
+    side = {layout.side: {k: v[:n] for k, v in mine.values.items()}, other.side: theirs.values}
+    values = {name: np.concatenate([v, np.full(size - n, np.nan)])
+              for name, v in axle_values(axle, side["left"], side["right"], racks).items()}
+    return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled)
 
 
 def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
-    """:func:`analyze` on ``grid``, with the axle quantities (:func:`axle_grid_values`) among
-    the values when ``axle``; the opposite corner's failures count as the analysis' own."""
+    """:func:`analyze` on ``grid``, with the axle quantities among the values when ``axle``
+    (NaN at the roll points); the opposite corner's failures count as the analysis' own."""
     analysis = analyze(layout, grid)
     if not axle:
         return analysis
-    values, failures = axle_grid_values(layout, grid, analysis)
-    if analysis.failures or failures:
-        return Analysis(layout, analysis.values, analysis.q, analysis.rack,
-                        analysis.failures + [_opposite(f) for f in failures], analysis.assembled)
-    return Analysis(layout, analysis.values | values, analysis.q, analysis.rack, [], analysis.assembled)
+    n = grid.block_size
+    return _with_axle(layout, analysis, grid.point_racks[:n], grid.point_strokes[:n], grid.size)
 
 
 def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = False) -> Analysis:
@@ -138,18 +128,9 @@ def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = Fal
         raise ValueError("a selection is either stroke × rack points or roll points")
     if rolls.size:
         return analyze_rolls(layout, grid.point_rolls[rolls])
-    mine = analyze_points(layout, grid.point_racks[block], strokes=grid.point_strokes[block])
-    if not axle or mine.failures:
-        return mine
-    axle_pair = axle_of(layout)
-    other = axle_pair.right if layout.side == "left" else axle_pair.left
-    theirs = analyze_points(other, grid.point_racks[block], strokes=grid.point_strokes[block])
-    if theirs.failures:
-        return Analysis(layout, mine.values, mine.q, mine.rack,
-                        [_opposite(f) for f in theirs.failures], mine.assembled)
-    side = {layout.side: mine.values, other.side: theirs.values}
-    values = axle_values(axle_pair, side["left"], side["right"], grid.point_racks[block])
-    return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled)
+    racks, strokes = grid.point_racks[block], grid.point_strokes[block]
+    mine = analyze_points(layout, racks, strokes=strokes)
+    return _with_axle(layout, mine, racks, strokes, len(block)) if axle else mine
 
 
 def _opposite(failure: Failure) -> Failure:

@@ -49,7 +49,7 @@ def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate
     radius = ((1 - axle_centre) * wheelbase / ca.sin(outer)
               + axle_centre * (wheelbase / ca.tan(inner) + wheelbase / ca.tan(outer)) / 2)
     turning = ca.fabs(mean) >= STRAIGHT_AHEAD_DEG
-    nan = ca.SX(float("nan"))
+    nan = float("nan")          # a plain number: the same expressions serve SX and MX
     ratio = 360.0 / travel / ca.fabs((rate_left + rate_right) / 2)
     return {"steer_angle_left": heading_left, "steer_angle_right": heading_right,
             "steer_angle_mean": mean,

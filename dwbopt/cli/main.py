@@ -59,11 +59,15 @@ def _study(args: argparse.Namespace) -> int:
                               not args.no_plots)
 
 
+def _check_workers(args: argparse.Namespace) -> None:
+    if args.workers is not None and args.workers < 1:
+        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+
+
 def _explore(args: argparse.Namespace) -> int:
     if args.starts < 0:
         raise InputError("command line", "--starts", f"must not be negative, got {args.starts}")
-    if args.workers is not None and args.workers < 1:
-        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    _check_workers(args)
     return commands.run_explore(Path(args.file), args.starts, args.seed, args.workers,
                                 args.scheduler, args.out, args.force, not args.no_plots)
 
@@ -71,8 +75,7 @@ def _explore(args: argparse.Namespace) -> int:
 def _pareto(args: argparse.Namespace) -> int:
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("command line", "--points", f"between 2 and 200, got {args.points}")
-    if args.workers is not None and args.workers < 1:
-        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    _check_workers(args)
     return commands.run_pareto(Path(args.file), args.points, args.workers, args.scheduler,
                                args.out, args.force, not args.no_plots)
 
@@ -81,8 +84,7 @@ def _tolerance(args: argparse.Namespace) -> int:
     quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
     if args.samples < 100:
         raise InputError("command line", "--samples", f"at least 100, got {args.samples}")
-    if args.workers is not None and args.workers < 1:
-        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    _check_workers(args)
     return commands.run_tolerance(Path(args.file), Path(args.tolerances),
                                   parse_range(args.stroke, "--stroke"), parse_range(args.rack, "--rack"),
                                   quantities, args.samples, args.seed, args.workers, args.scheduler,

@@ -124,31 +124,25 @@ def write_table(layout: Layout, path: Path, frame: str = "dwbopt",
                 origin: tuple[float, float, float] = (0, 0, 0), decimals: int = 9) -> None:
     data = table(layout, frame, origin, decimals)
     suffix = path.suffix.lower()
-    if suffix == ".yaml" or suffix == ".yml":
+    if suffix in (".yaml", ".yml"):
         path.write_text(yaml.safe_dump(data, sort_keys=False), encoding="utf-8")
-    elif suffix == ".csv":
+        return
+    # CSV and XLSX hold the same two tables: the points, then key-value rows.
+    points = [["point", "x_mm", "y_mm", "z_mm"]] + [[n, *xyz] for n, xyz in data["points"].items()]
+    keys = [["key", "value"]] + [[k, ",".join(map(str, v)) if isinstance(v, list) else v]
+                                 for k, v in {**data["meta"], **data["wheel"]}.items()]
+    if suffix == ".csv":
         with open(path, "w", newline="", encoding="utf-8") as fh:
-            w = csv.writer(fh)
-            w.writerow(["point", "x_mm", "y_mm", "z_mm"])
-            for name, (x, y, z) in data["points"].items():
-                w.writerow([name, x, y, z])
-            w.writerow([])
-            w.writerow(["key", "value"])
-            for k, v in {**data["meta"], **data["wheel"]}.items():
-                w.writerow([k, ",".join(map(str, v)) if isinstance(v, list) else v])
+            csv.writer(fh).writerows(points + [[]] + keys)
     elif suffix == ".xlsx":
         from openpyxl import Workbook
 
         book = Workbook()
-        sheet = book.active
-        sheet.title = "hardpoints"
-        sheet.append(["point", "x_mm", "y_mm", "z_mm"])
-        for name, xyz in data["points"].items():
-            sheet.append([name, *xyz])
-        wheel = book.create_sheet("wheel")
-        wheel.append(["key", "value"])
-        for k, v in {**data["meta"], **data["wheel"]}.items():
-            wheel.append([k, ",".join(map(str, v)) if isinstance(v, list) else v])
+        sheets = [book.active, book.create_sheet("wheel")]
+        sheets[0].title = "hardpoints"
+        for sheet, rows in zip(sheets, (points, keys), strict=True):
+            for row in rows:
+                sheet.append(row)
         book.save(path)
     else:
         raise ValueError(f"unknown table format '{path.suffix}'")
@@ -184,6 +178,18 @@ def _rows(path: Path) -> tuple[list[list], list[list]]:
     return points, keys
 
 
+def _vector(where: str, key: str, text: object, expected: str) -> np.ndarray:
+    """Three numbers from a table's ``key`` row: a list (YAML) or "x,y,z" (CSV, XLSX)."""
+    values = text if isinstance(text, list) else str(text).split(",")
+    try:
+        vector = np.array([float(v) for v in values])
+    except (TypeError, ValueError):
+        raise InputError(where, key, f"expected {expected}, got {text!r}") from None
+    if vector.shape != (3,):
+        raise InputError(where, key, f"expected {expected}, got {text!r}")
+    return vector
+
+
 def read_table(path: str | Path, frame: str | None = None,
                origin: tuple[float, float, float] | None = None) -> Layout:
     """A corner from a hardpoint table; ``frame`` and ``origin`` override the table's own."""
@@ -213,14 +219,7 @@ def read_table(path: str | Path, frame: str | None = None,
     if frame not in FRAMES:
         raise InputError(where, "frame", f"'{frame}' is not one of {', '.join(FRAMES)}")
     if origin is None:
-        text = info.get("origin") or "0,0,0"
-        values = text if isinstance(text, list) else str(text).split(",")
-        try:
-            origin = tuple(float(v) for v in values)
-        except ValueError:
-            raise InputError(where, "origin", f"expected x,y,z in mm, got {text!r}") from None
-        if len(origin) != 3:
-            raise InputError(where, "origin", f"expected x,y,z in mm, got {text!r}")
+        origin = tuple(_vector(where, "origin", info.get("origin") or "0,0,0", "x,y,z in mm"))
     inverse, o = FRAMES[frame].T, np.asarray(origin, dtype=float)
     hardpoints: dict[str, list[float]] = {}
     for row in points:
@@ -276,12 +275,7 @@ def read_table(path: str | Path, frame: str | None = None,
     if "tire_radius" not in corner:
         raise InputError(where, "tire_radius", "the table needs the loaded tyre radius (tire_radius)")
     if "rack_axis" in info:
-        text = info["rack_axis"]
-        values = text if isinstance(text, list) else str(text).split(",")
-        try:
-            corner["rack_axis"] = (inverse @ np.array([float(v) for v in values])).tolist()
-        except ValueError:
-            raise InputError(where, "rack_axis", f"expected x,y,z, got {text!r}") from None
+        corner["rack_axis"] = (inverse @ _vector(where, "rack_axis", info["rack_axis"], "x,y,z")).tolist()
     name = str(info.get("name") or path.stem)
     doc = Document(path, {"corner": corner}, {})
     layout = parse_corner(doc, ("corner",), corner, name)

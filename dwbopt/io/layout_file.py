@@ -19,7 +19,15 @@ from ..errors import LinkageError
 from ..model.checks import check_linkage
 from ..model.layout import Layout, spindle_direction, spindle_point_for
 from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
-from ..model.vehicle import CONVENTION_CHOICES, VEHICLE_KEYS, Conventions, Vehicle
+from ..model.vehicle import (
+    AXLES,
+    BRAKES,
+    CONVENTION_CHOICES,
+    VEHICLE_KEYS,
+    Conventions,
+    Vehicle,
+    value_error,
+)
 from . import schema
 from .yamlio import Document, load_yaml
 
@@ -45,14 +53,14 @@ def parse_vehicle(doc: Document, keypath: tuple, block: object) -> Vehicle:
     values: dict = {}
     for key, _, rule in VEHICLE_KEYS:
         if key in block:
-            v = schema.number(doc, keypath + (key,), block[key], positive=rule == "positive")
-            if rule == "fraction" and not 0 <= v <= 1:
-                raise doc.error(keypath + (key,), f"a fraction must be within [0, 1], got {v:g}")
+            v = schema.number(doc, keypath + (key,), block[key])
+            why = value_error(rule, v)          # the vehicle's own rule, said at the file's line
+            if why:
+                raise doc.error(keypath + (key,), why)
             values[key] = v
-    if "brakes" in block:
-        values["brakes"] = _choice(doc, keypath + ("brakes",), block["brakes"], ("outboard", "inboard"))
-    if "axle" in block:
-        values["axle"] = _choice(doc, keypath + ("axle",), block["axle"], ("front", "rear"))
+    for key, choices in (("brakes", BRAKES), ("axle", AXLES)):
+        if key in block:
+            values[key] = _choice(doc, keypath + (key,), block[key], choices)
     return Vehicle(**values)
 
 

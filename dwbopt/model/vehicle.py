@@ -21,6 +21,21 @@ VEHICLE_KEYS: tuple[tuple[str, str, str], ...] = (
 )
 
 
+BRAKES = ("outboard", "inboard")
+AXLES = ("front", "rear")
+
+
+def value_error(rule: str, value: float) -> str | None:
+    """Why ``value`` breaks its key's rule (:data:`VEHICLE_KEYS`), or None."""
+    if not math.isfinite(value):
+        return f"expected a finite number, got {value}"
+    if rule == "positive" and value <= 0:
+        return f"must be greater than zero, got {value:g}"
+    if rule == "fraction" and not 0 <= value <= 1:
+        return f"a fraction must be within [0, 1], got {value:g}"
+    return None
+
+
 #: Stand-ins for missing vehicle data in the parameter vector (never reported).
 STAND_INS = {"wheelbase": 2500.0, "cg_height": 1.0e4, "front_brake_fraction": 0.5,
              "front_drive_fraction": 0.5, "rack_travel_per_revolution": 100.0}
@@ -44,15 +59,13 @@ class Vehicle:
             if value is None:
                 continue
             value = float(value)
-            if not math.isfinite(value) or (rule == "positive" and value <= 0) or (
-                    rule == "fraction" and not 0 <= value <= 1):
-                what = "a fraction in [0, 1]" if rule == "fraction" else "positive"
-                raise ValueError(f"{key}: {value:g} is not {what}")
+            why = value_error(rule, value)
+            if why:
+                raise ValueError(f"{key}: {why}")
             object.__setattr__(self, key, value)
-        if self.brakes not in ("outboard", "inboard"):
-            raise ValueError(f"brakes: {self.brakes!r} is not outboard or inboard")
-        if self.axle not in ("front", "rear"):
-            raise ValueError(f"axle: {self.axle!r} is not front or rear")
+        for key, choices in (("brakes", BRAKES), ("axle", AXLES)):
+            if getattr(self, key) not in choices:
+                raise ValueError(f"{key}: {getattr(self, key)!r} is not one of {', '.join(choices)}")
 
     def settings(self) -> dict[str, float]:
         """The parameter vector's vehicle entries.  A missing key gets a finite stand-in

@@ -114,7 +114,7 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
         p_mirror = p * ca.DM(mirror_signs())
         theirs = characteristic_exprs(p_mirror, q[3:], rack)
         g_parts += [km.loop_closures(p_mirror, q[3:], rack), theirs["wheel_stroke"] - position]
-        exprs = exprs | axle_quantity_exprs(p, q[:3], q[3:], rack, problem.start.side,
+        exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     f = ca.SX(0)

@@ -59,13 +59,12 @@ def mirror_signs() -> np.ndarray:
     return signs
 
 
-def axle_quantity_exprs(p: ca.SX, q: ca.SX, q_mirror: ca.SX, rack: ca.SX, side: str,
-                        conventions: tuple[float, float]) -> dict[str, ca.SX]:
-    """The axle quantities at one state of the design corner (parameters ``p``, states ``q``)
-    and its mirror image (states ``q_mirror``); ``side`` is the design corner's."""
+def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX | ca.MX,
+                        side: str, conventions: tuple[float, float]) -> dict:
+    """The axle quantities from the design corner's characteristics (``mine``, parameters
+    ``p``) and its mirror image's (``theirs``) at the same states; ``side`` is the design
+    corner's.  Scalars (one state, SX) or rows (many, MX) alike."""
     p_mirror = p * ca.DM(mirror_signs())
-    mine = characteristic_exprs(p, q, rack)
-    theirs = characteristic_exprs(p_mirror, q_mirror, rack)
     left, right = (mine, theirs) if side == "left" else (theirs, mine)
     track = (km.side(p) * km.design_contact_point(p)[0]
              + km.side(p_mirror) * km.design_contact_point(p_mirror)[0])
@@ -209,42 +208,30 @@ def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | Non
     out = point_function().map(n)(p, q, ca.DM(racks).T)
     axle = problem.axle_points
     if not axle.size:
-        return out, p, None
-    k = len(axle)
-    q_mirror = ca.reshape(x[n_free + 3 * n:], 3, k)
-    axle_fn = axle_function(problem.start.side, problem.start.conventions.axle_settings())
-    values = axle_fn.map(k)(p, q[:, axle.tolist()], q_mirror, ca.DM(racks[axle]).T)
-    return out, p, values
-
-
-@lru_cache(maxsize=4)
-def axle_function(side: str, conventions: tuple[float, float]) -> ca.Function:
-    """(p, q, q', x_rs) → the axle quantities (:data:`AXLE_QUANTITY_NAMES` order)."""
-    p, q, rack = km.symbols()
-    q_mirror = ca.SX.sym("q_mirror", 3)
-    exprs = axle_quantity_exprs(p, q, q_mirror, rack, side, conventions)
-    return ca.Function("axle_point", [p, q, q_mirror, rack],
-                       [ca.vertcat(*[exprs[name] for name in AXLE_QUANTITY_NAMES])])
-
-
-#: Row of :func:`axle_function`'s output for each axle quantity.
-AXLE_ROW = {name: i for i, name in enumerate(AXLE_QUANTITY_NAMES)}
-
-
-def mirror_outputs(problem: Problem, x: ca.MX, p: ca.MX) -> ca.MX:
-    """The opposite corner's outputs of :func:`point_function` at the axle points."""
-    n_free, n = len(problem.free), problem.grid.size
-    axle = problem.axle_points
+        return out, p, None, None
+    # The opposite corner at the axle points, once: its closures and the axle quantities.
     q_mirror = ca.reshape(x[n_free + 3 * n:], 3, len(axle))
-    return point_function().map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
-                                           ca.DM(problem.grid.point_racks[axle]).T)
+    mirrored = point_function().map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
+                                               ca.DM(racks[axle]).T)
+
+    def rows(outputs: ca.MX, columns: list[int] | slice) -> dict[str, ca.MX]:
+        return {name: outputs[ROW[name], columns] for name in ("heading_angle", "heading_rate")}
+
+    exprs = axle_quantity_exprs(p, rows(out, axle.tolist()), rows(mirrored, slice(None)),
+                                ca.DM(racks[axle]).T, problem.start.side,
+                                problem.start.conventions.axle_settings())
+    return out, p, ca.vertcat(*[exprs[name] for name in AXLE_QUANTITY_NAMES]), mirrored
+
+
+#: Row of the axle values (:func:`grid_values_function`) for each axle quantity.
+AXLE_ROW = {name: i for i, name in enumerate(AXLE_QUANTITY_NAMES)}
 
 
 def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Function,
                                                                 ca.Function | None]:
     """x → every point's outputs, x → the model's parameter vector, and x → the axle
     quantities at the axle points (None without any)."""
-    out, p, axle = _grid_outputs(problem, x)
+    out, p, axle, _ = _grid_outputs(problem, x)
     return (ca.Function("grid_values", [x], [out]), ca.Function("params", [x], [p]),
             None if axle is None else ca.Function("axle_values", [x], [axle]))
 
@@ -306,7 +293,7 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     grid = problem.grid
     n_free, n = len(problem.free), grid.size
     x = ca.MX.sym("x", n_variables(problem))
-    out, p, axle_out = _grid_outputs(problem, x)
+    out, p, axle_out, mirrored = _grid_outputs(problem, x)
     axle = problem.axle_points
     where = {int(j): k for k, j in enumerate(axle)}
 
@@ -324,7 +311,6 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     g_parts = ([out[0, j] for j in range(n)] + [out[1, j] for j in range(n)]
                + [position(out, j, j) for j in range(n)])
     if axle.size:
-        mirrored = mirror_outputs(problem, x, p)
         k = len(axle)
         g_parts += ([mirrored[0, i] for i in range(k)] + [mirrored[1, i] for i in range(k)]
                     + [position(mirrored, int(j), i) for i, j in enumerate(axle)])

@@ -10,7 +10,9 @@ when a study runs.
 
 from __future__ import annotations
 
+import hashlib
 import os
+import pickle
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -19,6 +21,21 @@ from typing import Any
 
 #: How often Dask may re-run a task whose worker died.
 RETRIES = 2
+#: How many built solvers a process keeps (a Pareto front needs two: A's and B's).
+KEEP = 2
+
+_BUILT: dict[str, Any] = {}
+
+
+def built_once(what: object, build: Callable[[], Any]) -> Any:
+    """``build()`` once per process for the picklable ``what`` (a problem and its settings),
+    and the same object for every later task of this worker; the last :data:`KEEP` kept."""
+    key = hashlib.sha256(pickle.dumps(what)).hexdigest()
+    if key not in _BUILT:
+        while len(_BUILT) >= KEEP:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = build()
+    return _BUILT[key]
 
 
 def default_workers() -> int:

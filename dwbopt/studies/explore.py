@@ -12,8 +12,6 @@ by objective and coordinates; each optimum is then solved again here from its be
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import pickle
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -29,7 +27,7 @@ from ..nlp.solution import Solution, solve_transcription
 from ..nlp.structured import transcribe
 from ..nlp.transcription import start_and_bounds
 from ..problem.problem import Problem
-from .engine import run_tasks
+from .engine import built_once, run_tasks
 
 #: Two converged starts reach the same optimum when their objectives agree to this (relative,
 #: of max(1, |objective|)) and every free coordinate to OPTIMUM_MM.
@@ -61,6 +59,15 @@ def starting_at(problem: Problem, values: np.ndarray) -> Problem:
     return dataclasses.replace(problem, start=layout, free=free)
 
 
+def start_from(problem: Problem, values: np.ndarray) -> tuple[np.ndarray, ...] | str:
+    """(x0, lbx, ubx) for a solve from the free coordinates ``values`` (the closed-form
+    states of that layout, boxed), or why that layout cannot assemble."""
+    try:
+        return start_and_bounds(starting_at(problem, values))
+    except GeometryError as exc:
+        return str(exc).split(": ", 1)[-1]
+
+
 @dataclass(frozen=True)
 class Outcome:
     """One start's solve."""
@@ -80,27 +87,23 @@ class Outcome:
         return self.status != "Cannot_Assemble"
 
 
-_BUILT: dict[str, tuple] = {}
-
-
 def _built(problem: Problem):
     """The transcription and solver of ``problem``, built once per process."""
-    key = hashlib.sha256(pickle.dumps(problem)).hexdigest()
-    if key not in _BUILT:
+    def build():
         tr = transcribe(problem, compile=wanted())
-        _BUILT.clear()            # one problem at a time per worker
         # No iteration callback on a worker: the scheduler stops it, and it costs 12 % a solve.
-        _BUILT[key] = (tr, make_solver(tr, monitor=False))
-    return _BUILT[key]
+        return tr, make_solver(tr, monitor=False)
+
+    return built_once(("explore", problem), build)
 
 
 def solve_start(problem: Problem, values: np.ndarray, elastic: bool = False) -> tuple[Solution | None, str]:
     """The solve from one start with the process' built solver: (solution, why not)."""
     tr, solver = _built(problem)
-    try:
-        x0, lbx, ubx = start_and_bounds(starting_at(problem, values))
-    except GeometryError as exc:
-        return None, str(exc).split(": ", 1)[-1]
+    start = start_from(problem, values)
+    if isinstance(start, str):
+        return None, start
+    x0, lbx, ubx = start
     return solve_transcription(dataclasses.replace(tr, x0=x0, lbx=lbx, ubx=ubx), solver,
                                elastic=elastic), ""
 
@@ -112,12 +115,11 @@ def start_task(problem: Problem, task: tuple[int, np.ndarray]) -> Outcome:
     nf = len(problem.free)
     tr, solver = _built(problem)
     t0 = time.perf_counter()
-    try:
-        x0, lbx, ubx = start_and_bounds(starting_at(problem, values))
-    except GeometryError as exc:
-        nan = np.full(nf, np.nan)
-        return Outcome(index, values, "Cannot_Assemble", False, 0, float("nan"), nan,
-                       str(exc).split(": ", 1)[-1], time.perf_counter() - t0)
+    start = start_from(problem, values)
+    if isinstance(start, str):
+        return Outcome(index, values, "Cannot_Assemble", False, 0, float("nan"),
+                       np.full(nf, np.nan), start, time.perf_counter() - t0)
+    x0, lbx, ubx = start
     with interrupts.deferred():
         sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=tr.lbg, ubg=tr.ubg, p=tr.p0)
     stats = solver.stats()

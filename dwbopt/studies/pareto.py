@@ -13,8 +13,6 @@ points are dropped and reported.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import pickle
 import time
 from dataclasses import dataclass
 
@@ -25,10 +23,10 @@ from ..errors import GeometryError
 from ..model.layout import Layout
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import Solution, solve, solve_transcription
-from ..nlp.transcription import start_and_bounds, transcribe_expanded
+from ..nlp.transcription import transcribe_expanded
 from ..problem.problem import LayoutReference, Problem
-from .engine import default_workers, run_tasks
-from .explore import starting_at
+from .engine import built_once, default_workers, run_tasks
+from .explore import start_from
 
 #: Points per task: neighbours warm-start each other within a chain.
 CHAIN = 4
@@ -50,15 +48,13 @@ def goal(problem: Problem, values: dict[str, np.ndarray], target_values: list[np
     return total
 
 
-_BUILT: dict[str, tuple] = {}
-
-
 def _built(problem: Problem, between: tuple[str, str]):
-    key = hashlib.sha256(pickle.dumps((problem, between))).hexdigest()
-    if key not in _BUILT:
+    """The ε-constraint transcription and its solver, built once per process."""
+    def build():
         tr = transcribe_expanded(problem, between)
-        _BUILT[key] = (tr, make_solver(tr))
-    return _BUILT[key]
+        return tr, make_solver(tr)
+
+    return built_once(("pareto", problem, between), build)
 
 
 def solve_point(problem: Problem, between: tuple[str, str], epsilon: float,
@@ -68,10 +64,10 @@ def solve_point(problem: Problem, between: tuple[str, str], epsilon: float,
     and ``warm`` itself as the first guess."""
     tr, solver = _built(problem, between)
     free = warm[:len(problem.free)] if warm is not None else problem.start_values()
-    try:
-        x0, lbx, ubx = start_and_bounds(starting_at(problem, free))
-    except GeometryError as exc:
-        return None, str(exc).split(": ", 1)[-1]
+    start = start_from(problem, free)
+    if isinstance(start, str):
+        return None, start
+    x0, lbx, ubx = start
     if warm is not None:
         x0 = np.clip(warm, lbx, ubx)
     ubg = tr.ubg.copy()
