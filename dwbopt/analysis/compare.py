@@ -1,5 +1,4 @@
-"""Layouts side by side: each analysed over the same states, and the figures of the
-offset-caster study computed for each against the first."""
+"""Layouts side by side: each analysed over the same states, the first the reference."""
 
 from __future__ import annotations
 
@@ -26,10 +25,9 @@ class Compared:
 
 @dataclass
 class Comparison:
-    """Layouts side by side; ``metrics[i]`` are :func:`metrics` of layout i against the first."""
+    """Layouts side by side, analysed over the same states; the first is the reference."""
 
     items: list[Compared]
-    metrics: list[dict[str, float]]
     grid: Grid = field(default_factory=lambda: COMPARISON_GRID)   # the states analysed
 
     @property
@@ -46,35 +44,14 @@ def compared(layout: Layout, label: str | None = None, grid: Grid = COMPARISON_G
     return Compared(label or layout.name, layout, sweep, steering, design_values(layout))
 
 
-def metrics(c: Compared, reference: Compared) -> dict[str, float]:
-    """The figures of the offset-caster study, for one layout against a reference layout."""
-    here, ref = c.sweep.at_rack(0.0), reference.sweep.at_rack(0.0)
-    steer = {float(r): float(v) for r, v in zip(c.steering.rack, c.steering["steer_angle"], strict=True)}
-    at50 = c.sweep.at_rack(50.0)
-    return {
-        "max_toe_change": float(np.max(np.abs(here["toe_change"]))),
-        "camber_rms_deviation": float(np.sqrt(np.mean((here["camber"] - ref["camber"]) ** 2))),
-        "roll_centre_shift": abs(c.static["roll_centre_height"] - reference.static["roll_centre_height"]),
-        "swing_arm_angle_change": abs(c.static["side_view_swing_arm_angle"]
-                                      - reference.static["side_view_swing_arm_angle"]),
-        "camber_at_minus_60": float(here["camber"][0]),
-        "camber_at_plus_60": float(here["camber"][-1]),
-        "ground_camber_60_rack_50": float(at50["ground_camber"][-1]),
-        "steer_25": steer[25.0],
-        "steer_50": steer[50.0],
-    }
-
-
 def compare(layouts: list[Layout], labels: list[str] | None = None,
             grid: Grid = COMPARISON_GRID) -> Comparison:
     """Analyse every layout over ``grid`` (default the paper's: −60…60 mm at racks 0, 25,
-    50 mm); the first is the reference.  The offset-caster study's figures (:func:`metrics`)
-    come with the paper's grid; another car's comparison has its rows from its own states
+    50 mm); the first is the reference.  The table's rows come from the grid's own states
     (:func:`state_rows`)."""
     labels = labels or [layout.name for layout in layouts]
     items = [compared(layout, label, grid) for layout, label in zip(layouts, labels, strict=True)]
-    paper = grid == COMPARISON_GRID
-    return Comparison(items, [metrics(c, items[0]) if paper else {} for c in items], grid)
+    return Comparison(items, grid)
 
 
 def state_rows(comparison: Comparison) -> list[tuple[str, list[float]]]:

@@ -57,8 +57,9 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("kpi_gain", "deg/mm", "dη/ds", "kingpin", 0.001),
     Quantity("roll_centre_height", "mm",
              "kinematic roll centre above ground: X_R·(dX_R/ds)/(dZ_R/ds)", "roll_centre", 5),
-    Quantity("roll_centre_height_paper", "mm",
-             "roll centre of the paper's front-view construction (eqs. 65-1, 65-2)", "roll_centre", 5),
+    Quantity("roll_centre_height_arm_lines", "mm",
+             "roll centre where the front-view lines through each arm's ball joint "
+             "and its pivot axis meet (eqs. 65-1, 65-2)", "roll_centre", 5),
     Quantity("camber_gain", "deg/mm", "dγ/ds", "gains", 0.001),
     Quantity("bump_steer", "deg/mm", "dδ/ds", "gains", 0.001),
     Quantity("track", "mm", "track 2·σ·X_R (eq. 66), σ = +1 left, −1 right", "contact", 1),

@@ -194,7 +194,7 @@ def roll_centre(c: StateContext) -> dict[str, ca.SX]:
     line_w = _homogeneous_line(front(c.contact), instant)
     rc = ca.cross(line_w, ca.vertcat(1, 0, 0))
     return {"roll_centre_height": x_r * c.rates["contact_x"] / c.rates["contact_z"],
-            "roll_centre_height_paper": rc[1] / rc[2] - z_r}
+            "roll_centre_height_arm_lines": rc[1] / rc[2] - z_r}
 
 
 def gains(c: StateContext) -> dict[str, ca.SX]:

@@ -412,32 +412,31 @@ def run_compare(paths: list[Path], out: str | None, force: bool = False, plots: 
 def run_study(path: Path, out: str | None, force: bool = False, no_compile: bool = False,
               plots: bool = True) -> int:
     from ..io.study_file import read_study
-    from ..nlp.solution import solve
     from ..report.study import write_study
-    from ..studies.offset_caster import FIGURES, compare_with_paper
+    from ..studies.study import evaluate, solve_entries
+
+    def told(label, problem, solution) -> None:
+        if solution is None:
+            print(f"dwbopt study {study.name}: solving {label} ({problem.name}, "
+                  f"{len(problem.free)} free coordinates, {problem.n_points} grid points) ...",
+                  flush=True)
+        else:
+            print(f"  {solution.message}; {solution.iterations} iterations, "
+                  f"{solution.solver_seconds:.3f} s solver")
 
     study = read_study(path)
-    problem = study.problem
     folder = _folder(out, study.name)
     with OutputFolder(folder, "study", (path,), force) as output:
-        print(f"dwbopt study {study.name}: solving {problem.name} ({len(problem.free)} free "
-              f"coordinates, {problem.n_points} grid points) ...", flush=True)
-        solution = solve(problem, compile=_compiling(no_compile, False))
-        print(f"  {solution.message}; {solution.iterations} iterations, "
-              f"{solution.solver_seconds:.3f} s solver")
-        result = compare_with_paper(study, solution)
+        result = evaluate(study, solve_entries(study, _compiling(no_compile, False), told))
         with output.writing() as tmp:
             write_study(result, tmp, plots)
-    m_paper, m_ours = result.comparison.metrics[1:]
-    for key, label in FIGURES:
-        print(f"  {label}: paper {m_paper[key]:.4f}, dwbopt {m_ours[key]:.4f}")
+    for f in study.figures:
+        print(f"  {f.title}: " + ", ".join(f"{label} {value:.4g}"
+                                          for label, value in result.figures[f.key].items()))
     print(f"wrote {folder}/")
-    if not result.verified:
-        why = solution.message if not solution.verified else \
-            "worse than the paper on " + "; ".join(result.worse)
-        print(f"dwbopt: error: {path}: {why}", file=sys.stderr)
-        return 1
-    return 0
+    for failure in result.failures:
+        print(f"dwbopt: error: {path}: {failure}", file=sys.stderr)
+    return 1 if result.failures else 0
 
 
 def run_bench(quick: bool, out: str | None, states: int | None, budget: float | None,

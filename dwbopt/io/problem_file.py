@@ -152,6 +152,17 @@ def read_layout_reference(doc: Document, keypath: tuple, value: object):
         raise doc.error(keypath, f"is not a valid layout file: {exc}") from None
 
 
+def read_problem_reference(doc: Document, keypath: tuple, value: object) -> Problem:
+    """The design problem a file field names (relative to ``doc``), read whole."""
+    ref = resolve(doc, keypath, value)
+    if ref in _READING:
+        raise doc.error(keypath, "names a problem that is being read (a cycle)")
+    try:
+        return read_problem(ref)
+    except InputError as exc:
+        raise doc.error(keypath, f"is not a valid problem file: {exc}") from None
+
+
 def _target(doc: Document, keypath: tuple, value: object):
     if isinstance(value, dict):
         schema.check_keys(doc, keypath, value, ("layout",))
@@ -187,13 +198,7 @@ def _pareto(doc: Document, block: object) -> Pareto:
             layout = read_layout_reference(doc, ik + ("layout",), item["layout"])
             show.append(LayoutReference(layout, label or str(item["layout"])))
         else:
-            ref = resolve(doc, ik + ("solution_of",), item["solution_of"])
-            if ref in _READING:
-                raise doc.error(ik + ("solution_of",), "names a problem that is being read (a cycle)")
-            try:
-                other = read_problem(ref)
-            except InputError as exc:
-                raise doc.error(ik + ("solution_of",), f"is not a valid problem file: {exc}") from None
+            other = read_problem_reference(doc, ik + ("solution_of",), item["solution_of"])
             show.append(ProblemReference(other, label or f"solution of {item['solution_of']}"))
     return Pareto(names, points, tuple(show))
 

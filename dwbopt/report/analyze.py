@@ -15,7 +15,7 @@ from .html import write_html
 
 #: The design-position values shown first, in this order.
 STATIC_ROWS = ("caster", "kpi", "caster_trail", "mechanical_trail_normal", "scrub_radius",
-               "kingpin_offset_at_wheel_centre", "roll_centre_height", "roll_centre_height_paper",
+               "kingpin_offset_at_wheel_centre", "roll_centre_height", "roll_centre_height_arm_lines",
                "camber_gain", "bump_steer", "track", "front_view_ic_x", "front_view_ic_z",
                "front_view_swing_arm_length", "side_view_ic_y", "side_view_ic_z",
                "side_view_swing_arm_angle", "anti_dive", "anti_lift", "anti_squat",

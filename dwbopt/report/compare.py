@@ -1,6 +1,7 @@
 """What ``dwbopt compare`` writes: ``comparison.md`` with one column per layout and the
-differences from the first (and which hardpoints moved), and the paper's Fig. 14-16 and
-companions with the same axes for every layout, at the comparison's own states."""
+differences from the first (and which hardpoints moved), and toe, camber, caster trail and
+roll centre with the same axes for every layout (as the paper's Fig. 14-16), at the
+comparison's own states."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ STATIC_ROWS = (
     ("caster_trail", "static caster trail [mm]"),
     ("scrub_radius", "static scrub radius [mm]"),
     ("roll_centre_height", "roll-centre height, kinematic [mm]"),
-    ("roll_centre_height_paper", "roll-centre height, paper's eq. 65 [mm]"),
+    ("roll_centre_height_arm_lines", "roll-centre height, arm lines in front view (eq. 65) [mm]"),
     ("side_view_ic_y", "side-view IC Y [mm]"),
     ("side_view_ic_z", "side-view IC Z [mm]"),
     ("side_view_swing_arm_angle", "side-view swing-arm angle [deg]"),
@@ -72,20 +73,20 @@ def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
     first = [(c.label, c.sweep.at_rack(r0)) for c in items]
     half_track = comparison.reference.static["half_track"]
     at = ", ".join(f"{r:g}" for r in racks)
-    plots.versus_stroke(first, "toe_change", folder / "fig14_toe_change.png",
-                        f"Fig. 14: toe change versus wheel stroke (rack {r0:g})", racks=[r0])
-    plots.versus_stroke(datasets, "camber", folder / "fig15_camber.png",
-                        f"Fig. 15: camber versus wheel stroke at rack {at} mm",
+    plots.versus_stroke(first, "toe_change", folder / "toe_change.png",
+                        f"Toe change versus wheel stroke (rack {r0:g})", racks=[r0])
+    plots.versus_stroke(datasets, "camber", folder / "camber.png",
+                        f"Camber versus wheel stroke at rack {at} mm",
                         racks=racks, zero_line=half_track)
-    plots.camber_versus(steering, "steer_angle", folder / "fig16_camber_vs_steer.png",
-                        "Fig. 16: camber versus tyre steer angle (θ_L = 0)")
+    plots.camber_versus(steering, "steer_angle", folder / "camber_vs_steer.png",
+                        "Camber versus tyre steer angle (θ_L = 0)")
     plots.camber_versus(steering, "rack_stroke", folder / "camber_vs_rack.png",
                         "Camber versus rack stroke (θ_L = 0)")
     plots.versus_stroke(first, "caster_trail", folder / "caster_trail.png",
                         f"Caster trail versus wheel stroke (rack {r0:g})", racks=[r0])
     plots.versus_stroke(first, "roll_centre_height", folder / "roll_centre_height.png",
                         f"Kinematic roll-centre height versus wheel stroke (rack {r0:g})", racks=[r0])
-    return ["fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png",
+    return ["toe_change.png", "camber.png", "camber_vs_steer.png",
             "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"]
 
 

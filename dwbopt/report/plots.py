@@ -27,7 +27,7 @@ SIGN_HINTS = {
     "camber": "top outward +", "ground_camber": "top outward +",
     "caster": "top rearward +", "kpi": "top inboard +",
     "caster_trail": "contact behind the kingpin +", "scrub_radius": "contact outboard of the kingpin +",
-    "roll_centre_height": "above the ground +", "roll_centre_height_paper": "above the ground +",
+    "roll_centre_height": "above the ground +", "roll_centre_height_arm_lines": "above the ground +",
     "side_view_swing_arm_angle": "centre behind and above +",
     "lever_ratio": "negative: the spring shortens in bump",
 }

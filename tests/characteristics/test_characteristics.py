@@ -107,7 +107,7 @@ def test_paper_roll_centre_and_side_view_centre_by_plain_line_intersection(layou
             ip = _intersect(b_l[fv], b_l[fv] - foot_l[fv], b_u[fv], b_u[fv] - foot_u[fv])
             contact = np.array([a["contact_point_x"][0], a["contact_point_z"][0]])
             rc = _intersect(contact, ip - contact, np.zeros(2), np.array([0.0, 1.0]))
-            assert a["roll_centre_height_paper"][0] == pytest.approx(rc[1] - contact[1], abs=1e-7)
+            assert a["roll_centre_height_arm_lines"][0] == pytest.approx(rc[1] - contact[1], abs=1e-7)
             sv = [1, 2]
             ic = _intersect(b_l[sv], (hp["lower_rear_pivot"] - hp["lower_front_pivot"])[sv],
                             b_u[sv], (hp["upper_rear_pivot"] - hp["upper_front_pivot"])[sv])
@@ -137,7 +137,7 @@ def planar_layout(upper_ball_z: float) -> Layout:
 def test_roll_centre_definitions_coincide_for_a_planar_linkage():
     for z in (325.0, 299.0):  # converging arms, and parallel ones (z = 299)
         a = at(planar_layout(z), [0.0], [0.0])
-        assert a["roll_centre_height"][0] == pytest.approx(a["roll_centre_height_paper"][0], abs=1e-8)
+        assert a["roll_centre_height"][0] == pytest.approx(a["roll_centre_height_arm_lines"][0], abs=1e-8)
 
 
 def test_flat_arms_put_the_side_view_centre_at_infinity_never_nan():
@@ -162,8 +162,8 @@ def test_parallel_arm_lines_give_the_limit_not_a_division_by_zero():
     a = at(planar_layout(299.0), [0.0], [0.0])
     slope = -10.0 / 375.0
     expected = -slope * a["contact_point_x"][0]
-    assert np.isfinite(a["roll_centre_height_paper"][0])
-    assert a["roll_centre_height_paper"][0] == pytest.approx(expected, abs=1e-9)
+    assert np.isfinite(a["roll_centre_height_arm_lines"][0])
+    assert a["roll_centre_height_arm_lines"][0] == pytest.approx(expected, abs=1e-9)
 
 
 def test_ground_camber_adds_the_body_roll(layouts):

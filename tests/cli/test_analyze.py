@@ -15,7 +15,7 @@ PROBLEMS = examples_folder()
 
 REQUIRED = ("wheel_stroke_mm, lower_arm_angle_deg, rack_stroke_mm, toe_deg, steer_angle_deg, camber_deg, "
             "ground_camber_deg, caster_deg, kpi_deg, caster_trail_mm, scrub_radius_mm, "
-            "roll_centre_height_mm, roll_centre_height_paper_mm, camber_gain_deg_per_mm, "
+            "roll_centre_height_mm, roll_centre_height_arm_lines_mm, camber_gain_deg_per_mm, "
             "bump_steer_deg_per_mm, track_mm, side_view_ic_y_mm, side_view_ic_z_mm, spring_length_mm, "
             "lever_ratio, upper_closure_mm, tie_rod_closure_mm").split(", ")
 

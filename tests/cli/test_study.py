@@ -29,15 +29,20 @@ def study(tmp_path_factory):
 
 def test_dwbopt_at_least_matches_the_paper_on_every_figure(study):
     data = json.loads((study / "study.json").read_text())
-    ours, paper = data["metrics"]["offset (dwbopt)"], data["metrics"]["offset (paper)"]
+    fig = data["figures"]
     for key in ("max_toe_change", "camber_rms_deviation", "roll_centre_shift", "swing_arm_angle_change"):
-        assert ours[key] <= paper[key], key
-    assert all(data["at_least_as_good"].values())
-    assert ours["ground_camber_60_rack_50"] < 0
+        assert fig[key]["offset (dwbopt)"] <= fig[key]["offset (paper)"], key
+        assert fig[key]["zero offset"] == pytest.approx(0.0, abs=1e-12) or key == "max_toe_change"
+    assert data["at_least_as_good"]["offset (dwbopt)"] == {
+        "max_toe_change": True, "camber_rms_deviation": True, "roll_centre_shift": True,
+        "swing_arm_angle_change": True}
+    assert data["failures"] == []
+    assert fig["ground_camber_60_rack_50"]["offset (dwbopt)"] < 0
     # The paper's published figures of its own layout, as computed here.
-    assert paper["max_toe_change"] == pytest.approx(0.3046, abs=1e-4)
-    assert data["solve"]["status"] == "Solve_Succeeded"
-    assert data["solve"]["recheck_difference"] <= 1e-6
+    assert fig["max_toe_change"]["offset (paper)"] == pytest.approx(0.3046, abs=1e-4)
+    solve = data["solves"]["offset (dwbopt)"]
+    assert solve["status"] == "Solve_Succeeded" and solve["folder"] == "redesign"
+    assert solve["recheck_difference"] <= 1e-6
 
 
 def test_kingpin_offset_is_held_and_caster_trail_falls(study):
@@ -45,26 +50,27 @@ def test_kingpin_offset_is_held_and_caster_trail_falls(study):
     assert "lower_ball_joint: [700, 10, -100]" in text
     assert "upper_ball_joint: [635, 55, 325]" in text
     table = (study / "study.md").read_text()
-    assert "| static caster trail [mm] | 29.584 | 9.584 | 9.584 |" in table
+    assert "| static caster trail [mm] | 29.5836 | 9.5836 | 9.5836 |" in table
 
 
 def test_fig16_camber_follows_steer_angle_not_rack_stroke(study):
-    spread = json.loads((study / "study.json").read_text())["camber_spread_deg"]
-    assert spread["equal_steer"] < 0.01
-    assert spread["equal_rack"] > 0.3
+    spreads = json.loads((study / "study.json").read_text())["spreads"]
+    assert spreads["camber_at_equal_steer"] < 0.01
+    assert spreads["camber_at_equal_rack"] > 0.3
 
 
 def test_committed_study_results_follow_from_the_code(study, committed):
     fresh = json.loads((study / "study.json").read_text())
     old = json.loads((committed / "study.json").read_text())
-    assert fresh["solution"].keys() == old["solution"].keys()
-    for key, value in old["solution"].items():
-        assert fresh["solution"][key] == pytest.approx(value, abs=1e-6), key
-    for label, metrics in old["metrics"].items():
-        for key, value in metrics.items():
-            assert fresh["metrics"][label][key] == pytest.approx(value, abs=1e-6), (label, key)
+    solved, was = fresh["solves"]["offset (dwbopt)"]["solution"], old["solves"]["offset (dwbopt)"]["solution"]
+    assert solved.keys() == was.keys()
+    for key, value in was.items():
+        assert solved[key] == pytest.approx(value, abs=1e-6), key
+    for key, values in old["figures"].items():
+        for label, value in values.items():
+            assert fresh["figures"][key][label] == pytest.approx(value, abs=1e-6), (key, label)
     assert (study / "comparison.md").read_text() == (committed / "comparison.md").read_text()
-    for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png"):
+    for name in ("toe_change.png", "camber.png", "camber_vs_steer.png"):
         assert (committed / name).is_file()
 
 
@@ -80,7 +86,7 @@ def test_compare_two_layouts(tmp_path):
     assert float(cells[3]) == pytest.approx(-20.0, abs=1e-3)
     steer = next(line for line in text.splitlines() if "rack 50 mm, θ_L = 0" in line)
     assert "36.102" in steer and "28.696" in steer
-    for name in ("fig14_toe_change.png", "fig15_camber.png", "fig16_camber_vs_steer.png",
+    for name in ("toe_change.png", "camber.png", "camber_vs_steer.png",
                  "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"):
         assert (out / name).stat().st_size > 0
 

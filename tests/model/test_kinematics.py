@@ -42,7 +42,7 @@ def test_static_caster_trail_and_roll_centres_match_the_brief(offset, zero_offse
         a = analyze_points(layout, np.zeros(1), strokes=np.zeros(1))
         assert a["caster_trail"][0] == pytest.approx(trail, abs=0.05)
         assert a["roll_centre_height"][0] == pytest.approx(rc_kin, abs=0.05)
-        assert a["roll_centre_height_paper"][0] == pytest.approx(rc_paper, abs=0.05)
+        assert a["roll_centre_height_arm_lines"][0] == pytest.approx(rc_paper, abs=0.05)
 
 
 def test_design_position_is_the_input(offset):
