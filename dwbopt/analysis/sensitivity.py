@@ -28,6 +28,7 @@ from ..model import kinematics as km
 from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER
 from ..problem.grid import Grid
+from ..problem.tolerances import STACKS
 from .analyze import analyze, require_assembled
 
 
@@ -46,6 +47,16 @@ def _design_entries() -> list[int]:
     return [f.offset + i for f in CORNER.design_fields() for i in range(f.size)]
 
 
+def total_derivatives(p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX, roll: bool = False) -> ca.SX:
+    """d values / dp at the state q(p) that keeps the wheel stroke (or, with ``roll``, the roll
+    angle) and the rack: ∂v/∂p + ∂v/∂q·dq/dp, dq/dp = −(∂h/∂q)⁻¹ ∂h/∂p."""
+    exprs = characteristic_exprs(p, q, rack)
+    held = exprs["roll_angle"] if roll else km.wheel_stroke(p, q, rack)
+    state = ca.vertcat(km.loop_closures(p, q, rack), held)
+    dq_dp = -ca.solve(ca.jacobian(state, q), ca.jacobian(state, p))
+    return ca.jacobian(values, p) + ca.jacobian(values, q) @ dq_dp
+
+
 @lru_cache(maxsize=1)
 def sensitivity_function() -> ca.Function:
     """(p, q, x_rs) → (the characteristics, their total derivatives d/dp with the wheel stroke
@@ -53,11 +64,27 @@ def sensitivity_function() -> ca.Function:
     p, q, rack = km.symbols()
     exprs = characteristic_exprs(p, q, rack)
     values = ca.vertcat(*[exprs[name] for name in QUANTITY_NAMES])
-    state = ca.vertcat(km.loop_closures(p, q, rack), km.wheel_stroke(p, q, rack))
-    dq_dp = -ca.solve(ca.jacobian(state, q), ca.jacobian(state, p))
-    total = ca.jacobian(values, p) + ca.jacobian(values, q) @ dq_dp
-    return ca.Function("sensitivity", [p, q, rack], [values, total], ["p", "q", "rack"],
-                       ["values", "dvalues_dp"])
+    return ca.Function("sensitivity", [p, q, rack], [values, total_derivatives(p, q, rack, values)],
+                       ["p", "q", "rack"], ["values", "dvalues_dp"])
+
+
+def stack_function(quantities: tuple[str, ...], indices: tuple[int, ...],
+                   plus_minus: tuple[float, ...], sigma: tuple[float, ...], stack: str,
+                   roll: bool = False) -> ca.Function:
+    """(p, q, x_rs) → each quantity's linear tolerance stack at the state (the ± half-width):
+    Σ_i |∂c/∂p_i|·t_i (``worst_case``) or 3·√Σ_i (∂c/∂p_i·σ_i)² (``rss``) over the toleranced
+    parameter entries ``indices`` (t_i: ``plus_minus``, σ_i: ``sigma``)."""
+    if stack not in STACKS:
+        raise ValueError(f"stack must be one of {', '.join(STACKS)}, got {stack!r}")
+    p, q, rack = km.symbols()
+    exprs = characteristic_exprs(p, q, rack)
+    values = ca.vertcat(*[exprs[name] for name in quantities])
+    d = total_derivatives(p, q, rack, values, roll)[:, list(indices)]
+    if stack == "worst_case":
+        out = ca.mtimes(ca.fabs(d), ca.DM(plus_minus))
+    else:
+        out = 3.0 * ca.sqrt(ca.mtimes(d**2, ca.DM(sigma) ** 2))
+    return ca.Function("tolerance_stack", [p, q, rack], [out], ["p", "q", "rack"], ["stack"])
 
 
 @dataclass

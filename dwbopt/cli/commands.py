@@ -188,11 +188,23 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
         solution = solve_transcription(tr, progress=progress)
         if progress:
             print(file=sys.stderr)
+        checked = None
+        if problem.tolerances is not None:
+            from ..studies.tolerance import robustness
+
+            print("  robust design: solving it again without tolerances, and checking both by "
+                  "Monte Carlo ...", flush=True)
+            checked = robustness(problem, solution, compile=_compiling(no_compile, True))
         with output.writing() as tmp:
-            write_solution(solution, tmp, plots)
+            write_solution(solution, tmp, plots, checked)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "
           f"solver, objective {solution.objective:.4g}, closure residual "
           f"{solution.closure_residual:.2g} mm, re-check {solution.recheck_difference:.2g}")
+    if checked is not None:
+        shares = [c.within if c else None for c in (checked.robust_check, checked.nominal_check)]
+        print("  within every hard limit (Monte Carlo): " + ", ".join(
+            f"{label} {'—' if v is None else f'{100 * v:.2f} %'}"
+            for label, v in zip(("robust", "nominal"), shares, strict=True)))
     print(f"wrote {folder}/")
     if not solution.verified:
         _report_failure(path, solution)

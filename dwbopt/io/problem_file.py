@@ -28,13 +28,15 @@ from ..problem.problem import (
     Target,
     coordinate_error,
 )
+from ..problem.tolerances import Tolerances
 from . import schema
 from .layout_file import check_corner, parse_corner, read_layout, with_car
+from .tolerance_file import parse_tolerances, read_tolerances
 from .yamlio import Document, load_yaml
 
 TOP_REQUIRED = ("name", "design", "grid")
 TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description",
-                "normalise", "vehicle", "conventions", "pareto")
+                "normalise", "vehicle", "conventions", "pareto", "tolerances", "robust")
 MAX_GRID = 5000
 
 
@@ -150,6 +152,23 @@ def read_layout_reference(doc: Document, keypath: tuple, value: object):
         return read_layout(ref)
     except InputError as exc:
         raise doc.error(keypath, f"is not a valid layout file: {exc}") from None
+
+
+def _tolerances(doc: Document, value: object, start) -> Tolerances:
+    """``tolerances: FILE`` (a tolerance file) or inline, ``{distribution: …, default: …,
+    POINT: …, POINT.AXIS: …}``; ``default`` covers the start layout's own points."""
+    points = tuple(start.hardpoints)
+    if isinstance(value, str):
+        ref = resolve(doc, ("tolerances",), value)
+        try:
+            return read_tolerances(ref, points)
+        except InputError as exc:
+            raise doc.error(("tolerances",), f"is not a valid tolerance file: {exc}") from None
+    if not isinstance(value, dict):
+        raise doc.error(("tolerances",), f"expected a tolerance file or a mapping of ± mm, got "
+                        f"{schema.describe(value)}")
+    block = {k: v for k, v in value.items() if k != "distribution"}
+    return parse_tolerances(doc, ("tolerances",), block, value.get("distribution", "uniform"), points)
 
 
 def read_problem_reference(doc: Document, keypath: tuple, value: object) -> Problem:
@@ -305,11 +324,16 @@ def _read_problem(path: Path) -> Problem:
         constraints.append(Constraint(str(item["quantity"]), _selection(doc, kp, item), lo, hi))
 
     pareto = _pareto(doc, data["pareto"]) if "pareto" in data else None
+    tolerances = _tolerances(doc, data["tolerances"], start) if "tolerances" in data else None
+    if "robust" in data and tolerances is None:
+        raise doc.error(("robust",), "says how the tolerance stack is taken, and the problem "
+                        "gives no 'tolerances'")
     try:
         normalise = schema.text(doc, ("normalise",), data["normalise"]) if "normalise" in data else "sum"
         return Problem(name, start, tuple(free), Grid(strokes, racks, rolls=rolls), tuple(targets),
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
-                       str(data.get("description", "")), str(path), normalise, pareto)
+                       str(data.get("description", "")), str(path), normalise, pareto,
+                       tolerances, str(data.get("robust", "worst_case")))
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None

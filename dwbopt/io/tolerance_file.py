@@ -26,13 +26,16 @@ def parse_tolerances(doc: Document, keypath: tuple, block: object,
     block = schema.check_keys(doc, keypath, block, (), ("default", *POINT_NAMES,
                               *(f"{p}.{a}" for p in POINT_NAMES for a in AXES)))
     values: dict[str, float] = {}
+    for key, value in block.items():
+        if schema.number(doc, keypath + (key,), value) < 0:
+            raise doc.error(keypath + (key,), f"expected a tolerance ≥ 0 in mm, got {value!r}")
     if "default" in block:
-        default = schema.number(doc, keypath + ("default",), block["default"])
+        default = float(block["default"])
         values.update({f"{p}.{a}": default for p in points for a in AXES})
     for key, value in block.items():
         if key == "default":
             continue
-        v = schema.number(doc, keypath + (key,), value)
+        v = float(value)
         for name in ([f"{key}.{a}" for a in AXES] if "." not in key else [key]):
             values[name] = v
     if not isinstance(distribution, str):

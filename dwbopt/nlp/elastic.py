@@ -17,9 +17,11 @@ import numpy as np
 from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
+from ..characteristics.catalogue import BY_NAME
 from ..model.layout import Layout
 from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options
 from .limits import classify
+from .robust import row_values
 from .transcription import Transcription
 
 #: IPOPT statuses after which the elastic problem is worth solving.
@@ -56,9 +58,8 @@ class ElasticResult:
     misses: list[Miss] = field(default_factory=list)
 
 
-def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
-    """The layout closest to meeting every hard constraint of ``tr``; ``units`` per row of the
-    hard-constraint block."""
+def solve_elastic(tr: Transcription) -> ElasticResult:
+    """The layout closest to meeting every hard constraint of ``tr``."""
     first = tr.blocks["constraints.0"].start
     g = tr.nlp["g"]
     g_eq, g_c = g[:first], g[first:]
@@ -95,13 +96,10 @@ def solve_elastic(tr: Transcription, units: list[str]) -> ElasticResult:
                            float(sol["f"]), layout, reanalysis)
     if reanalysis.failures:
         return result
-    rows = iter(range(n_c))
-    for c in problem.constraints:
-        for j in c.selection.indices(problem.grid):
-            r = next(rows)
-            value = float(reanalysis[c.quantity][j])
-            state, side = classify(value, c.lower, c.upper, 0.0, 0.0, 1.0)  # the limits' own rule
-            if state == "violated":
-                limit = c.lower if side == "min" else c.upper
-                result.misses.append(Miss(tr.rows[first + r].label, side, limit, value, units[r]))
+    for r, row in enumerate(row_values(problem, layout.params(), reanalysis.q, reanalysis.values)):
+        state, side = classify(row.value, row.side.lower, row.side.upper, 0.0, 0.0, 1.0)  # the limits' rule
+        if state == "violated":
+            limit = row.side.lower if side == "min" else row.side.upper
+            result.misses.append(Miss(tr.rows[first + r].label, side, limit, row.value,
+                                      BY_NAME[row.side.quantity].unit_text))
     return result

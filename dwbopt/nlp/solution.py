@@ -24,6 +24,7 @@ from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, ranked
+from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import ROW, Transcription
 
@@ -61,6 +62,7 @@ class Solution:
     limits: list[Limit] = field(default_factory=list)   # bounds, then constraint rows
     binding: list[Binding] = field(default_factory=list)
     elastic: ElasticResult | None = None   # the closest layout, when no layout is feasible
+    constraint_rows: list[RowValue] = field(default_factory=list)   # in the order of g
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -159,12 +161,12 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                       int(stats.get("iter_count", -1)), solver_seconds,
                       time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
                       nlp_values, closure, diff, reanalysis, lam_x, lam_g)
+    states = reanalysis.q if not reanalysis.failures else tr.split(x)[1]
+    result.constraint_rows = row_values(problem, params, states, result.values)
     result.limits = limits(result)
     result.binding = binding(result, g)
     if elastic and not result.success and status in INFEASIBLE and problem.constraints:
-        units = [BY_NAME[c.quantity].unit_text for c in problem.constraints
-                 for _ in c.selection.indices(problem.grid)]
-        result.elastic = solve_elastic(tr, units)
+        result.elastic = solve_elastic(tr)
     if not result.verified:  # the file must not call the last iterate a solution
         result.layout = layout.replace(
             description=f"not a solution: dwbopt's last iterate for {origin} ({result.message})")
@@ -172,18 +174,17 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
 
 
 def limits(solution: Solution) -> list[Limit]:
-    """Every packaging bound and hard-constraint point, classified (:mod:`.limits`)."""
+    """Every packaging bound and hard-constraint row, classified (:mod:`.limits`); a robust
+    row by its value at the tolerance stack."""
     tr, problem = solution.transcription, solution.problem
-    f, values = solution.objective, solution.values
+    f = solution.objective
     out = [limit(b.name, "bound", solution.x[j], b.lower, b.upper, solution.lam_x[j], f, "mm")
            for j, b in enumerate(problem.free)]
-    for i, c in enumerate(problem.constraints):
-        block = tr.blocks[f"constraints.{i}"]
-        unit = BY_NAME[c.quantity].unit_text
-        for row, j in zip(range(block.start, block.stop), c.selection.indices(problem.grid),
-                          strict=True):
-            out.append(limit(tr.rows[row].label, "constraint", values[c.quantity][j], c.lower,
-                             c.upper, solution.lam_g[row], f, unit))
+    first = tr.blocks["constraints.0"].start if problem.constraints else 0
+    for k, r in enumerate(solution.constraint_rows):
+        unit = BY_NAME[r.side.quantity].unit_text
+        out.append(limit(tr.rows[first + k].label, "constraint", r.value, r.side.lower,
+                         r.side.upper, solution.lam_g[first + k], f, unit))
     return out
 
 

@@ -29,6 +29,7 @@ from ..model import kinematics as km
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
 from .compiled import compiled
+from .robust import robust_exprs, tolerance_key
 from .transcription import (
     RowLayout,
     Transcription,
@@ -116,6 +117,7 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
         g_parts += [km.loop_closures(p_mirror, q[3:], rack), theirs["wheel_stroke"] - position]
         exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
+    exprs = robust_exprs(problem, constrained, p, q[:3], rack, exprs)
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     f = ca.SX(0)
     for k, name in enumerate(targets):
@@ -165,7 +167,8 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
         if compile:
             free = ",".join(f.name for f in problem.free)
             settings = f"{problem.start.side}|{problem.start.conventions}" if mirror else ""
-            point = compiled(point, f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}")
+            point = compiled(point, f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}"
+                                    f"|{tolerance_key(problem)}")
         fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
@@ -266,4 +269,5 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
-                         derivatives=derivatives, axle_values=axle_values)
+                         derivatives=derivatives, axle_values=axle_values,
+                         constrained=layout.constrained)

@@ -28,7 +28,7 @@ row per axle point), then ``constraints.K`` (one row per selected point of hard 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import casadi as ca
@@ -43,6 +43,7 @@ from ..errors import GeometryError
 from ..model import kinematics as km
 from ..model.parameters import CORNER
 from ..problem.problem import LayoutReference, Problem
+from .robust import robust_exprs, sides
 
 #: Half-width (rad) of the box kept around each initial state angle: wide enough for the
 #: design to move (about 29°), narrow enough to keep the assembly branch.
@@ -114,6 +115,7 @@ class Transcription:
     p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
+    constrained: list[tuple[int, int, str]] = field(default_factory=list)   # RowLayout's
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as 3 × N) — the design corner's states."""
@@ -249,7 +251,8 @@ class RowLayout:
     blocks: dict[str, slice]
     lbg: np.ndarray
     ubg: np.ndarray
-    constrained: list[tuple[int, int, str]]   # (row, grid point, quantity) of every constraint row
+    constrained: list[tuple[int, int, str]]   # (row, grid point, key) of every constraint row
+    #                                           (the key: :class:`.robust.ConstraintSide`)
 
 
 LOOPS = (("kingpin_loop", "closure", "kingpin loop"), ("tie_rod_loop", "closure", "tie-rod loop"),
@@ -274,10 +277,12 @@ def row_layout(problem: Problem) -> RowLayout:
     for i, c in enumerate(problem.constraints):
         start = len(rows)
         for j in c.selection.indices(grid):
-            constrained.append((len(rows), int(j), c.quantity))
-            rows.append(ConstraintRow("characteristic", f"{c.quantity} at {grid.label(int(j))}"))
-            lbg.append(-np.inf if c.lower is None else c.lower)
-            ubg.append(np.inf if c.upper is None else c.upper)
+            for side in sides(problem, c):
+                constrained.append((len(rows), int(j), side.key))
+                what = c.quantity + {1: " + tolerance stack", -1: " − tolerance stack"}.get(side.sign, "")
+                rows.append(ConstraintRow("characteristic", f"{what} at {grid.label(int(j))}"))
+                lbg.append(-np.inf if side.lower is None else side.lower)
+                ubg.append(np.inf if side.upper is None else side.upper)
         blocks[f"constraints.{i}"] = slice(start, len(rows))
     return RowLayout(rows, blocks, np.array(lbg), np.array(ubg), constrained)
 
@@ -297,10 +302,15 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     axle = problem.axle_points
     where = {int(j): k for k, j in enumerate(axle)}
 
-    def value(quantity: str, j: int) -> ca.MX:
-        if quantity in AXLE_ROW:
-            return axle_out[AXLE_ROW[quantity], where[j]]
-        return out[ROW[quantity], j]
+    q = ca.reshape(x[n_free:n_free + 3 * n], 3, n)
+
+    def value(key: str, j: int) -> ca.MX:
+        if key in AXLE_ROW:
+            return axle_out[AXLE_ROW[key], where[j]]
+        if key[-1] in "+-":   # a robust row: the value ± its tolerance stack
+            return robust_exprs(problem, (key,), p, q[:, j], grid.point_racks[j],
+                                {key.rstrip("+-"): out[ROW[key.rstrip("+-")], j]})[key]
+        return out[ROW[key], j]
 
     def position(outputs: ca.MX, j: int, column: int) -> ca.MX:
         if j >= grid.block_size:
@@ -334,4 +344,4 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
     values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
-                         values, params, axle_values=axle_values)
+                         values, params, axle_values=axle_values, constrained=layout.constrained)

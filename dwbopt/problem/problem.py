@@ -24,6 +24,7 @@ from ..model.checks import check_linkage
 from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER, POINT_NAMES
 from .grid import Grid, SelectionError
+from .tolerances import STACKS, Tolerances
 
 #: How a target's squared deviations are summed over its points (see Target).
 NORMALISE = ("sum", "mean")
@@ -242,6 +243,9 @@ class Problem:
     source: str = ""    # the problem file, if it came from one
     normalise: str = "sum"   # the targets' default: "sum" or "mean" (see Target)
     pareto: Pareto | None = None
+    #: With tolerances, every hard constraint holds at its linear tolerance stack (``robust``).
+    tolerances: Tolerances | None = None
+    robust: str = "worst_case"
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
@@ -265,9 +269,37 @@ class Problem:
             raise ProblemError((), "has neither targets nor constraints; nothing to design for")
         if self.pareto is not None:
             self._check_pareto(self.pareto)
+        self._check_robust()
         self._check_solver()
 
     # -- validation: every fault a ProblemError naming the field as a problem file would ----
+
+    def _check_robust(self) -> None:
+        if self.robust not in STACKS:
+            raise ProblemError(("robust",), f"'{self.robust}' is not one of {', '.join(STACKS)}")
+        if self.tolerances is None:
+            return
+        if not self.constraints:
+            raise ProblemError(("tolerances",), "a robust design holds hard constraints at their "
+                               "tolerance stack, and the problem has no constraints")
+        for i, c in enumerate(self.constraints):
+            # Each side of the car is built to its own tolerances: an axle quantity's stack
+            # would need both corners' deviations, which the robust rows do not model.
+            if c.quantity in AXLE_QUANTITY_NAMES:
+                raise ProblemError(("constraints", i, "quantity"), f"'{c.quantity}' is an axle "
+                                   "quantity; robust constraints are on corner quantities")
+            if np.any(c.selection.indices(self.grid) >= self.grid.block_size):
+                raise ProblemError(("constraints", i), "selects roll points; robust constraints "
+                                   "are at stroke × rack points (give stroke or rack)")
+        missing = [n for n in self.tolerances.names if n.split(".")[0] not in self.start.hardpoints]
+        if missing:
+            raise ProblemError(("tolerances", missing[0]), f"the layout has no "
+                               f"{missing[0].split('.')[0]}")
+
+    @property
+    def robust_rows(self) -> bool:
+        """Whether the hard constraints hold at their tolerance stacks."""
+        return self.tolerances is not None
 
     def _check_start(self) -> None:
         try:

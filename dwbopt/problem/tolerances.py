@@ -17,6 +17,9 @@ from ..errors import ProblemError
 from ..model.parameters import AXES, CORNER, POINT_NAMES
 
 DISTRIBUTIONS = ("uniform", "normal")
+#: How a robust constraint takes the tolerance stack: the linear worst case over the tolerance
+#: box, Σ|∂c/∂p_i|·t_i, or three standard deviations of the linear stack, 3·√Σ(∂c/∂p_i·σ_i)².
+STACKS = ("worst_case", "rss")
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,6 +16,7 @@ from ..io.layout_file import layout_yaml
 from ..model.axle import axle_of
 from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
 from ..nlp.solution import RECHECK_TOL, Solution
+from ..studies.tolerance import Robustness
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 
@@ -26,8 +27,10 @@ def _unit(quantity: str) -> str:
     return BY_NAME[quantity].unit_text
 
 
-def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> Document:
-    """The solve report; ``start_values`` are the start layout's values on the grid."""
+def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
+                   robustness: Robustness | None = None) -> Document:
+    """The solve report; ``start_values`` are the start layout's values on the grid;
+    ``robustness``: a robust solve's check (:func:`dwbopt.studies.tolerance.robustness`)."""
     tr = solution.transcription
     problem = tr.problem
     grid = problem.grid
@@ -98,16 +101,9 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
                            Paragraph("Requested versus achieved at each point:"), points]
 
     if problem.constraints:
-        hard = Table([Column("quantity"), Column("grid point"), Column("min", numeric=True),
-                      Column("max", numeric=True), Column("achieved", numeric=True),
-                      Column("start", numeric=True), Column("status")])
-        for i, c in enumerate(problem.constraints):
-            for j, lim in zip(c.selection.indices(grid), solution.constraint_limits(i), strict=True):
-                hard.add(c.quantity, grid.short_label(j), "" if c.lower is None else f"{c.lower:g}",
-                         "" if c.upper is None else f"{c.upper:g}", f"{lim.value:.6f}",
-                         f"{start_values[c.quantity][j]:.4f}",
-                         "**violated**" if lim.state == "violated" else lim.state)
-        doc.section("Hard constraints").blocks.append(hard)
+        doc.section("Hard constraints").blocks += _constraints(solution, start_values)
+    if robustness is not None:
+        _robust_section(doc, solution, robustness)
 
     if solution.elastic is not None:
         _elastic_section(doc, solution)
@@ -124,6 +120,71 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray]) -> D
         binds.blocks.append(Paragraph("Nothing: no free coordinate at a bound, no hard constraint "
                                       "active."))
     return doc
+
+
+def _constraints(solution: Solution, start_values: dict[str, np.ndarray]) -> list:
+    """The hard-constraint table: a row per constraint row of g (with tolerances, the nominal
+    value, its stack and the worst case the limit holds)."""
+    problem, grid = solution.problem, solution.problem.grid
+    robust = problem.tolerances is not None
+    first = len(problem.free)
+    cols = [Column("quantity"), Column("grid point"), Column("min", numeric=True),
+            Column("max", numeric=True), Column("achieved", numeric=True)]
+    if robust:
+        cols += [Column("stack ±", numeric=True), Column("worst case", numeric=True)]
+    hard = Table(cols + [Column("start", numeric=True), Column("status")])
+    for k, r in enumerate(solution.constraint_rows):
+        lim = solution.limits[first + k]
+        low, high = r.side.lower, r.side.upper
+        cells = [r.side.quantity, grid.short_label(r.point), "" if low is None else f"{low:g}",
+                 "" if high is None else f"{high:g}", f"{r.nominal:.6f}"]
+        if robust:
+            cells += [f"{r.stack:.6f}", f"{r.value:.6f}"]
+        hard.add(*cells, f"{start_values[r.side.quantity][r.point]:.4f}",
+                 "**violated**" if lim.state == "violated" else lim.state)
+    blocks = [hard]
+    if robust:
+        how = ("the linear worst case over the tolerance box, Σ|∂c/∂p_i|·t_i"
+               if problem.robust == "worst_case" else
+               "three standard deviations of the linear stack, 3·√Σ(∂c/∂p_i·σ_i)²")
+        tol = problem.tolerances
+        blocks.insert(0, Paragraph(
+            f"Robust design: each limit holds at the value minus (min) or plus (max) its "
+            f"tolerance stack, {how}, from the exact sensitivities through the loop closures "
+            f"({len(tol.names)} coordinates toleranced, {tol.distribution}, ± "
+            f"{min(tol.plus_minus):g} to {max(tol.plus_minus):g} mm)."))
+    return blocks
+
+
+def _robust_section(doc: Document, solution: Solution, robustness: Robustness) -> None:
+    problem, nominal = solution.problem, robustness.nominal
+    checks = [("robust solution (this one)", solution, robustness.robust_check),
+              ("nominal solution (the same problem without tolerances)", nominal,
+               robustness.nominal_check)]
+    table = Table([Column("layout"), Column("objective", numeric=True),
+                   Column("within every hard limit", numeric=True)]
+                  + [Column(f"within constraints.{i} ({c.quantity})", numeric=True)
+                     for i, c in enumerate(problem.constraints)]
+                  + [Column("cannot assemble", numeric=True)])
+    for label, s, check in checks:
+        if check is None:
+            table.add(label, f"{s.objective:.6g}", f"not solved: {s.message}",
+                      *([""] * (len(problem.constraints) + 1)))
+            continue
+        table.add(label, f"{s.objective:.6g}", f"{100 * check.within:.2f} %",
+                  *(f"{100 * v:.2f} %" for v in check.per_constraint), f"{100 * check.failed:.2f} %")
+    n = robustness.robust_check.samples if robustness.robust_check else 0
+    section = doc.section("Monte Carlo check")
+    section.blocks += [Paragraph(
+        f"{n:,} corners sampled within the tolerances (seed {robustness.robust_check.seed if n else 0}"
+        "), each evaluated in closed form at every constrained grid point; a sample counts as "
+        "within a limit only where it assembles. The same samples for both layouts."), table]
+    if nominal.verified:
+        moved = [f"{f.name} {nominal.x[j]:.4f} → {solution.x[j]:.4f} mm"
+                 for j, f in enumerate(problem.free) if abs(nominal.x[j] - solution.x[j]) > 1e-4]
+        if moved:
+            section.blocks.append(Paragraph("From the nominal to the robust solution: "
+                                            + "; ".join(moved) + "."))
 
 
 def _normalise_text(problem) -> str:
@@ -176,9 +237,10 @@ def solution_header(solution: Solution) -> str:
             "see report.md\n")
 
 
-def write_solution(solution: Solution, folder: Path, plots_too: bool = True) -> None:
+def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
+                   robustness: Robustness | None = None) -> None:
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder); the
-    figures unless ``plots_too`` is false."""
+    figures unless ``plots_too`` is false; a robust solve's check with ``robustness``."""
     problem = solution.problem
     start = analyze_with_axle(problem.start, problem.grid, bool(problem.axle_points.size))
     solved = solution.reanalysis
@@ -191,7 +253,7 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True) -> 
     if not solved.failures:
         tables.write_csv(folder / "characteristics.csv", solved.values)
     tables.write_csv(folder / "start_characteristics.csv", start.values)
-    doc = solve_document(solution, start.values)
+    doc = solve_document(solution, start.values, robustness)
     (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
         _figures(solution, start, folder)

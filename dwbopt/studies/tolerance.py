@@ -27,7 +27,9 @@ from ..analysis.sensitivity import sensitivity
 from ..model import kinematics as km
 from ..model.layout import Layout
 from ..nlp.compiled import compiled, wanted
+from ..nlp.solution import Solution, solve
 from ..problem.grid import Grid
+from ..problem.problem import Problem
 from ..problem.tolerances import Tolerances
 from .engine import run_tasks
 
@@ -109,21 +111,30 @@ class ToleranceStudy:
 
 def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[str, ...],
                  n: int, seed: int, compile: bool, workers: int | None, scheduler: str | None,
-                 nominal_q: np.ndarray) -> np.ndarray:
+                 nominal_q: np.ndarray, points: np.ndarray | None = None) -> np.ndarray:
+    """Samples × states × (quantities + 2) at the grid's points (or at ``points`` of it;
+    ``nominal_q`` at the same states)."""
     deltas = tol.sample(n, seed)
-    shared = (layout.params(), tol.indices, nominal_q[0] * layout.sign, grid.point_racks,
-              grid.point_strokes, quantities, compile)
-    if n * grid.size <= SPLIT_ABOVE and workers is None and scheduler is None:
+    points = np.arange(grid.size) if points is None else np.asarray(points, dtype=int)
+    shared = (layout.params(), tol.indices, nominal_q[0] * layout.sign, grid.point_racks[points],
+              grid.point_strokes[points], quantities, compile)
+    if n * len(points) <= SPLIT_ABOVE and workers is None and scheduler is None:
         return evaluate_samples(shared, deltas)
-    chunks = np.array_split(deltas, max(1, min(64, n * grid.size // 200_000)))
+    chunks = np.array_split(deltas, max(1, min(64, n * len(points) // 200_000)))
     run = run_tasks(evaluate_samples, chunks, shared=shared, workers=workers, scheduler=scheduler,
                     label="samples", progress=None)
     return np.concatenate(run.results, axis=0)
 
 
-def _statistics(raw: np.ndarray, k: int):
+def _assembled(raw: np.ndarray, k: int) -> np.ndarray:
+    """Samples × states: whether each sample-state assembles (loops close, stroke reached)."""
     values, error, reach = raw[..., :k], raw[..., k], raw[..., k + 1]
-    ok = (np.abs(error) < STROKE_TOL) & (reach <= 1.0) & np.all(np.isfinite(values), axis=-1)
+    return (np.abs(error) < STROKE_TOL) & (reach <= 1.0) & np.all(np.isfinite(values), axis=-1)
+
+
+def _statistics(raw: np.ndarray, k: int):
+    values = raw[..., :k]
+    ok = _assembled(raw, k)
     masked = np.where(ok[..., None], values, np.nan)
     mean = np.nanmean(masked, axis=0).T
     std = np.nanstd(masked, axis=0, ddof=1).T
@@ -166,3 +177,66 @@ def tolerance_study(layout: Layout, grid: Grid, tol: Tolerances, samples: int = 
         checks.append((scale, s_std[:, 0] / np.where(rss[:, 0] > 0, scale * rss[:, 0], np.nan)))
     return ToleranceStudy(layout, grid, tol, quantities, sens.values, worst, rss, contributions,
                           samples, seed, mean, std, quantiles, failed, seconds, checks)
+
+
+@dataclass
+class LimitCheck:
+    """A Monte Carlo of a layout against a problem's hard limits under its tolerances."""
+
+    samples: int
+    seed: int
+    within: float                 # share of samples within every hard limit (and assembled)
+    per_constraint: list[float]   # share within each constraint, at all its points
+    failed: float                 # share of samples that cannot assemble at some state
+
+
+def limit_check(layout: Layout, problem: Problem, tol: Tolerances, samples: int = 10_000,
+                seed: int = 0, compile: bool | None = None) -> LimitCheck:
+    """Sample layouts around ``layout`` within ``tol``, evaluate every hard constraint of
+    ``problem`` at its grid points through the compiled forward path, and count the samples
+    that keep every limit (with round-off slack of 1e-9)."""
+    compile = wanted() if compile is None else compile
+    grid = problem.grid
+    indices = [c.selection.indices(grid) for c in problem.constraints]
+    points = np.unique(np.concatenate(indices)) if indices else np.zeros(0, int)
+    quantities = tuple(dict.fromkeys(c.quantity for c in problem.constraints))
+    nominal = analyze(layout, grid)
+    require_assembled(nominal)
+    raw = _monte_carlo(layout, grid, tol, quantities, samples, seed, compile, None, None,
+                       nominal.q[:, points], points)
+    assembled = np.all(_assembled(raw, len(quantities)), axis=1)
+    where = {int(j): i for i, j in enumerate(points)}
+    per = []
+    all_ok = assembled.copy()
+    for c, idx in zip(problem.constraints, indices, strict=True):
+        v = raw[:, [where[int(j)] for j in idx], quantities.index(c.quantity)]
+        ok = assembled.copy()
+        if c.lower is not None:
+            ok &= np.all(v >= c.lower - 1e-9, axis=1)
+        if c.upper is not None:
+            ok &= np.all(v <= c.upper + 1e-9, axis=1)
+        per.append(float(ok.mean()))
+        all_ok &= ok
+    return LimitCheck(samples, seed, float(all_ok.mean()), per, float(1.0 - assembled.mean()))
+
+
+@dataclass
+class Robustness:
+    """A robust solve checked: the same problem solved without tolerances, and both
+    solutions' Monte Carlo against the hard limits."""
+
+    nominal: Solution              # the problem solved without its tolerances
+    robust_check: LimitCheck       # the robust solution's Monte Carlo
+    nominal_check: LimitCheck | None   # the nominal solution's (None: it did not solve)
+
+
+def robustness(problem: Problem, solution: Solution, samples: int = 10_000, seed: int = 0,
+               compile: bool | None = None) -> Robustness:
+    """Check a robust ``solution`` of ``problem``: solve the problem again without its
+    tolerances, and count for both solutions the Monte Carlo samples within every hard limit
+    (the same samples for both)."""
+    tol = problem.tolerances
+    nominal = solve(problem.replace(tolerances=None), compile=bool(compile))
+    checks = [limit_check(s.layout, problem, tol, samples, seed, compile) if s.verified else None
+              for s in (solution, nominal)]
+    return Robustness(nominal, *checks)
