@@ -33,8 +33,9 @@ from ..problem.problem import Problem
 from ..problem.tolerances import Tolerances
 from .engine import run_tasks
 
-#: Newton steps from the nominal arm angle: the stroke error falls from ~t to ~t⁸/r⁷.
-NEWTON = 4
+#: Newton steps from the nominal arm angle: the stroke error falls from ~t to ~t⁸/r⁷ (the
+#: shipped study's statistics are the same with 4 steps, up to tolerances scaled ×100).
+NEWTON = 3
 #: A sample-state whose stroke is off by more than this (mm) did not converge.
 STROKE_TOL = 1e-7
 #: Above this many sample-states, the Monte Carlo is split across Dask workers.
@@ -74,14 +75,27 @@ def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
     toleranced coordinates), as one mapped call (a Dask task, or local)."""
     base, indices, theta0, racks, strokes, quantities, compile = shared
     n_samples, n_states = len(deltas), len(strokes)
-    params = np.repeat(base[:, None], n_samples, axis=1)
-    params[indices, :] += deltas.T
-    # A sample's states share its parameters (not repeated per state); samples on two threads.
+    # One sample: its deviations scattered into the layout's parameters, its states sharing
+    # them; the states' data are constants of the function, not inputs repeated per sample.
+    delta = ca.MX.sym("delta", len(indices))
+    scatter = np.zeros((len(base), len(indices)))
+    scatter[indices, np.arange(len(indices))] = 1.0
+    p = ca.DM(base) + ca.mtimes(ca.DM(ca.sparsify(ca.DM(scatter))), delta)
     states = sample_function(quantities, compile).map("states", "serial", n_states, [0], [])
-    fn = states.map(n_samples, "thread", 2)
-    out = np.asarray(fn(params, np.tile(theta0, n_samples)[None, :],
-                        np.tile(racks, n_samples)[None, :], np.tile(strokes, n_samples)[None, :]))
-    return out.T.reshape(n_samples, n_states, -1)
+    one = ca.Function("sample", [delta], [states(p, ca.DM(theta0).T, ca.DM(racks).T,
+                                                 ca.DM(strokes).T)])
+    fn = one.map(n_samples, "thread", 2)
+    # Evaluated on numpy's own memory: converting 10⁶ values to and from CasADi's matrices
+    # costs more than the kinematics.
+    arg = np.ascontiguousarray(deltas, dtype=float).ravel()
+    out = np.empty(n_samples * n_states * (len(quantities) + 2))
+    buffer, evaluate = fn.buffer()
+    buffer.set_arg(0, memoryview(arg))
+    buffer.set_res(0, memoryview(out))
+    evaluate()
+    if buffer.ret() != 0:
+        raise RuntimeError("the Monte Carlo evaluation failed")
+    return out.reshape(n_samples, n_states, -1)
 
 
 @dataclass
