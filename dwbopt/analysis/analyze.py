@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..characteristics.catalogue import QUANTITY_NAMES, available
+from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POINT_GROUPS, available
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
@@ -115,12 +115,32 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
     return theta, converged
 
 
+#: Why a state fails when the rocker's or the drop link's loop cannot close.
+LINK_FAILURES = {
+    "rocker": "the pushrod cannot reach the rocker (rocker loop |rod_outboard − rod_inboard| = "
+              "rod length)",
+    "anti_roll_bar": "the drop link cannot reach the anti-roll bar lever (drop-link loop "
+                     "|droplink_end − arb_lever| = drop-link length)",
+}
+
+
 def _loop_failure(reach: np.ndarray) -> str | None:
     if abs(reach[0]) > 1:
         return "the upper arm cannot reach the lower ball joint (kingpin loop |B_U − B_L| = L)"
     if abs(reach[1]) > 1:
         return "the tie rod cannot reach the rack end (tie-rod loop |K − S_B| = l_T)"
     return None
+
+
+def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
+    """Remove what ``layout`` cannot give: quantities it lacks the points or data for, and the
+    moving points of optional groups it leaves out (their stand-ins are no one's)."""
+    for name in set(QUANTITY_NAMES) - set(available(layout)):
+        del values[name]
+    for point, group in STATE_POINT_GROUPS.items():
+        if not layout.has(group):
+            for axis in "xyz":
+                values.pop(f"{point}_{axis}", None)
 
 
 def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
@@ -131,8 +151,7 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     rack = np.asarray(rack, dtype=float)
     if rack.size == 0:
         values = evaluate(params, np.zeros((3, 0)), rack)
-        for name in set(QUANTITY_NAMES) - set(available(layout)):
-            del values[name]
+        _drop_absent(layout, values)
         return Analysis(layout, values, np.zeros((3, 0)), rack, [], np.zeros(0, dtype=bool))
     if strokes is not None:
         strokes = np.asarray(strokes, dtype=float)
@@ -143,7 +162,7 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     q, reach, _, _ = _closed_form(params, theta, rack)
     open_loop = np.any(np.abs(reach) > 1, axis=0)
     ok = converged & ~open_loop
-    failures: list[Failure] = []
+    failed: dict[int, Failure] = {}
     bad = np.flatnonzero(~ok)
     if bad.size:
         # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise
@@ -158,12 +177,26 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
                     on_the_way = _loop_failure(reach[:, i])
                     reason = "the wheel cannot reach this stroke " + (
                         f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
-            failures.append(Failure(None if strokes is None else float(strokes[i]),
-                                    None if arm_angles_deg is None else float(arm_angles_deg[i]),
-                                    float(rack[i]), reason))
+            failed[int(i)] = Failure(None if strokes is None else float(strokes[i]),
+                                     None if arm_angles_deg is None else float(arm_angles_deg[i]),
+                                     float(rack[i]), reason)
     values = evaluate(params, q[:, ok], rack[ok])
-    for name in set(QUANTITY_NAMES) - set(available(layout)):
-        del values[name]
+    # The rocker's and the drop link's loops, where the layout has them: closed form too.
+    open_link = np.zeros(int(ok.sum()), dtype=bool)
+    for group, key in LOOP_REACHES.items():
+        if layout.has(group):
+            reach = np.abs(values[key]) > 1
+            for k in np.flatnonzero(reach & ~open_link):
+                i = int(np.flatnonzero(ok)[k])
+                failed[i] = Failure(None if strokes is None else float(strokes[i]),
+                                    None if arm_angles_deg is None else float(arm_angles_deg[i]),
+                                    float(rack[i]), LINK_FAILURES[group])
+            open_link |= reach
+    if open_link.any():
+        ok[np.flatnonzero(ok)[open_link]] = False
+        values = {k: v[~open_link] for k, v in values.items()}
+    failures = [failed[i] for i in sorted(failed)]      # in state order, as ``ok``
+    _drop_absent(layout, values)
     return Analysis(layout, values, q[:, ok], rack[ok], failures, ok)
 
 
@@ -187,6 +220,15 @@ def analyze(layout: Layout, grid: Grid) -> Analysis:
 ROLL_TOL = 1e-10      # deg: the roll each wheel's stroke is solved to
 
 
+def roll_rate(layout: Layout, a: Analysis, z_ground: float) -> np.ndarray:
+    """d roll_angle / ds at each state of ``a``, from the exact contact-point rates (deg per
+    mm of stroke); ``z_ground``: the design contact point's height."""
+    x = a["contact_point_x"] * layout.sign
+    z = a["contact_point_z"] - z_ground
+    dx, dz = a["contact_x_rate"] * layout.sign, a["contact_z_rate"]
+    return np.degrees((dz * x - z * dx) / (x**2 + z**2))
+
+
 def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> Analysis:
     """The states whose contact point lies on the ground line rolled by ``roll_deg`` towards
     the corner (its ``roll_angle``): Newton on the wheel stroke with the exact slope of the
@@ -206,11 +248,7 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
         err = a["roll_angle"] - target[active]
         if np.all(np.abs(err) < ROLL_TOL):
             break
-        # d roll_angle / ds from the exact contact-point rates (deg per mm of stroke).
-        x = a["contact_point_x"] * layout.sign
-        z = a["contact_point_z"] - z_ground
-        dx, dz = a["contact_x_rate"] * layout.sign, a["contact_z_rate"]
-        slope = np.degrees((dz * x - z * dx) / (x**2 + z**2))
+        slope = roll_rate(layout, a, z_ground)
         strokes[active] = strokes[active] - np.clip(err / slope, -20.0, 20.0)
     else:
         for k in active[np.abs(err) >= ROLL_TOL]:

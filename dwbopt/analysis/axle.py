@@ -23,7 +23,7 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, available_axle
 from ..model.axle import Axle, axle_of
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls
+from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls, roll_rate
 
 
 @lru_cache(maxsize=1)
@@ -141,6 +141,8 @@ def _opposite(failure: Failure) -> Failure:
 ROLL_COLUMNS = ("roll", "stroke_left", "stroke_right", "ground_camber_left", "ground_camber_right",
                 "steer_angle_left", "steer_angle_right", "roll_centre_x", "roll_centre_height",
                 "roll_camber", "roll_steer")
+#: With an anti-roll bar on both corners, also the bar's twist and its rate per degree of roll.
+BAR_ROLL_COLUMNS = ("arb_twist", "arb_twist_per_roll")
 
 
 @dataclass
@@ -192,4 +194,20 @@ def roll_axle(axle: Axle, roll_deg: np.ndarray) -> AxleRoll:
         "roll_camber": np.where(outer, right["roll_camber"], left["roll_camber"]),
         "roll_steer": np.where(outer, right["roll_steer"], left["roll_steer"]),
     }
+    if axle.left.has("anti_roll_bar") and axle.right.has("anti_roll_bar"):
+        values |= _bar_in_roll(axle, left, right, z_g)
     return AxleRoll(axle, values)
+
+
+def _bar_in_roll(axle: Axle, left: Analysis, right: Analysis, z_ground: float) -> dict:
+    """The anti-roll bar's twist, left lever minus right lever about the left corner's bar
+    axis, and its exact rate per degree of roll (each lever's d angle/ds over its wheel's
+    d roll/ds; the left wheel rolls by −φ)."""
+    def axis(layout: Layout) -> np.ndarray:
+        d = layout.hardpoints["arb_axis_b"] - layout.hardpoints["arb_axis_a"]
+        return d / np.linalg.norm(d)
+    same = float(axis(axle.left) @ axis(axle.right))   # ±1 for one bar
+    twist = left["arb_lever_angle"] - same * right["arb_lever_angle"]
+    rate_left = left["arb_ratio"] / roll_rate(axle.left, left, z_ground)
+    rate_right = right["arb_ratio"] / roll_rate(axle.right, right, z_ground)
+    return {"arb_twist": twist, "arb_twist_per_roll": -rate_left - same * rate_right}

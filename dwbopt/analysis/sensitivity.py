@@ -32,19 +32,26 @@ from ..problem.tolerances import STACKS
 from .analyze import analyze, require_assembled
 
 
-def parameter_names() -> list[str]:
-    """Every design entry of the parameter vector: ``point.axis`` and the wheel data."""
-    return [f"{f.name}.{a}" if f.size == 3 else f.name for f in CORNER.design_fields()
+def _design_fields(layout: Layout | None = None):
+    """The hardpoints (those ``layout`` gives, when named) and the wheel data."""
+    return [f for f in CORNER.design_fields()
+            if layout is None or f.kind != "point" or f.name in layout.hardpoints]
+
+
+def parameter_names(layout: Layout | None = None) -> list[str]:
+    """Every design entry of the parameter vector: ``point.axis`` and the wheel data (of the
+    points ``layout`` gives, when named)."""
+    return [f"{f.name}.{a}" if f.size == 3 else f.name for f in _design_fields(layout)
             for a in (AXES if f.size == 3 else ("",))]
 
 
-def parameter_units() -> list[str]:
+def parameter_units(layout: Layout | None = None) -> list[str]:
     """The unit each sensitivity is "per": mm for lengths, deg for the static angles."""
-    return ["deg" if f.unit == "rad" else "mm" for f in CORNER.design_fields() for _ in range(f.size)]
+    return ["deg" if f.unit == "rad" else "mm" for f in _design_fields(layout) for _ in range(f.size)]
 
 
-def _design_entries() -> list[int]:
-    return [f.offset + i for f in CORNER.design_fields() for i in range(f.size)]
+def _design_entries(layout: Layout | None = None) -> list[int]:
+    return [f.offset + i for f in _design_fields(layout) for i in range(f.size)]
 
 
 def total_derivatives(p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX, roll: bool = False) -> ca.SX:
@@ -121,12 +128,13 @@ def sensitivity(layout: Layout, grid: Grid | None = None,
     rows = [QUANTITY_NAMES.index(n) for n in names]
     f = sensitivity_function()
     values = np.empty((len(names), grid.size))
-    entries = _design_entries()
+    entries = _design_entries(layout)
     d = np.empty((len(names), grid.size, len(entries)))
-    per_degree = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units()])
+    per_degree = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units(layout)])
     params = layout.params()
     for i in range(grid.size):
         v, dv = f(params, analysis.q[:, i], analysis.rack[i])
         values[:, i] = np.asarray(v).ravel()[rows]
         d[:, i, :] = np.asarray(dv)[rows][:, entries] * per_degree
-    return Sensitivity(layout, grid, names, parameter_names(), parameter_units(), values, d)
+    return Sensitivity(layout, grid, names, parameter_names(layout), parameter_units(layout),
+                       values, d)

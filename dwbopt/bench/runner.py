@@ -364,7 +364,7 @@ def bench_tolerance(samples: int) -> dict:
     from ..studies.tolerance import tolerance_study
 
     layout = read_layout(example(LAYOUT))
-    tol = read_tolerances(example("mori2014_tolerances.yaml"))
+    tol = read_tolerances(example("mori2014_tolerances.yaml"), tuple(layout.hardpoints))
     grid = Grid(np.arange(-60.0, 61.0, 10.0), [0.0])
     study = tolerance_study(layout, grid, tol, samples=samples, linearity=())
     n = samples * grid.size

@@ -14,12 +14,13 @@ class Quantity:
     group: str              # the function of :mod:`dwbopt.characteristics.corner` computing it
     typical: float = 1.0    # a deviation that matters to an engineer, in ``unit``
     scope: str = "corner"   # "corner": of one wheel state; "axle": of both wheels at once
-    needs: tuple[str, ...] = ()   # "damper", "vehicle.<key>", "axle.front" / "axle.rear"
+    needs: tuple[str, ...] = ()   # "damper", "rocker", "anti_roll_bar", "vehicle.<key>",
+    #                               "actuation.spring_rate", "axle.front" / "axle.rear"
 
     @property
     def column(self) -> str:
         suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": "", "%": "_pct",
-                  "deg/deg": "_deg_per_deg"}[self.unit]
+                  "deg/deg": "_deg_per_deg", "1/mm": "_per_mm", "N/mm": "_N_per_mm"}[self.unit]
         return self.name + suffix
 
     @property
@@ -106,10 +107,30 @@ QUANTITIES: tuple[Quantity, ...] = (
              "held on the ground line: the outer wheel's roll camber", "roll", 0.02),
     Quantity("roll_steer", "deg/deg", "d toe / d roll_angle, the contact point on the ground "
              "line: the outer wheel's roll steer (toe-in positive = steer into the turn)", "roll", 0.02),
-    Quantity("spring_length", "mm", "spring/damper installed length |E_U − E_L| (eq. 70)", "spring", 1,
-             needs=("damper",)),
-    Quantity("lever_ratio", "-", "ρ = dZ_W/dL_SB (eq. 71, instantaneous); negative when the "
-             "spring shortens in bump", "spring", 0.01, needs=("damper",)),
+    Quantity("spring_length", "mm", "spring installed length |E_U − E_L| (eq. 70; the damper's "
+             "when there is no separate spring)", "spring", 1, needs=("damper",)),
+    Quantity("lever_ratio", "-", "ρ = dZ_W/dL_SB (eq. 71, instantaneous, L_SB the damper's "
+             "length); negative when the damper shortens in bump", "spring", 0.01, needs=("damper",)),
+    Quantity("damper_length", "mm", "damper installed length |damper_body − damper_arm|",
+             "actuation", 1, needs=("damper",)),
+    Quantity("motion_ratio", "-", "damper travel per wheel travel, −d damper_length/ds "
+             "(positive when the damper shortens in bump)", "actuation", 0.01, needs=("damper",)),
+    Quantity("motion_ratio_gradient", "1/mm", "d motion_ratio/ds: the progression (positive: "
+             "rising rate)", "actuation", 1e-4, needs=("damper",)),
+    Quantity("spring_motion_ratio", "-", "spring travel per wheel travel, −d spring_length/ds",
+             "actuation", 0.01, needs=("damper",)),
+    Quantity("wheel_rate", "N/mm", "spring rate × spring_motion_ratio² (the spring alone)",
+             "actuation", 1, needs=("damper", "actuation.spring_rate")),
+    Quantity("rocker_angle", "deg", "rocker rotation from design, right-handed about "
+             "rocker_axis_a → rocker_axis_b", "actuation", 0.5, needs=("rocker",)),
+    Quantity("pushrod_length_change", "mm", "rod travel taken up by the rocker: "
+             "|rod_outboard − rod_inboard at design| − rod length (positive: the rod's ends "
+             "part)", "actuation", 1, needs=("rocker",)),
+    Quantity("arb_lever_angle", "deg", "anti-roll bar lever rotation from design on this side, "
+             "right-handed about arb_axis_a → arb_axis_b", "actuation", 0.1,
+             needs=("anti_roll_bar",)),
+    Quantity("arb_ratio", "deg/mm", "bar twist per mm of this wheel's travel, the other wheel "
+             "held: d arb_lever_angle/ds", "actuation", 0.005, needs=("anti_roll_bar",)),
     Quantity("contact_point_x", "mm", "contact point R, X", "contact", 1),
     Quantity("contact_point_y", "mm", "contact point R, Y", "contact", 1),
     Quantity("contact_point_z", "mm", "contact point R, Z (the ground plane)", "contact", 1),
@@ -138,11 +159,19 @@ BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
 
 #: Moving points reported with each state (CSV columns ``<point>_x_mm`` ...).
 STATE_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "tie_rod_inner",
-                "spindle_point", "wheel_centre", "damper_arm")
+                "spindle_point", "wheel_centre", "damper_arm", "spring_arm", "rod_outboard",
+                "rod_inboard", "droplink_end", "arb_lever")
+#: The optional point group a moving point belongs to: reported only where the layout has it.
+STATE_POINT_GROUPS = {"damper_arm": "damper", "spring_arm": "spring", "rod_outboard": "rocker",
+                      "rod_inboard": "rocker", "droplink_end": "anti_roll_bar",
+                      "arb_lever": "anti_roll_bar"}
 
 #: Reported with each state beside the characteristics: stroke, dZ_W/dθ_L, closure residuals.
 STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_z_rate",
                 "upper_closure", "tie_rod_closure")
+#: The rocker's and the drop link's loop cosines (magnitude above 1: the loop cannot close),
+#: checked by the analysis where the layout has them.
+LOOP_REACHES = {"rocker": "rocker_reach", "anti_roll_bar": "droplink_reach"}
 
 
 def unavailable(quantity: str, layout: object) -> str | None:
@@ -151,6 +180,12 @@ def unavailable(quantity: str, layout: object) -> str | None:
     for need in BY_NAME[quantity].needs:
         if need == "damper" and not layout.has_damper:
             return "the layout has no damper points (damper_body, damper_arm)"
+        if need == "rocker" and not layout.has("rocker"):
+            return "the layout has no rocker (actuation: {type: pushrod} with its points)"
+        if need == "anti_roll_bar" and not layout.has("anti_roll_bar"):
+            return "the layout has no anti-roll bar (arb_axis_a, arb_axis_b, arb_lever, droplink_end)"
+        if need == "actuation.spring_rate" and layout.actuation.spring_rate is None:
+            return "the layout has no 'actuation.spring_rate' (N/mm)"
         if need.startswith("vehicle.") and getattr(layout.vehicle, need[8:]) is None:
             return f"the layout has no '{need}' (a 'vehicle:' block with '{need[8:]}')"
         if need.startswith("axle.") and layout.vehicle.axle != need[5:]:

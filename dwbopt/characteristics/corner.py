@@ -108,8 +108,15 @@ class StateContext:
         return km.stroke_of(self.p, self.state)
 
     @cached_property
-    def spring(self) -> ca.SX:
+    def damper(self) -> ca.SX:
         return ca.norm_2(km.hardpoint(self.p, "damper_body") - self.state.damper_arm)
+
+    @cached_property
+    def spring(self) -> ca.SX:
+        """The spring's length: the separate spring's, else the damper's."""
+        separate = km.setting(self.p, "separate_spring")
+        own = ca.norm_2(km.hardpoint(self.p, "spring_body") - self.state.spring_arm)
+        return separate * own + (1 - separate) * self.damper
 
     @cached_property
     def caster_kpi(self) -> tuple[ca.SX, ca.SX]:
@@ -130,7 +137,8 @@ class StateContext:
         w, r = self.state.wheel_centre, self.contact
         named = {"stroke": self.stroke, "wheel_centre_y": w[1], "wheel_centre_z": w[2],
                  "contact_x": r[0], "contact_y": r[1], "contact_z": r[2], "camber": camber,
-                 "toe": toe, "spring": self.spring, "caster": caster, "kpi": kpi}
+                 "toe": toe, "spring": self.spring, "damper": self.damper, "caster": caster,
+                 "kpi": kpi, "lever_angle": self.state.lever_angle}
         rates = ca.jtimes(ca.vertcat(*named.values()), self.q, self.tangent)
         return {k: rates[i] for i, k in enumerate(named)}
 
@@ -318,13 +326,32 @@ def roll(c: StateContext) -> dict[str, ca.SX]:
 
 def spring(c: StateContext) -> dict[str, ca.SX]:
     """Installed length |E_U − E_L| (eq. 70) and lever ratio ρ = dZ_W/dL_SB (eq. 71)."""
-    return {"spring_length": c.spring, "lever_ratio": c.rates["wheel_centre_z"] / c.rates["spring"]}
+    return {"spring_length": c.spring, "lever_ratio": c.rates["wheel_centre_z"] / c.rates["damper"]}
+
+
+def actuation(c: StateContext) -> dict[str, ca.SX]:
+    """The damper's length and motion ratio with its progression (the motion ratio's own stroke
+    derivative, by differentiating it along the state's tangent again), the spring's motion
+    ratio and wheel rate, the rocker's angle and the rod travel it takes up, and the anti-roll
+    bar lever's angle and its twist per mm of this wheel's travel."""
+    rt = c.rates
+    motion_ratio = -rt["damper"] / rt["stroke"]
+    spring_ratio = -rt["spring"] / rt["stroke"]
+    gradient = ca.jtimes(motion_ratio, c.q, c.tangent) / rt["stroke"]
+    rod = c.state.rod_outboard - km.hardpoint(c.p, "rod_inboard")
+    return {"damper_length": c.damper, "motion_ratio": motion_ratio,
+            "motion_ratio_gradient": gradient, "spring_motion_ratio": spring_ratio,
+            "wheel_rate": km.setting(c.p, "spring_rate") * spring_ratio**2,
+            "rocker_angle": c.state.rocker_angle * DEG,
+            "pushrod_length_change": ca.norm_2(rod) - km.rod_length(c.p),
+            "arb_lever_angle": c.state.lever_angle * DEG,
+            "arb_ratio": rt["lever_angle"] / rt["stroke"] * DEG}
 
 
 GROUPS = {"alignment": alignment, "steering": steering, "kingpin": kingpin,
           "roll_centre": roll_centre, "gains": gains, "contact": contact, "side_view": side_view,
           "instant_centres": instant_centres, "anti_features": anti_features, "roll": roll,
-          "spring": spring}
+          "spring": spring, "actuation": actuation}
 
 
 def state_report(c: StateContext) -> dict[str, ca.SX]:
@@ -335,7 +362,8 @@ def state_report(c: StateContext) -> dict[str, ca.SX]:
     out = {"wheel_stroke": c.stroke, "dstroke_dtheta": rt["stroke"],
            "contact_x_rate": rt["contact_x"] / rt["stroke"],
            "contact_z_rate": rt["contact_z"] / rt["stroke"],
-           "upper_closure": closures[0], "tie_rod_closure": closures[1]}
+           "upper_closure": closures[0], "tie_rod_closure": closures[1],
+           "rocker_reach": c.state.rocker_reach, "droplink_reach": c.state.droplink_reach}
     for name in STATE_POINTS:
         pt = getattr(c.state, name)
         for i, axis in enumerate("xyz"):

@@ -61,6 +61,10 @@ ALIASES: dict[str, str] = {
     "upper_wishbone_outboard": "upper_ball_joint",
     "trackrod_outboard": "tie_rod_outer", "trackrod_inboard": "tie_rod_inner",
     "axle_inboard": "spindle_point", "wheel_center": "wheel_centre",
+    "pushrod_outboard": "rod_outboard", "pushrod_inboard": "rod_inboard",
+    "strut_top": "damper_body", "strut_bottom": "damper_arm",
+    "arb_u_bar_axis_a": "arb_axis_a", "arb_u_bar_axis_b": "arb_axis_b",
+    "droplink_u_bar": "arb_lever", "droplink_rocker": "droplink_end",
 }
 #: Rows other tools write that a dwbopt corner does not use (Lotus' spring pivots, which
 #: repeat the damper's here, and its parts' centres of gravity).
@@ -68,6 +72,9 @@ IGNORED = {"16", "17", "20", "21", "22", "23", "upper spring pivot point", "lowe
            "part 1 c of g", "part 2 c of g", "part 3 c of g", "part 4 c of g", "axle_outboard"}
 WHEEL_KEYS = ("static_toe", "static_camber", "tire_radius", "tire_diameter", "spindle_length")
 META_KEYS = ("name", "side", "frame", "origin", "rack_axis")
+#: The actuation's settings a table carries with its points (the ``actuation:`` and
+#: ``anti_roll_bar:`` blocks' keys).
+ACTUATION_KEYS = ("actuation", "damper_on", "rod_on", "spring_rate", "droplink_on")
 
 
 def _key(name: object) -> str:
@@ -117,6 +124,15 @@ def table(layout: Layout, frame: str = "dwbopt", origin: tuple[float, float, flo
     meta = {"name": layout.name, "side": layout.side, "frame": frame,
             "origin": [_round(c, decimals) for c in o],
             "rack_axis": [_round(c, 12) for c in matrix @ np.asarray(layout.rack_axis)]}
+    act = layout.actuation
+    if act.rocker:
+        meta |= {"actuation": act.type, "rod_on": act.rod_on}
+    elif act.damper_on != "lower_arm":
+        meta["damper_on"] = act.damper_on
+    if act.spring_rate is not None:
+        meta["spring_rate"] = act.spring_rate
+    if layout.has("anti_roll_bar"):
+        meta["droplink_on"] = act.droplink_on
     return {"meta": meta, "points": points, "wheel": wheel}
 
 
@@ -212,8 +228,9 @@ def read_table(path: str | Path, frame: str | None = None,
     info: dict[str, object] = {}
     for row in keys:
         k = _key(row[0]).replace(" ", "_")
-        if k not in META_KEYS + WHEEL_KEYS:
-            raise InputError(where, str(row[0]), f"unknown key (known: {', '.join(META_KEYS + WHEEL_KEYS)})")
+        known = META_KEYS + ACTUATION_KEYS + WHEEL_KEYS
+        if k not in known:
+            raise InputError(where, str(row[0]), f"unknown key (known: {', '.join(known)})")
         info[k] = row[1] if len(row) > 1 else ""
     frame = frame or str(info.get("frame") or "dwbopt")
     if frame not in FRAMES:
@@ -276,6 +293,13 @@ def read_table(path: str | Path, frame: str | None = None,
         raise InputError(where, "tire_radius", "the table needs the loaded tyre radius (tire_radius)")
     if "rack_axis" in info:
         corner["rack_axis"] = (inverse @ _vector(where, "rack_axis", info["rack_axis"], "x,y,z")).tolist()
+    block = {("type" if k == "actuation" else k): info[k] for k in ACTUATION_KEYS[:4] if k in info}
+    if "spring_rate" in block:
+        block["spring_rate"] = float(block["spring_rate"])
+    if block:
+        corner["actuation"] = block
+    if "droplink_on" in info:
+        corner["anti_roll_bar"] = {"droplink_on": info["droplink_on"]}
     name = str(info.get("name") or path.stem)
     doc = Document(path, {"corner": corner}, {})
     layout = parse_corner(doc, ("corner",), corner, name)

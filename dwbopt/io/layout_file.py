@@ -16,9 +16,10 @@ import numpy as np
 import yaml
 
 from ..errors import LinkageError
+from ..model.actuation import ARM_MEMBERS, DROPLINK_MEMBERS, TYPES, Actuation
 from ..model.checks import check_linkage
 from ..model.layout import Layout, spindle_direction, spindle_point_for
-from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
+from ..model.parameters import OPTIONAL_GROUPS, OPTIONAL_POINTS, POINT_NAMES
 from ..model.vehicle import (
     AXLES,
     BRAKES,
@@ -32,7 +33,8 @@ from . import schema
 from .yamlio import Document, load_yaml
 
 CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
-CORNER_OPTIONAL = ("spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis")
+CORNER_OPTIONAL = ("spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis",
+                   "actuation", "anti_roll_bar")
 #: A corner's hardpoints without the spindle point, which the wheel-centre form leaves out.
 BODY_POINTS = tuple(n for n in POINT_NAMES if n != "spindle_point")
 LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions", "packaging")
@@ -89,11 +91,14 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     allowed = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in required)
     hp_raw = schema.check_keys(doc, keypath + ("hardpoints",), corner["hardpoints"], required, allowed)
     hp = {n: np.array(schema.vector3(doc, keypath + ("hardpoints", n), v)) for n, v in hp_raw.items()}
-    given = [n for n in OPTIONAL_POINTS if n in hp]
-    if given and len(given) < len(OPTIONAL_POINTS):
-        lacking = next(n for n in OPTIONAL_POINTS if n not in hp)
-        raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (the damper needs "
-                        "both its points, or neither)")
+    for group, names in OPTIONAL_GROUPS.items():
+        given = [n for n in names if n in hp]
+        if given and len(given) < len(names):
+            lacking = next(n for n in names if n not in hp)
+            raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (the "
+                            f"{group.replace('_', '-')} points come together: "
+                            f"{', '.join(names)}; give all or none)")
+    actuation = parse_actuation(doc, keypath, corner, hp)
     side = _choice(doc, keypath + ("side",), corner.get("side", "left"), ("left", "right"))
     toe = schema.number(doc, keypath + ("static_toe",), corner["static_toe"])
     camber = schema.number(doc, keypath + ("static_camber",), corner["static_camber"])
@@ -128,7 +133,55 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
         if np.linalg.norm(rack_axis) < 1e-9:
             raise doc.error(keypath + ("rack_axis",), "has no direction (all zero)")
     return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
-                  rack_axis=tuple(rack_axis), wheel_centre_given=by_centre)
+                  rack_axis=tuple(rack_axis), wheel_centre_given=by_centre, actuation=actuation)
+
+
+def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Actuation:
+    """The corner's ``actuation:`` block (``type``: direct, pushrod or pullrod; ``damper_on``,
+    ``rod_on``, ``spring_rate``) and its ``anti_roll_bar:`` block (``droplink_on``), each
+    checked against the points the corner gives."""
+    block = schema.check_keys(doc, keypath + ("actuation",), corner.get("actuation") or {}, (),
+                              ("type", "damper_on", "rod_on", "spring_rate"))
+    kp = keypath + ("actuation",)
+    values: dict = {}
+    for key, choices in (("type", TYPES), ("damper_on", ARM_MEMBERS), ("rod_on", ARM_MEMBERS)):
+        if key in block:
+            values[key] = _choice(doc, kp + (key,), block[key], choices)
+    if "spring_rate" in block:
+        values["spring_rate"] = schema.number(doc, kp + ("spring_rate",), block["spring_rate"],
+                                              positive=True)
+    rocker = values.get("type", "direct") != "direct"
+    rocker_points = OPTIONAL_GROUPS["rocker"] + OPTIONAL_GROUPS["damper"]
+    if rocker and any(n not in hp for n in rocker_points):
+        lacking = next(n for n in rocker_points if n not in hp)
+        raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (a {values['type']} "
+                        "needs rod_outboard, rod_inboard, rocker_axis_a, rocker_axis_b and the "
+                        "damper's points, damper_arm on the rocker)")
+    if not rocker and "rod_outboard" in hp:
+        raise doc.error(kp + ("type",), "the hardpoints give a rocker (rod_outboard ...): say "
+                        "which rod it is, type: pushrod or pullrod")
+    if rocker and "damper_on" in values:
+        raise doc.error(kp + ("damper_on",), f"a {values['type']}'s damper is on the rocker; "
+                        "damper_on is for type: direct")
+    if not rocker and "rod_on" in values:
+        raise doc.error(kp + ("rod_on",), "rod_on is for type: pushrod or pullrod")
+    if "spring_body" in hp and "damper_body" not in hp:
+        raise doc.error(keypath + ("hardpoints", "spring_body"), "a separate spring rides on the "
+                        "damper's member; give the damper points too")
+    bar = corner.get("anti_roll_bar")
+    if bar is not None:
+        bk = keypath + ("anti_roll_bar",)
+        bar = schema.check_keys(doc, bk, bar, (), ("droplink_on",))
+        if "arb_axis_a" not in hp:
+            raise doc.error(bk, "needs the bar's points in hardpoints: arb_axis_a, arb_axis_b, "
+                            "arb_lever, droplink_end")
+        if "droplink_on" in bar:
+            values["droplink_on"] = _choice(doc, bk + ("droplink_on",), bar["droplink_on"],
+                                            DROPLINK_MEMBERS)
+            if values["droplink_on"] == "rocker" and not rocker:
+                raise doc.error(bk + ("droplink_on",), "a direct-acting damper has no rocker to "
+                                "carry the drop link")
+    return Actuation(**values)
 
 
 def check_corner(doc: Document, keypath: tuple, layout: Layout) -> None:
@@ -258,6 +311,20 @@ def corner_dict(layout: Layout) -> dict:
         corner["tire_diameter"] = _clean(layout.tire_diameter)
     if layout.rack_axis != (1.0, 0.0, 0.0):
         corner["rack_axis"] = [_clean(v) for v in layout.rack_axis]
+    act = layout.actuation
+    block: dict = {}
+    if act.type != "direct":
+        block["type"] = act.type
+        if act.rod_on != "lower_arm":
+            block["rod_on"] = act.rod_on
+    elif act.damper_on != "lower_arm":
+        block["damper_on"] = act.damper_on
+    if act.spring_rate is not None:
+        block["spring_rate"] = _clean(act.spring_rate)
+    if block:
+        corner["actuation"] = block
+    if layout.has("anti_roll_bar"):
+        corner["anti_roll_bar"] = {"droplink_on": act.droplink_on}
     return corner
 
 

@@ -37,7 +37,8 @@ ROLL_CSV = (("roll_deg", "roll"), ("stroke_left_mm", "stroke_left"),
             ("steer_angle_left_deg", "steer_angle_left"),
             ("steer_angle_right_deg", "steer_angle_right"), ("roll_centre_x_mm", "roll_centre_x"),
             ("roll_centre_height_mm", "roll_centre_height"),
-            ("roll_camber_deg_per_deg", "roll_camber"), ("roll_steer_deg_per_deg", "roll_steer"))
+            ("roll_camber_deg_per_deg", "roll_camber"), ("roll_steer_deg_per_deg", "roll_steer"),
+            ("arb_twist_deg", "arb_twist"), ("arb_twist_per_roll_deg_per_deg", "arb_twist_per_roll"))
 
 
 def write_table(path: Path, values: dict[str, np.ndarray], cols) -> None:

@@ -12,6 +12,8 @@ from ..errors import LinkageError
 from .layout import Layout
 
 MIN_LENGTH = 1.0  # mm; shorter links are typos, not designs
+#: Points that may lie on either side of the centre plane.
+CENTRE_POINTS = ("arb_axis_a", "arb_axis_b")
 
 
 def check_side(layout: Layout) -> None:
@@ -20,6 +22,8 @@ def check_side(layout: Layout) -> None:
     ``side: right`` (or the left one with its X mirrored)."""
     hp, sign = layout.hardpoints, layout.sign
     for name, point in hp.items():
+        if name in CENTRE_POINTS:     # the bar spans the car
+            continue
         if sign * point[0] < 0:
             if layout.side == "left":
                 raise LinkageError(name, f"points at X < 0 (X = {point[0]:g} mm) on a left corner: "
@@ -64,4 +68,27 @@ def check_linkage(layout: Layout) -> None:
                            "the steering arm has no length")
     if layout.has_damper and np.linalg.norm(hp["damper_body"] - hp["damper_arm"]) < MIN_LENGTH:
         raise LinkageError("damper_arm", "the damper's ends coincide: it has no length")
+    if layout.has("spring") and np.linalg.norm(hp["spring_body"] - hp["spring_arm"]) < MIN_LENGTH:
+        raise LinkageError("spring_arm", "the spring's ends coincide: it has no length")
+    for group, what, a, b, levers, link in (
+            ("rocker", "rocker", "rocker_axis_a", "rocker_axis_b",
+             ("rod_inboard",) + (("damper_arm",) if layout.actuation.rocker else ()),
+             ("rod_inboard", "rod_outboard", "pushrod")),
+            ("anti_roll_bar", "anti-roll bar", "arb_axis_a", "arb_axis_b", ("arb_lever",),
+             ("droplink_end", "arb_lever", "drop link"))):
+        if not layout.has(group):
+            continue
+        axis = hp[b] - hp[a]
+        length = float(np.linalg.norm(axis))
+        if length < MIN_LENGTH:
+            raise LinkageError(b, f"the {what}'s axis points coincide ({length:.3g} mm apart): "
+                               "it has no axis")
+        for lever in levers:
+            radius = float(np.linalg.norm(np.cross(hp[lever] - hp[a], axis / length)))
+            if radius < MIN_LENGTH:
+                raise LinkageError(lever, f"lies on the {what}'s axis ({radius:.3g} mm off it): "
+                                   "the {what} cannot move it".replace("{what}", what))
+        end, start, name = link
+        if np.linalg.norm(hp[end] - hp[start]) < MIN_LENGTH:
+            raise LinkageError(end, f"the {name}'s ends coincide: it has no length")
     check_side(layout)

@@ -151,7 +151,9 @@ def upright_point(p: Expr, rotation: Expr, lower_ball_joint: Expr, design_point:
 
 @dataclass
 class CornerState:
-    """Every moving point of the corner at one state, as CasADi expressions (mm)."""
+    """Every moving point of the corner at one state, as CasADi expressions (mm), with the
+    rocker's and the anti-roll bar lever's angles (rad, from design) and their loops' cosine
+    arguments (magnitude above 1: that loop cannot close)."""
 
     lower_ball_joint: Expr
     upper_ball_joint: Expr
@@ -162,6 +164,42 @@ class CornerState:
     damper_arm: Expr
     spindle: Expr
     contact_point: Expr
+    spring_arm: Expr
+    rod_outboard: Expr
+    rocker_angle: Expr
+    rocker_reach: Expr
+    droplink_end: Expr
+    lever_angle: Expr
+    droplink_reach: Expr
+    rod_inboard: Expr
+    arb_lever: Expr
+
+
+def rod_length(p: Expr) -> Expr:
+    """The pushrod's length |rod_outboard − rod_inboard| at design."""
+    return ca.norm_2(hardpoint(p, "rod_outboard") - hardpoint(p, "rod_inboard"))
+
+
+def droplink_length(p: Expr) -> Expr:
+    """The drop link's length |droplink_end − arb_lever| at design."""
+    return ca.norm_2(hardpoint(p, "droplink_end") - hardpoint(p, "arb_lever"))
+
+
+def rocker_circle(p: Expr, point: str):
+    return circle_about_axis(hardpoint(p, point), hardpoint(p, "rocker_axis_a"),
+                             hardpoint(p, "rocker_axis_b"))
+
+
+def lever_circle(p: Expr):
+    return circle_about_axis(hardpoint(p, "arb_lever"), hardpoint(p, "arb_axis_a"),
+                             hardpoint(p, "arb_axis_b"))
+
+
+def _lever_angle(p: Expr, circle, end: Expr, design_end: Expr, length: Expr):
+    """A lever's angle on a body axis (closed form, design branch) that keeps the link from
+    ``end`` at ``length``; and the loop's cosine argument."""
+    branch = design_branch(*circle, design_end, length)
+    return circle_sphere_angle(*circle, end, length, branch)
 
 
 def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
@@ -170,18 +208,46 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     Lower arm: B_L, E_L rotate by θ_L about C_L–A_L (eqs. 12-15, 68-69).
     Upper arm: B_U rotates by θ_U about C_U–A_U (eqs. 16-22).
     Upright: K, W', W carried by the upright rotation (eqs. 30-31, 39-43).
+    Rocker: turned about its body axis until the rod from its member keeps its length
+    (circle-sphere, closed form); the damper (and a separate spring) ride on their member.
+    Anti-roll bar lever: turned about the bar's axis until the drop link keeps its length.
     """
     theta_l, theta_u, theta_p = side(p) * q[0], q[1], q[2]
     b_l = point_on_circle(*lower_arm_circle(p), theta_l)
-    e_l = point_on_circle(*lower_arm_circle(p, "damper_arm"), theta_l)
     b_u = point_on_circle(*upper_arm_circle(p), theta_u)
     rot = upright_rotation(p, b_l, b_u, theta_p)
     k = upright_point(p, rot, b_l, hardpoint(p, "tie_rod_outer"))
     wp = upright_point(p, rot, b_l, hardpoint(p, "spindle_point"))
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
     spindle = rot @ design_spindle(p)
-    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, e_l, spindle,
-                       w + contact_offset(spindle, tire_radius(p)))
+
+    def on_member(name: str, prefix: str, rocker: Expr | None = None) -> Expr:
+        """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
+        (none set: the lower arm)."""
+        upper, upright = setting(p, f"{prefix}_on_upper_arm"), setting(p, f"{prefix}_on_upright")
+        on_rocker = setting(p, f"{prefix}_on_rocker") if rocker is not None else 0
+        point = hardpoint(p, name)
+        out = ((1 - upper - upright - on_rocker) * point_on_circle(*lower_arm_circle(p, name), theta_l)
+               + upper * point_on_circle(*circle_about_axis(point, hardpoint(p, "upper_front_pivot"),
+                                                            hardpoint(p, "upper_rear_pivot")), theta_u)
+               + upright * upright_point(p, rot, b_l, point))
+        if rocker is not None:
+            out += on_rocker * point_on_circle(*rocker_circle(p, name), rocker)
+        return out
+
+    rod_out = on_member("rod_outboard", "rod")
+    phi, rocker_reach = _lever_angle(p, rocker_circle(p, "rod_inboard"), rod_out,
+                                     hardpoint(p, "rod_outboard"), rod_length(p))
+    damper = on_member("damper_arm", "damper", phi)
+    spring = on_member("spring_arm", "damper", phi)
+    drop = on_member("droplink_end", "droplink", phi)
+    psi, droplink_reach = _lever_angle(p, lever_circle(p), drop, hardpoint(p, "droplink_end"),
+                                       droplink_length(p))
+    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, damper, spindle,
+                       w + contact_offset(spindle, tire_radius(p)), spring, rod_out, phi,
+                       rocker_reach, drop, psi, droplink_reach,
+                       point_on_circle(*rocker_circle(p, "rod_inboard"), phi),
+                       point_on_circle(*lever_circle(p), psi))
 
 
 def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:

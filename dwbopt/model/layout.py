@@ -17,7 +17,9 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .parameters import AXES, CORNER, OPTIONAL_POINTS, POINT_NAMES
+from .actuation import DIRECT, Actuation
+from .geometry_numeric import rotated
+from .parameters import AXES, CORNER, OPTIONAL_GROUPS, OPTIONAL_POINTS, POINT_NAMES
 from .vehicle import NO_VEHICLE, Conventions, Vehicle
 
 SIDES = {"left": 1.0, "right": -1.0}
@@ -85,6 +87,7 @@ class Layout:
     #: For a design's solution: each free coordinate's packaging box [min, max] (mm), so that
     #: writing it rounds towards the inside of its box (metadata, not part of the value).
     packaging: Mapping[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
+    actuation: Actuation = DIRECT
 
     def __post_init__(self) -> None:
         required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS]
@@ -92,9 +95,22 @@ class Layout:
         unknown = [n for n in self.hardpoints if n not in POINT_NAMES]
         if missing or unknown:
             raise ValueError(f"hardpoints: missing {missing}, unknown {unknown}")
-        given = [n for n in OPTIONAL_POINTS if n in self.hardpoints]
-        if given and len(given) != len(OPTIONAL_POINTS):
-            raise ValueError(f"hardpoints: {given[0]} needs {', '.join(set(OPTIONAL_POINTS) - set(given))}")
+        for group, names in OPTIONAL_GROUPS.items():
+            given = [n for n in names if n in self.hardpoints]
+            if given and len(given) != len(names):
+                lacking = [n for n in names if n not in given]
+                raise ValueError(f"hardpoints: {given[0]} needs {', '.join(lacking)} (the {group} "
+                                 "points come together)")
+        if self.actuation.rocker and not (self.has("rocker") and self.has("damper")):
+            raise ValueError(f"actuation: a {self.actuation.type} needs the rocker points "
+                             "(rod_outboard, rod_inboard, rocker_axis_a, rocker_axis_b) and the "
+                             "damper's (damper_body, damper_arm on the rocker)")
+        if self.has("rocker") and not self.actuation.rocker:
+            raise ValueError("hardpoints: rocker points given with a direct actuation; set "
+                             "actuation: {type: pushrod} (or pullrod)")
+        if self.has("spring") and not self.has("damper"):
+            raise ValueError("hardpoints: a separate spring rides on the damper's member; give "
+                             "the damper points too")
         frozen = {n: _frozen(self.hardpoints[n]) for n in POINT_NAMES if n in self.hardpoints}
         object.__setattr__(self, "hardpoints", MappingProxyType(frozen))
         for key in ("spindle_length", "static_toe", "static_camber", "tire_radius"):
@@ -113,7 +129,9 @@ class Layout:
         if not isinstance(other, Layout):
             return NotImplemented
         return (self.name == other.name and self.tire_diameter == other.tire_diameter
-                and self.has_damper == other.has_damper and self.other == other.other
+                and self.actuation == other.actuation
+                and all(self.has(g) == other.has(g) for g in OPTIONAL_GROUPS)
+                and self.other == other.other
                 and bool(np.array_equal(self.params(), other.params(), equal_nan=True)))
 
     __hash__ = None  # type: ignore[assignment]  # holds arrays
@@ -129,9 +147,13 @@ class Layout:
         """σ: +1 for a left corner, −1 for a right one."""
         return SIDES[self.side]
 
+    def has(self, group: str) -> bool:
+        """Whether the layout gives the optional points of ``group`` (:data:`OPTIONAL_GROUPS`)."""
+        return all(n in self.hardpoints for n in OPTIONAL_GROUPS[group])
+
     @property
     def has_damper(self) -> bool:
-        return all(n in self.hardpoints for n in OPTIONAL_POINTS)
+        return self.has("damper")
 
     @property
     def wheel_centre(self) -> np.ndarray:
@@ -141,21 +163,36 @@ class Layout:
 
     def params(self) -> np.ndarray:
         """The model's parameter vector (:data:`dwbopt.model.parameters.CORNER`)."""
-        points = {n: self.hardpoints[n] for n in self.hardpoints} | self._damper_stand_in()
+        points = {n: self.hardpoints[n] for n in self.hardpoints} | self._stand_ins()
         return CORNER.pack({**points, "spindle_length": self.spindle_length,
                             "static_toe": math.radians(self.static_toe),
                             "static_camber": math.radians(self.static_camber),
                             "tire_radius": self.tire_radius, "rack_axis": self.rack_axis,
                             "side": self.sign, **self.vehicle.settings(),
-                            **self.conventions.settings()})
+                            **self.conventions.settings(), **self.actuation.settings(),
+                            "separate_spring": float(self.has("spring"))})
 
-    def _damper_stand_in(self) -> dict[str, np.ndarray]:
-        """Finite stand-ins for left-out damper points (never reported: the spring quantities
-        are absent then), so that no NaN enters the parameters."""
-        if self.has_damper:
-            return {}
-        joint = self.hardpoints["lower_ball_joint"]
-        return {"damper_arm": joint, "damper_body": joint + np.array([0.0, 0.0, 200.0])}
+    def _stand_ins(self) -> dict[str, np.ndarray]:
+        """Finite stand-ins for left-out optional points (never reported: what needs them is
+        absent then), so that no NaN enters the parameters.  A missing rocker or bar is a lever
+        on the lower arm's own axis, linked to the lower ball joint: it turns with the arm, its
+        loop always closes and nothing it gives is singular."""
+        hp, out = self.hardpoints, {}
+        joint = hp["lower_ball_joint"]
+        front, rear = hp["lower_front_pivot"], hp["lower_rear_pivot"]
+        if not self.has("damper"):
+            out |= {"damper_arm": joint, "damper_body": joint + np.array([0.0, 0.0, 200.0])}
+        if not self.has("spring"):
+            out |= {"spring_body": hp.get("damper_body", out.get("damper_body")),
+                    "spring_arm": hp.get("damper_arm", out.get("damper_arm"))}
+        lever = rotated(joint, front, rear, math.pi / 2)
+        if not self.has("rocker"):
+            out |= {"rod_outboard": joint, "rod_inboard": lever, "rocker_axis_a": front,
+                    "rocker_axis_b": rear}
+        if not self.has("anti_roll_bar"):
+            out |= {"droplink_end": joint, "arb_lever": lever, "arb_axis_a": front,
+                    "arb_axis_b": rear}
+        return out
 
     def with_params(self, params: np.ndarray, name: str | None = None) -> Layout:
         """A new layout with every hardpoint and wheel datum taken from ``params``."""

@@ -27,11 +27,29 @@ HARDPOINTS: tuple[tuple[str, str, str], ...] = (
     ("tie_rod_inner", "S_B", "inner tie-rod ball joint at the rack end"),
     ("spindle_point", "W'", "spindle point, where kingpin and spindle cross"),
     ("damper_body", "E_U", "spring/damper body mount"),
-    ("damper_arm", "E_L", "spring/damper lower-arm mount"),
+    ("damper_arm", "E_L", "spring/damper moving end: on the lower arm (the paper's), or on the "
+     "member the actuation names"),
+    ("rod_outboard", "", "pushrod/pullrod outboard end, on the member the actuation names"),
+    ("rod_inboard", "", "pushrod/pullrod inboard end, on the rocker"),
+    ("rocker_axis_a", "", "rocker pivot axis, first body point"),
+    ("rocker_axis_b", "", "rocker pivot axis, second body point (turning right-handed a → b)"),
+    ("spring_body", "", "separate spring's body mount"),
+    ("spring_arm", "", "separate spring's moving end, on the damper's member"),
+    ("arb_axis_a", "", "anti-roll bar's axis, first body point"),
+    ("arb_axis_b", "", "anti-roll bar's axis, second body point (turning right-handed a → b)"),
+    ("arb_lever", "", "anti-roll bar lever end (the drop link's upper joint), on the bar"),
+    ("droplink_end", "", "drop link's lower joint, on the member the bar names"),
 )
 POINT_NAMES: tuple[str, ...] = tuple(name for name, _, _ in HARDPOINTS)
-#: Points a corner may leave out; their coordinates are NaN then, and what needs them absent.
-OPTIONAL_POINTS: tuple[str, ...] = ("damper_body", "damper_arm")
+#: Points a corner may leave out, in groups given whole or not at all; what needs a group
+#: left out is absent from every table (finite stand-ins fill the parameter vector).
+OPTIONAL_GROUPS: dict[str, tuple[str, ...]] = {
+    "damper": ("damper_body", "damper_arm"),
+    "rocker": ("rod_outboard", "rod_inboard", "rocker_axis_a", "rocker_axis_b"),
+    "spring": ("spring_body", "spring_arm"),
+    "anti_roll_bar": ("arb_axis_a", "arb_axis_b", "arb_lever", "droplink_end"),
+}
+OPTIONAL_POINTS: tuple[str, ...] = tuple(n for group in OPTIONAL_GROUPS.values() for n in group)
 AXES: tuple[str, ...] = ("x", "y", "z")
 
 #: Scalar wheel data: name, the paper's symbol, unit inside ``p``.
@@ -57,6 +75,17 @@ SETTINGS: tuple[tuple[str, int, str, str], ...] = (
     ("brakes_inboard", 1, "", "-"),
     ("rear_axle", 1, "", "-"),
     ("rack_travel_per_revolution", 1, "c_rs", "mm"),
+    # The actuation's members as 0/1 flags (all 0: the lower arm), and the spring's rate.
+    ("damper_on_upper_arm", 1, "", "-"),
+    ("damper_on_upright", 1, "", "-"),
+    ("damper_on_rocker", 1, "", "-"),
+    ("rod_on_upper_arm", 1, "", "-"),
+    ("rod_on_upright", 1, "", "-"),
+    ("droplink_on_upper_arm", 1, "", "-"),
+    ("droplink_on_upright", 1, "", "-"),
+    ("droplink_on_rocker", 1, "", "-"),
+    ("spring_rate", 1, "k", "N/mm"),
+    ("separate_spring", 1, "", "-"),
 )
 
 
@@ -133,7 +162,7 @@ class ParameterSpec:
         return {f.name: float(p[f.offset]) if f.size == 1 else p[f.slice].copy() for f in self.fields}
 
 
-#: The corner's parameter vector: the 11 hardpoints, the wheel data, then the settings.
+#: The corner's parameter vector: the hardpoints, the wheel data, then the settings.
 CORNER = ParameterSpec([(name, 3, symbol, "mm", "point") for name, symbol, _ in HARDPOINTS]
                        + [(name, 1, symbol, unit, "wheel") for name, symbol, unit in WHEEL_DATA]
                        + [(*setting, "setting") for setting in SETTINGS])

@@ -19,7 +19,8 @@ STATIC_ROWS = ("caster", "kpi", "caster_trail", "mechanical_trail_normal", "scru
                "camber_gain", "bump_steer", "track", "front_view_ic_x", "front_view_ic_z",
                "front_view_swing_arm_length", "side_view_ic_y", "side_view_ic_z",
                "side_view_swing_arm_angle", "anti_dive", "anti_lift", "anti_squat",
-               "spring_length", "lever_ratio")
+               "spring_length", "lever_ratio", "damper_length", "motion_ratio",
+               "motion_ratio_gradient", "spring_motion_ratio", "wheel_rate", "arb_ratio")
 
 
 def summary_document(result: LayoutAnalysis) -> Document:
@@ -103,18 +104,25 @@ def roll_section(result: LayoutAnalysis) -> Section:
                    Column("stroke right", "mm", True), Column("ground camber left", "deg", True),
                    Column("ground camber right", "deg", True), Column("roll centre X", "mm", True),
                    Column("roll centre height", "mm", True), Column("roll camber", "deg/deg", True),
-                   Column("roll steer", "deg/deg", True)])
+                   Column("roll steer", "deg/deg", True)]
+                  + ([Column("bar twist", "deg", True), Column("bar twist per roll", "deg/deg", True)]
+                     if "arb_twist" in v else []))
     for i in range(len(v["roll"])):
         table.add(*(f"{v[k][i]:.3f}" for k in ("roll", "stroke_left", "stroke_right",
                                               "ground_camber_left", "ground_camber_right",
                                               "roll_centre_x", "roll_centre_height")),
-                  f"{v['roll_camber'][i]:.4f}", f"{v['roll_steer'][i]:.4f}")
+                  f"{v['roll_camber'][i]:.4f}", f"{v['roll_steer'][i]:.4f}",
+                  *((f"{v['arb_twist'][i]:.3f}", f"{v['arb_twist_per_roll'][i]:.4f}")
+                    if "arb_twist" in v else ()))
     section.blocks += [Paragraph("Roll positive when the left side of the body rises (a left "
                                  "turn): both contact points on the ground line through the "
                                  "design ground point on the centre plane; the roll centre where "
                                  "the wheels' normals to their contact paths meet, its height "
                                  "above the rolled ground; roll camber and roll steer of the "
-                                 "outer wheel (the right one for roll ≥ 0) per degree."), table]
+                                 "outer wheel (the right one for roll ≥ 0) per degree"
+                                 + ("; the anti-roll bar's twist, left lever minus right lever "
+                                    "about the bar's axis, and its rate per degree of roll."
+                                    if "arb_twist" in v else ".")), table]
     return section
 
 

@@ -51,10 +51,9 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
     a = analyze(layout, Grid([stroke], [rack]))
     if a.failures:
         raise GeometryError(f"{layout.name}: cannot assemble at {a.failures[0].describe()}")
-    moving = {n: np.array([a[f"{n}_{c}"][0] for c in "xyz"]) for n in STATE_POINTS}
+    moving = {n: np.array([a[f"{n}_{c}"][0] for c in "xyz"]) for n in STATE_POINTS
+              if f"{n}_x" in a.values}
     points = {n: np.asarray(v, float) for n, v in layout.hardpoints.items()} | moving
-    if not layout.has_damper:
-        points.pop("damper_arm", None)
     contact = np.array([a[f"contact_point_{c}"][0] for c in "xyz"])
     points["contact_point"] = contact
     w, wp = points["wheel_centre"], points["spindle_point"]
@@ -76,7 +75,13 @@ MEMBERS = (("lower_front_pivot", "lower_ball_joint"), ("lower_rear_pivot", "lowe
            ("upper_front_pivot", "upper_ball_joint"), ("upper_rear_pivot", "upper_ball_joint"),
            ("lower_ball_joint", "upper_ball_joint"), ("upper_ball_joint", "tie_rod_outer"),
            ("tie_rod_outer", "lower_ball_joint"), ("spindle_point", "wheel_centre"),
-           ("tie_rod_inner", "tie_rod_outer"), ("damper_body", "damper_arm"))
+           ("tie_rod_inner", "tie_rod_outer"), ("damper_body", "damper_arm"),
+           ("spring_body", "spring_arm"), ("rod_outboard", "rod_inboard"),
+           # The rocker as a triangle on its axis, the bar's lever and its drop link.
+           ("rocker_axis_a", "rocker_axis_b"), ("rocker_axis_a", "rod_inboard"),
+           ("rod_inboard", "damper_arm"), ("damper_arm", "rocker_axis_a"),
+           ("arb_axis_a", "arb_axis_b"), ("arb_axis_b", "arb_lever"),
+           ("arb_lever", "droplink_end"))
 
 
 def _project(view: str, xyz: np.ndarray) -> np.ndarray:

@@ -11,6 +11,7 @@ import pytest
 
 from dwbopt.analysis.analyze import analyze_points
 from dwbopt.analysis.sensitivity import sensitivity
+from dwbopt.model.parameters import CORNER
 from dwbopt.problem.grid import Grid
 
 from ..helpers import run_cli
@@ -35,7 +36,7 @@ def test_sensitivities_equal_central_differences(offset, random_layouts, stroke,
     for layout in (offset, random_layouts[1]):
         s = sensitivity(layout, Grid([stroke], [rack]))
         for j, name in enumerate(s.parameters):
-            fd = central(layout, j, s.units[j] == "deg", stroke, rack)
+            fd = central(layout, CORNER.index(name), s.units[j] == "deg", stroke, rack)
             for k, quantity in enumerate(s.quantities):
                 exact = s.d[k, 0, j]
                 if not np.isfinite(s.values[k, 0]):

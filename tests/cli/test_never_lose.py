@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import resource
 import signal
 import stat
 import subprocess
@@ -219,10 +218,15 @@ def test_hostile_files_are_refused_quickly_and_small(tmp_path, name, text, fragm
     path = tmp_path / "f.yaml"
     path.write_text(text)
     t0 = time.perf_counter()
-    r = dwbopt("analyze", str(path), "--out", str(tmp_path / "o"))
+    # The child reports its own peak memory (RUSAGE_CHILDREN would be the largest of every
+    # child this test process has run).
+    run = ("import resource, sys\nfrom dwbopt.cli import main\ntry:\n    code = main(sys.argv[1:])\n"
+           "finally:\n    print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\nsys.exit(code)")
+    r = subprocess.run([sys.executable, "-c", run, "analyze", str(path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, env=ENV, timeout=300)
     assert time.perf_counter() - t0 < 10
     assert r.returncode == 2 and fragment in r.stderr and len(r.stderr.strip().splitlines()) == 1
-    assert resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss < 1 << 20  # KiB: under 1 GB
+    assert int(r.stdout.split()[-1]) < 1 << 20  # KiB: under 1 GB
 
 
 def test_the_alias_bomb_is_refused_in_under_a_second(tmp_path):

@@ -25,7 +25,7 @@ def test_every_field_has_its_own_slice():
 
 def test_the_model_reads_points_and_wheel_data_by_name(offset):
     p = offset.params()
-    for name in POINT_NAMES:
+    for name in offset.hardpoints:
         np.testing.assert_array_equal(km.hardpoint(p, name), offset.hardpoints[name])
         for i, axis in enumerate(AXES):
             assert p[CORNER.index(f"{name}.{axis}")] == offset.hardpoints[name][i]

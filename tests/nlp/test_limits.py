@@ -19,9 +19,10 @@ S = Selection
 
 
 def all_free(layout, zero_offset, shift: float = 0.0) -> Problem:
-    start = layout.with_coordinates({c: layout.coordinate(c) + shift for c in CORNER.coordinates()})
+    coordinates = [c for c in CORNER.coordinates() if c.split(".")[0] in layout.hardpoints]
+    start = layout.with_coordinates({c: layout.coordinate(c) + shift for c in coordinates})
     free = [FreeCoordinate(c, layout.coordinate(c) - 5, layout.coordinate(c) + 5)
-            for c in CORNER.coordinates()]
+            for c in coordinates]
     return Problem("all33", start, free, Grid(range(-60, 61, 20), [0, 25]),
                    targets=(Target("toe_change", 0.0, S(rack=0), 10),
                             Target("camber", LayoutReference(zero_offset)),
