@@ -18,13 +18,14 @@ Units: angles in degrees, lengths in mm, gains in deg/mm.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
 import casadi as ca
 
 from ..model import kinematics as km
-from .catalogue import QUANTITY_NAMES, STATE_POINTS
+from .catalogue import BY_NAME, QUANTITY_NAMES, STATE_POINTS
 
 DEG = 180.0 / ca.pi
 
@@ -137,8 +138,15 @@ class StateContext:
         w, r = self.state.wheel_centre, self.contact
         named = {"stroke": self.stroke, "wheel_centre_y": w[1], "wheel_centre_z": w[2],
                  "contact_x": r[0], "contact_y": r[1], "contact_z": r[2], "camber": camber,
-                 "toe": toe, "spring": self.spring, "damper": self.damper, "caster": caster,
-                 "kpi": kpi, "lever_angle": self.state.lever_angle}
+                 "toe": toe, "caster": caster, "kpi": kpi}
+        rates = ca.jtimes(ca.vertcat(*named.values()), self.q, self.tangent)
+        return {k: rates[i] for i, k in enumerate(named)}
+
+    @cached_property
+    def drive_rates(self) -> dict[str, ca.SX]:
+        """d/dθ_L of the damper's and the spring's lengths and the bar lever's angle: apart,
+        so that the other quantities do not build the rocker and the bar."""
+        named = {"spring": self.spring, "damper": self.damper, "lever_angle": self.state.lever_angle}
         rates = ca.jtimes(ca.vertcat(*named.values()), self.q, self.tangent)
         return {k: rates[i] for i, k in enumerate(named)}
 
@@ -326,7 +334,8 @@ def roll(c: StateContext) -> dict[str, ca.SX]:
 
 def spring(c: StateContext) -> dict[str, ca.SX]:
     """Installed length |E_U − E_L| (eq. 70) and lever ratio ρ = dZ_W/dL_SB (eq. 71)."""
-    return {"spring_length": c.spring, "lever_ratio": c.rates["wheel_centre_z"] / c.rates["damper"]}
+    return {"spring_length": c.spring,
+            "lever_ratio": c.rates["wheel_centre_z"] / c.drive_rates["damper"]}
 
 
 def actuation(c: StateContext) -> dict[str, ca.SX]:
@@ -334,9 +343,9 @@ def actuation(c: StateContext) -> dict[str, ca.SX]:
     derivative, by differentiating it along the state's tangent again), the spring's motion
     ratio and wheel rate, the rocker's angle and the rod travel it takes up, and the anti-roll
     bar lever's angle and its twist per mm of this wheel's travel."""
-    rt = c.rates
-    motion_ratio = -rt["damper"] / rt["stroke"]
-    spring_ratio = -rt["spring"] / rt["stroke"]
+    rt, drive = c.rates, c.drive_rates
+    motion_ratio = -drive["damper"] / rt["stroke"]
+    spring_ratio = -drive["spring"] / rt["stroke"]
     gradient = ca.jtimes(motion_ratio, c.q, c.tangent) / rt["stroke"]
     rod = c.state.rod_outboard - km.hardpoint(c.p, "rod_inboard")
     return {"damper_length": c.damper, "motion_ratio": motion_ratio,
@@ -345,7 +354,7 @@ def actuation(c: StateContext) -> dict[str, ca.SX]:
             "rocker_angle": c.state.rocker_angle * DEG,
             "pushrod_length_change": ca.norm_2(rod) - km.rod_length(c.p),
             "arb_lever_angle": c.state.lever_angle * DEG,
-            "arb_ratio": rt["lever_angle"] / rt["stroke"] * DEG}
+            "arb_ratio": drive["lever_angle"] / rt["stroke"] * DEG}
 
 
 GROUPS = {"alignment": alignment, "steering": steering, "kingpin": kingpin,
@@ -371,10 +380,21 @@ def state_report(c: StateContext) -> dict[str, ca.SX]:
     return out
 
 
-def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX) -> dict[str, ca.SX]:
-    """All characteristics (catalogue order), then the state report, as expressions."""
+def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX,
+                         names: Iterable[str] | None = None) -> dict[str, ca.SX]:
+    """All characteristics (catalogue order), then the state report, as expressions; with
+    ``names``, only the groups that give those (and the wheel stroke), which is all a design
+    NLP's point needs and much less to build."""
     ctx = StateContext(p, q, rack)
-    values: dict[str, ca.SX] = {}
+    if names is not None:
+        wanted = set(names)
+        values: dict[str, ca.SX] = {"wheel_stroke": ctx.stroke}
+        for group in {BY_NAME[n].group for n in wanted if n in QUANTITY_NAMES}:
+            values.update(GROUPS[group](ctx))
+        if wanted - set(values):
+            values.update(state_report(ctx))
+        return values
+    values = {}
     for group in GROUPS.values():
         values.update(group(ctx))
     return {name: values[name] for name in QUANTITY_NAMES} | state_report(ctx)

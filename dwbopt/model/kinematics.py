@@ -31,6 +31,7 @@ only as a benchmark baseline.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 
@@ -151,28 +152,95 @@ def upright_point(p: Expr, rotation: Expr, lower_ball_joint: Expr, design_point:
 
 @dataclass
 class CornerState:
-    """Every moving point of the corner at one state, as CasADi expressions (mm), with the
-    rocker's and the anti-roll bar lever's angles (rad, from design) and their loops' cosine
-    arguments (magnitude above 1: that loop cannot close)."""
+    """Every moving point of the corner at one state, as CasADi expressions (mm).
 
+    The arms, the upright and the wheel are built with the state; the actuation's points, the
+    rocker's and the anti-roll bar lever's angles (rad, from design) and their loops' cosine
+    arguments (magnitude above 1: that loop cannot close) only when asked for, so that the
+    loop closures and the quantities that do not need them cost nothing more."""
+
+    p: Expr
     lower_ball_joint: Expr
     upper_ball_joint: Expr
     tie_rod_outer: Expr
     tie_rod_inner: Expr
     spindle_point: Expr
     wheel_centre: Expr
-    damper_arm: Expr
     spindle: Expr
     contact_point: Expr
-    spring_arm: Expr
-    rod_outboard: Expr
-    rocker_angle: Expr
-    rocker_reach: Expr
-    droplink_end: Expr
-    lever_angle: Expr
-    droplink_reach: Expr
-    rod_inboard: Expr
-    arb_lever: Expr
+    theta_l: Expr          # σ·θ_L, the lower arm's turn
+    theta_u: Expr
+    rotation: Expr         # the upright's, from design
+
+    def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
+        """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
+        (none set: the lower arm; ``rocker``: the rocker's angle, where it may ride on it)."""
+        p = self.p
+        upper, upright = setting(p, f"{prefix}_on_upper_arm"), setting(p, f"{prefix}_on_upright")
+        on_rocker = setting(p, f"{prefix}_on_rocker") if rocker is not None else 0
+        point = hardpoint(p, name)
+        out = ((1 - upper - upright - on_rocker)
+               * point_on_circle(*lower_arm_circle(p, name), self.theta_l)
+               + upper * point_on_circle(*circle_about_axis(point, hardpoint(p, "upper_front_pivot"),
+                                                            hardpoint(p, "upper_rear_pivot")),
+                                         self.theta_u)
+               + upright * upright_point(p, self.rotation, self.lower_ball_joint, point))
+        if rocker is not None:
+            out += on_rocker * point_on_circle(*rocker_circle(p, name), rocker)
+        return out
+
+    @cached_property
+    def rod_outboard(self) -> Expr:
+        return self.on_member("rod_outboard", "rod")
+
+    @cached_property
+    def _rocker(self) -> tuple[Expr, Expr]:
+        """The rocker turned until the rod from its member keeps its length (closed form)."""
+        return _lever_angle(self.p, rocker_circle(self.p, "rod_inboard"), self.rod_outboard,
+                            hardpoint(self.p, "rod_outboard"), rod_length(self.p))
+
+    @property
+    def rocker_angle(self) -> Expr:
+        return self._rocker[0]
+
+    @property
+    def rocker_reach(self) -> Expr:
+        return self._rocker[1]
+
+    @cached_property
+    def rod_inboard(self) -> Expr:
+        return point_on_circle(*rocker_circle(self.p, "rod_inboard"), self.rocker_angle)
+
+    @cached_property
+    def damper_arm(self) -> Expr:
+        """The damper's moving end (eqs. 68-69 on the lower arm; or its member)."""
+        return self.on_member("damper_arm", "damper", self.rocker_angle)
+
+    @cached_property
+    def spring_arm(self) -> Expr:
+        return self.on_member("spring_arm", "damper", self.rocker_angle)
+
+    @cached_property
+    def droplink_end(self) -> Expr:
+        return self.on_member("droplink_end", "droplink", self.rocker_angle)
+
+    @cached_property
+    def _lever(self) -> tuple[Expr, Expr]:
+        """The bar's lever turned until the drop link keeps its length (closed form)."""
+        return _lever_angle(self.p, lever_circle(self.p), self.droplink_end,
+                            hardpoint(self.p, "droplink_end"), droplink_length(self.p))
+
+    @property
+    def lever_angle(self) -> Expr:
+        return self._lever[0]
+
+    @property
+    def droplink_reach(self) -> Expr:
+        return self._lever[1]
+
+    @cached_property
+    def arb_lever(self) -> Expr:
+        return point_on_circle(*lever_circle(self.p), self.lever_angle)
 
 
 def rod_length(p: Expr) -> Expr:
@@ -220,34 +288,8 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     wp = upright_point(p, rot, b_l, hardpoint(p, "spindle_point"))
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
     spindle = rot @ design_spindle(p)
-
-    def on_member(name: str, prefix: str, rocker: Expr | None = None) -> Expr:
-        """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
-        (none set: the lower arm)."""
-        upper, upright = setting(p, f"{prefix}_on_upper_arm"), setting(p, f"{prefix}_on_upright")
-        on_rocker = setting(p, f"{prefix}_on_rocker") if rocker is not None else 0
-        point = hardpoint(p, name)
-        out = ((1 - upper - upright - on_rocker) * point_on_circle(*lower_arm_circle(p, name), theta_l)
-               + upper * point_on_circle(*circle_about_axis(point, hardpoint(p, "upper_front_pivot"),
-                                                            hardpoint(p, "upper_rear_pivot")), theta_u)
-               + upright * upright_point(p, rot, b_l, point))
-        if rocker is not None:
-            out += on_rocker * point_on_circle(*rocker_circle(p, name), rocker)
-        return out
-
-    rod_out = on_member("rod_outboard", "rod")
-    phi, rocker_reach = _lever_angle(p, rocker_circle(p, "rod_inboard"), rod_out,
-                                     hardpoint(p, "rod_outboard"), rod_length(p))
-    damper = on_member("damper_arm", "damper", phi)
-    spring = on_member("spring_arm", "damper", phi)
-    drop = on_member("droplink_end", "droplink", phi)
-    psi, droplink_reach = _lever_angle(p, lever_circle(p), drop, hardpoint(p, "droplink_end"),
-                                       droplink_length(p))
-    return CornerState(b_l, b_u, k, rack_point(p, rack), wp, w, damper, spindle,
-                       w + contact_offset(spindle, tire_radius(p)), spring, rod_out, phi,
-                       rocker_reach, drop, psi, droplink_reach,
-                       point_on_circle(*rocker_circle(p, "rod_inboard"), phi),
-                       point_on_circle(*lever_circle(p), psi))
+    return CornerState(p, b_l, b_u, k, rack_point(p, rack), wp, w, spindle,
+                       w + contact_offset(spindle, tire_radius(p)), theta_l, theta_u, rot)
 
 
 def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:

@@ -1,0 +1,48 @@
+# Solved by dwbopt from fs_pushrod_design.yaml: solved: optimal to the requested tolerance
+name: fs-pushrod-design
+description: solved by dwbopt from fs_pushrod_design.yaml
+corner:
+  hardpoints:
+    lower_rear_pivot: [235, 200, 112]
+    lower_ball_joint: [560, 5, 125]
+    lower_front_pivot: [230, -180, 105]
+    upper_rear_pivot: [290, 180, 296]
+    upper_ball_joint: [545, 20, 385]
+    upper_front_pivot: [285, -150, 300]
+    tie_rod_outer: [565, 68, 170]
+    tie_rod_inner: [225, 45.000106, 135.899487]
+    damper_body: [45, 15, 455]
+    damper_arm: [243.575907, 15, 470]
+    rod_outboard: [520, 15, 145]
+    rod_inboard: [290.727301, 15, 417.124242]
+    rocker_axis_a: [240, -15, 390]
+    rocker_axis_b: [240, 45, 390]
+    arb_axis_a: [-200, -40, 330]
+    arb_axis_b: [200, -40, 330]
+    arb_lever: [170, 30, 330]
+    droplink_end: [210.836315, 25, 408.670621]
+  wheel_centre: [605, 0, 250]
+  static_toe: 0
+  static_camber: -1.5
+  tire_radius: 250
+  tire_diameter: 520
+  actuation:
+    type: pushrod
+    spring_rate: 35
+  anti_roll_bar:
+    droplink_on: rocker
+vehicle:
+  wheelbase: 1530
+  cg_height: 280
+  front_brake_fraction: 0.65
+  front_drive_fraction: 0
+  rack_travel_per_revolution: 90
+packaging:
+  rod_inboard.x: [245, 305]
+  rod_inboard.z: [400, 460]
+  damper_arm.x: [185, 245]
+  damper_arm.z: [410, 470]
+  droplink_end.x: [195, 255]
+  droplink_end.z: [370, 430]
+  tie_rod_inner.y: [45, 105]
+  tie_rod_inner.z: [125, 205]
