@@ -96,9 +96,11 @@ def write_comparison(comparison: Comparison, folder: Path, title: str = "Layout 
     doc = comparison_document(comparison, title)
     (folder / "comparison.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots:
+        from .render import in_parallel
         from .views import pose, view_figures
 
-        comparison_figures(comparison, folder)
-        view_figures([pose(item.layout, label=item.label) for item in comparison.items], folder)
+        with in_parallel():
+            comparison_figures(comparison, folder)
+            view_figures([pose(item.layout, label=item.label) for item in comparison.items], folder)
     write_html(doc, folder, "comparison.html")
     return doc

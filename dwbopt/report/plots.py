@@ -16,6 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..characteristics.catalogue import BY_NAME
+from . import render
 
 COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#555555")
 STYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1)))
@@ -78,7 +79,7 @@ def _save(fig: Figure, ax, path: Path) -> None:
     if handles:  # beside the axes, never over a curve
         fig.legend(handles, labels, fontsize=8, frameon=False, loc="upper left",
                    bbox_to_anchor=(AXES_BOX["right"] + 0.01, AXES_BOX["top"]))
-    fig.savefig(path, pil_kwargs={"compress_level": 3})  # zlib's default (6) is slower for little
+    render.save(fig, path, pil_kwargs={"compress_level": 3})  # zlib's default (6) is slower for little
 
 
 def _marks(ax, marks: list[Mark], quantity: str, racks: list[float], offset) -> None:
@@ -224,7 +225,7 @@ def roll_figure(datasets: list[Dataset], path: Path, title: str) -> Figure:
     for ax, (h, lab) in ((camber, handles), (centre, (more[0][0] + more[1][0], more[0][1] + more[1][1]))):
         ax.legend(h, lab, fontsize=7, frameon=False, loc="upper center",
                   bbox_to_anchor=(0.5, -0.16), ncol=2)
-    fig.savefig(path, pil_kwargs={"compress_level": 3})
+    render.save(fig, path, pil_kwargs={"compress_level": 3})
     return fig
 
 
@@ -356,5 +357,5 @@ def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path
     ax.set_yticks(range(len(rows)), rows, fontsize=8)
     ax.set_title(title)
     fig.colorbar(image, ax=ax, label=colour_label)
-    fig.savefig(path)
+    render.save(fig, path)
     return fig

@@ -256,7 +256,10 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
     doc = solve_document(solution, start.values, robustness)
     (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
-        _figures(solution, start, folder)
+        from .render import in_parallel
+
+        with in_parallel():
+            _figures(solution, start, folder)
     write_html(doc, folder)
 
 

@@ -23,6 +23,7 @@ from ..characteristics.catalogue import STATE_POINTS
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
+from . import render
 
 COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400")
 VIEWS = {"front": (0, 2), "side": (1, 2), "top": (0, 1), "iso": None}
@@ -176,7 +177,7 @@ def view_figures(poses: list[Pose], folder: Path, prefix: str = "view") -> list[
         fig.suptitle(f"stroke {state.stroke:g} mm, rack {state.rack:g} mm", fontsize=9)
         fig.tight_layout()
         name = f"{prefix}_{view}.png"
-        fig.savefig(folder / name, pil_kwargs={"compress_level": 3})
+        render.save(fig, folder / name, pil_kwargs={"compress_level": 3})
         names.append(name)
     return names
 
