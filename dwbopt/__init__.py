@@ -27,6 +27,7 @@ _API = {
     "Axle": "dwbopt.model.axle",
     "axle_of": "dwbopt.model.axle",
     "Vehicle": "dwbopt.model.vehicle",
+    "Actuation": "dwbopt.model.actuation",
     "Conventions": "dwbopt.model.vehicle",
     "CORNER": "dwbopt.model.parameters",
     "POINT_NAMES": "dwbopt.model.parameters",

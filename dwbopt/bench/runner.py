@@ -354,9 +354,10 @@ def bench_explore(n_starts: int, workers: int = 2) -> dict:
             "converged": sum(o.success for o in e.outcomes)}
 
 
-def bench_tolerance(samples: int) -> dict:
+def bench_tolerance(samples: int, repeats: int = 3) -> dict:
     """Monte Carlo throughput of ``dwbopt tolerance``: the paper's offset layout with the shipped
-    tolerances over 13 wheel strokes, compiled where a compiler is installed."""
+    tolerances over 13 wheel strokes, compiled where a compiler is installed; the median of
+    ``repeats`` runs after one that compiles and warms up (a noisy 2-core machine)."""
     import numpy as np
 
     from ..io.tolerance_file import read_tolerances
@@ -366,11 +367,13 @@ def bench_tolerance(samples: int) -> dict:
     layout = read_layout(example(LAYOUT))
     tol = read_tolerances(example("mori2014_tolerances.yaml"), tuple(layout.hardpoints))
     grid = Grid(np.arange(-60.0, 61.0, 10.0), [0.0])
-    study = tolerance_study(layout, grid, tol, samples=samples, linearity=())
+    runs = [tolerance_study(layout, grid, tol, samples=samples, linearity=())
+            for _ in range(repeats + 1)]
+    seconds = float(np.median([r.seconds for r in runs[1:]]))
     n = samples * grid.size
-    return {"samples": samples, "states": grid.size, "seconds": study.seconds,
-            "sample_states_per_s": n / study.seconds, "compiled": compiler() is not None,
-            "quantities": len(study.quantities)}
+    return {"samples": samples, "states": grid.size, "seconds": seconds,
+            "sample_states_per_s": n / seconds, "compiled": compiler() is not None,
+            "quantities": len(runs[0].quantities)}
 
 
 OPTION_SETS = {
@@ -510,7 +513,7 @@ def bench_markdown(data: dict) -> str:
                   f"{tl['quantities']} characteristics each, "
                   f"{'compiled' if tl['compiled'] else 'in CasADi VM'}: "
                   f"**{tl['sample_states_per_s']:,.0f} sample-states per second** "
-                  f"({tl['seconds']:.2f} s).", ""]
+                  f"({tl['seconds']:.2f} s, the median of 3 runs after a warm-up).", ""]
     lines += ["## `dwbopt solve` of the flagship, whole processes side by side", "",
               "| run | seconds | ratio to the expanded construction |", "|---|---:|---:|"]
     pr = data["process"]

@@ -158,3 +158,20 @@ def test_bad_study_files_exit_2_naming_the_field(tmp_path, capsys, figures, fiel
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and field in err and words in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_study_without_a_reference_reports_and_exits_0(tmp_path):
+    moved = _moved(tmp_path, 8)
+    path = _study(tmp_path, f"""
+name: no-reference
+layouts: {{drawn: {CAR}, lowered: {moved}}}
+figures:
+  bump: {{quantity: toe_change, stroke: -20:20:5, measure: max_abs, better: larger}}
+""")
+    out = tmp_path / "out"
+    assert main(["study", str(path), "--out", str(out), "--no-plots"]) == 0
+    text = (out / "study.md").read_text()
+    assert "No reference layout is named: the figures are reported, not judged." in text
+    data = json.loads((out / "study.json").read_text())
+    assert data["at_least_as_good"] == {} and data["failures"] == []
+    assert data["figures"]["bump"]["lowered"] < data["figures"]["bump"]["drawn"]
