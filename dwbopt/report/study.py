@@ -34,10 +34,8 @@ def _files(result: StudyResult) -> str:
     text = "Layouts: " + "; ".join(parts) + "."
     if study.reference is None:
         return text + " No reference layout is named: the figures are reported, not judged."
-    who = (result.judged[0] + " is" if len(result.judged) == 1
-           else "each of " + ", ".join(result.judged) + " is")
-    return (text + f" {who[0].upper() + who[1:]} judged against {study.reference} on every "
-            "figure that says what is better.")
+    return (text + f" Judged against {study.reference} on every figure that says what is "
+            f"better: {', '.join(result.judged)}.")
 
 
 def _verdict(result: StudyResult) -> str:
