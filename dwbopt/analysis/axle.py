@@ -19,7 +19,7 @@ import casadi as ca
 import numpy as np
 
 from ..characteristics.axle import AXLE_INPUTS, AXLE_PARAMETERS, axle_exprs
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, available_axle
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIES, available_axle
 from ..model.axle import Axle, axle_of
 from ..model.layout import Layout
 from ..problem.grid import Grid
@@ -37,11 +37,21 @@ def axle_function() -> ca.Function:
                        [ca.vertcat(*[exprs[n] for n in AXLE_QUANTITY_NAMES])])
 
 
+def bar_axes(axle: Axle) -> float:
+    """The dot product of the two corners' anti-roll bar axes (−1 without a bar)."""
+    if not (axle.left.has("anti_roll_bar") and axle.right.has("anti_roll_bar")):
+        return -1.0
+    def axis(layout: Layout) -> np.ndarray:
+        d = layout.hardpoints["arb_axis_b"] - layout.hardpoints["arb_axis_a"]
+        return d / np.linalg.norm(d)
+    return float(axis(axle.left) @ axis(axle.right))
+
+
 def axle_parameters(axle: Axle) -> np.ndarray:
     """The values of :data:`AXLE_PARAMETERS` for ``axle`` (NaN for missing vehicle data)."""
     v, nan = axle.vehicle, float("nan")
     return np.array([design_track(axle), v.wheelbase or nan, v.rack_travel_per_revolution or nan,
-                     *axle.left.conventions.axle_settings()])
+                     *axle.left.conventions.axle_settings(), bar_axes(axle)])
 
 
 def design_track(axle: Axle) -> float:
@@ -52,8 +62,10 @@ def design_track(axle: Axle) -> float:
 def axle_values(axle: Axle, left: dict[str, np.ndarray], right: dict[str, np.ndarray],
                 rack: np.ndarray) -> dict[str, np.ndarray]:
     """The axle quantities from both wheels' values at the same states."""
+    zero = np.zeros(len(rack))
     inputs = np.vstack([left["heading_angle"], right["heading_angle"], left["heading_rate"],
-                        right["heading_rate"], rack])
+                        right["heading_rate"], rack, left.get("arb_lever_angle", zero),
+                        right.get("arb_lever_angle", zero)])
     n = inputs.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in available_axle(axle.left)}
@@ -82,7 +94,8 @@ def steer_axle(axle: Axle, racks: np.ndarray) -> AxleSteering:
     li, ri = np.searchsorted(left.rack, both), np.searchsorted(right.rack, both)
     lv = {k: v[li] for k, v in left.values.items()}
     rv = {k: v[ri] for k, v in right.values.items()}
-    values = {"rack_stroke": both} | axle_values(axle, lv, rv, both)
+    values = {"rack_stroke": both} | {k: v for k, v in axle_values(axle, lv, rv, both).items()
+                                      if k not in ROLL_AXLE_QUANTITIES}   # none of steering
     return AxleSteering(axle, both, left, right, values, left.failures + right.failures)
 
 
@@ -105,7 +118,23 @@ def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.nd
     side = {layout.side: {k: v[:n] for k, v in mine.values.items()}, other.side: theirs.values}
     values = {name: np.concatenate([v, np.full(size - n, np.nan)])
               for name, v in axle_values(axle, side["left"], side["right"], racks).items()}
+    for name in ROLL_AXLE_QUANTITIES:       # of body roll: not at stroke × rack points
+        if name in values:
+            values[name][:n] = np.nan
     return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled)
+
+
+def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
+    """The roll axle quantities at roll points (``mine``: this corner's values there), the
+    opposite wheel at the opposite roll; or its failures."""
+    axle = axle_of(layout)
+    other = axle.right if layout.side == "left" else axle.left
+    theirs = analyze_rolls(other, -rolls)
+    if theirs.failures:
+        return None, [_opposite(f) for f in theirs.failures]
+    side = {layout.side: mine, other.side: theirs.values}
+    values = axle_values(axle, side["left"], side["right"], np.zeros(len(rolls)))
+    return {name: values[name] for name in ROLL_AXLE_QUANTITIES if name in values}, []
 
 
 def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
@@ -115,7 +144,15 @@ def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
     if not axle:
         return analysis
     n = grid.block_size
-    return _with_axle(layout, analysis, grid.point_racks[:n], grid.point_strokes[:n], grid.size)
+    result = _with_axle(layout, analysis, grid.point_racks[:n], grid.point_strokes[:n], grid.size)
+    if result.failures or not len(grid.rolls):
+        return result
+    rolled, failures = _in_roll(layout, {k: v[n:] for k, v in result.values.items()}, grid.rolls)
+    if failures:
+        return Analysis(layout, result.values, result.q, result.rack, failures, result.assembled)
+    for name, v in rolled.items():
+        result.values[name][n:] = v
+    return result
 
 
 def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = False) -> Analysis:
@@ -127,7 +164,12 @@ def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = Fal
     if rolls.size and block.size:
         raise ValueError("a selection is either stroke × rack points or roll points")
     if rolls.size:
-        return analyze_rolls(layout, grid.point_rolls[rolls])
+        mine = analyze_rolls(layout, grid.point_rolls[rolls])
+        if not axle or mine.failures:
+            return mine
+        rolled, failures = _in_roll(layout, mine.values, grid.point_rolls[rolls])
+        return Analysis(layout, mine.values | (rolled or {}), mine.q, mine.rack, failures,
+                        mine.assembled)
     racks, strokes = grid.point_racks[block], grid.point_strokes[block]
     mine = analyze_points(layout, racks, strokes=strokes)
     return _with_axle(layout, mine, racks, strokes, len(block)) if axle else mine
@@ -203,10 +245,7 @@ def _bar_in_roll(axle: Axle, left: Analysis, right: Analysis, z_ground: float) -
     """The anti-roll bar's twist, left lever minus right lever about the left corner's bar
     axis, and its exact rate per degree of roll (each lever's d angle/ds over its wheel's
     d roll/ds; the left wheel rolls by −φ)."""
-    def axis(layout: Layout) -> np.ndarray:
-        d = layout.hardpoints["arb_axis_b"] - layout.hardpoints["arb_axis_a"]
-        return d / np.linalg.norm(d)
-    same = float(axis(axle.left) @ axis(axle.right))   # ±1 for one bar
+    same = bar_axes(axle)       # ±1 for one bar
     twist = left["arb_lever_angle"] - same * right["arb_lever_angle"]
     rate_left = left["arb_ratio"] / roll_rate(axle.left, left, z_ground)
     rate_right = right["arb_ratio"] / roll_rate(axle.right, right, z_ground)

@@ -15,6 +15,9 @@ turn has both positive).
   (WB / tan δ_in + WB / tan δ_out)/2, the axle centre's distance to that line.
 * steering_wheel_angle = 360°·x_rs / c_rs, c_rs the rack travel per steering-wheel turn;
   steering_ratio = |d steering_wheel_angle / d δ_mean|, δ_mean = (δ_left + δ_right)/2.
+* arb_twist = ψ_left − (a_left·a_right)·ψ_right (deg), the anti-roll bar levers' angles about
+  their axes a: the bar's twist.  At equal strokes (heave) it is zero; it is asked for at roll
+  points, where the opposite wheel is at the opposite roll.
 """
 
 from __future__ import annotations
@@ -26,17 +29,21 @@ DEG = 180.0 / ca.pi
 #: Below this mean steer angle (deg) Ackermann and the turning radius are undefined.
 STRAIGHT_AHEAD_DEG = 0.5
 
-AXLE_INPUTS = ("heading_left", "heading_right", "heading_rate_left", "heading_rate_right", "rack")
+AXLE_INPUTS = ("heading_left", "heading_right", "heading_rate_left", "heading_rate_right", "rack",
+               "lever_left", "lever_right")
 AXLE_PARAMETERS = ("track", "wheelbase", "rack_travel_per_revolution", "ackermann_mean_steer",
-                   "turning_radius_axle_centre")
+                   "turning_radius_axle_centre", "bar_axes")
 
 
 def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate_right: ca.SX,
-               rack: ca.SX, track: ca.SX, wheelbase: ca.SX, travel: ca.SX,
-               mean_steer: ca.SX = 0, axle_centre: ca.SX = 0) -> dict[str, ca.SX]:
+               rack: ca.SX, lever_left: ca.SX, lever_right: ca.SX, track: ca.SX, wheelbase: ca.SX,
+               travel: ca.SX, mean_steer: ca.SX = 0, axle_centre: ca.SX = 0,
+               bar_axes: ca.SX = -1) -> dict[str, ca.SX]:
     """The axle quantities (degrees, mm) from the two wheels' heading angles (deg) and their
-    rates per mm of rack (deg/mm); ``mean_steer`` and ``axle_centre`` (0/1) choose Lotus'
-    definitions of Ackermann and the turning radius."""
+    rates per mm of rack (deg/mm), and their anti-roll bar levers' angles (deg); ``mean_steer``
+    and ``axle_centre`` (0/1) choose Lotus' definitions of Ackermann and the turning radius;
+    ``bar_axes`` is the dot product of the two corners' bar axes (−1 for one bar described
+    from each side as the mirror image of the other)."""
     mean = (heading_left + heading_right) / 2
     left_turn = mean >= 0
     inner = ca.if_else(left_turn, heading_left, -heading_right) / DEG
@@ -55,4 +62,6 @@ def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate
             "steer_angle_mean": mean,
             "ackermann": ca.if_else(turning, (1 - mean_steer) * by_inner + mean_steer * by_mean, nan),
             "turning_radius": ca.if_else(turning, radius, nan),
-            "steering_wheel_angle": 360.0 * rack / travel, "steering_ratio": ratio}
+            "steering_wheel_angle": 360.0 * rack / travel, "steering_ratio": ratio,
+            # The bar's twist: the left lever's turn less the right's, about the left's axis.
+            "arb_twist": lever_left - bar_axes * lever_right}

@@ -151,10 +151,15 @@ AXLE_QUANTITIES: tuple[Quantity, ...] = (
              "axle", needs=("vehicle.rack_travel_per_revolution",)),
     Quantity("steering_ratio", "-", "|d steering_wheel_angle / d δ_mean|", "axle", 0.1, "axle",
              needs=("vehicle.rack_travel_per_revolution",)),
+    Quantity("arb_twist", "deg", "anti-roll bar twist in body roll: the left lever's turn less "
+             "the right's about the bar's axis (at roll points only)", "axle", 0.1, "axle",
+             needs=("anti_roll_bar",)),
 )
 #: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)
 AXLE_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in AXLE_QUANTITIES)
+#: The axle quantities of body roll, asked for at roll points (the others at stroke × rack).
+ROLL_AXLE_QUANTITIES: tuple[str, ...] = ("arb_twist",)
 BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
 
 #: Moving points reported with each state (CSV columns ``<point>_x_mm`` ...).

@@ -110,14 +110,17 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     p = base * ca.DM(keep) + ca.DM(select) @ pf
     # Only what this point's rows and targets need (a robust row's key names its quantity).
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {"roll_angle" if roll else "wheel_stroke"}
-    axle_inputs = {"heading_angle", "heading_rate"} if mirror else set()
+    axle_inputs = {"heading_angle", "heading_rate", "arb_lever_angle"} if mirror else set()
     exprs = characteristic_exprs(p, q[:3], rack, needed | axle_inputs)
     at = exprs["roll_angle"] if roll else exprs["wheel_stroke"]
     g_parts = [km.loop_closures(p, q[:3], rack), at - position]
     if mirror:
         p_mirror = p * ca.DM(mirror_signs())
-        theirs = characteristic_exprs(p_mirror, q[3:], rack, axle_inputs)
-        g_parts += [km.loop_closures(p_mirror, q[3:], rack), theirs["wheel_stroke"] - position]
+        theirs = characteristic_exprs(p_mirror, q[3:], rack,
+                                      axle_inputs | {"roll_angle" if roll else "wheel_stroke"})
+        # At a roll point the opposite wheel is at the opposite roll.
+        at_theirs = theirs["roll_angle"] + position if roll else theirs["wheel_stroke"] - position
+        g_parts += [km.loop_closures(p_mirror, q[3:], rack), at_theirs]
         exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
     exprs = robust_exprs(problem, constrained, p, q[:3], rack, exprs)

@@ -34,7 +34,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..analysis.analyze import analyze, analyze_points
+from ..analysis.analyze import analyze, analyze_points, analyze_rolls
 from ..analysis.axle import analyze_at
 from ..characteristics.axle import axle_exprs
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
@@ -69,9 +69,12 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
     left, right = (mine, theirs) if side == "left" else (theirs, mine)
     track = (km.side(p) * km.design_contact_point(p)[0]
              + km.side(p_mirror) * km.design_contact_point(p_mirror)[0])
+    bar = km.hardpoint(p, "arb_axis_b") - km.hardpoint(p, "arb_axis_a")
+    bar_axes = (ca.dot(bar, bar) - 2 * bar[0] ** 2) / ca.dot(bar, bar)   # u · (mirror of u)
     return axle_exprs(left["heading_angle"], right["heading_angle"], left["heading_rate"],
-                      right["heading_rate"], rack, track, km.setting(p, "wheelbase"),
-                      km.setting(p, "rack_travel_per_revolution"), *conventions)
+                      right["heading_rate"], rack, left["arb_lever_angle"],
+                      right["arb_lever_angle"], track, km.setting(p, "wheelbase"),
+                      km.setting(p, "rack_travel_per_revolution"), *conventions, bar_axes)
 
 
 @lru_cache(maxsize=1)
@@ -153,10 +156,18 @@ def initial_states(problem: Problem) -> np.ndarray:
     if not axle.size:
         return result.q
     grid = problem.grid
-    mirror = analyze_points(problem.start.mirrored(), grid.point_racks[axle],
-                            strokes=grid.point_strokes[axle])
-    _require(problem, mirror)
-    return np.hstack([result.q, mirror.q])
+    block, rolls = axle[axle < grid.block_size], axle[axle >= grid.block_size]
+    mirrored = problem.start.mirrored()
+    parts = [result.q]
+    if block.size:
+        mirror = analyze_points(mirrored, grid.point_racks[block], strokes=grid.point_strokes[block])
+        _require(problem, mirror)
+        parts.append(mirror.q)
+    if rolls.size:   # the opposite wheel at the opposite roll
+        mirror = analyze_rolls(mirrored, -grid.point_rolls[rolls])
+        _require(problem, mirror)
+        parts.append(mirror.q)
+    return np.hstack(parts)
 
 
 def start_and_bounds(problem: Problem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -217,7 +228,8 @@ def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | Non
                                                ca.DM(racks[axle]).T)
 
     def rows(outputs: ca.MX, columns: list[int] | slice) -> dict[str, ca.MX]:
-        return {name: outputs[ROW[name], columns] for name in ("heading_angle", "heading_rate")}
+        return {name: outputs[ROW[name], columns]
+                for name in ("heading_angle", "heading_rate", "arb_lever_angle")}
 
     exprs = axle_quantity_exprs(p, rows(out, axle.tolist()), rows(mirrored, slice(None)),
                                 ca.DM(racks[axle]).T, problem.start.side,
@@ -312,9 +324,11 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
                                 {key.rstrip("+-"): out[ROW[key.rstrip("+-")], j]})[key]
         return out[ROW[key], j]
 
-    def position(outputs: ca.MX, j: int, column: int) -> ca.MX:
+    def position(outputs: ca.MX, j: int, column: int, sign: float = 1.0) -> ca.MX:
+        """The stroke row, or at a roll point the roll row: the opposite corner (``sign`` −1)
+        is at the opposite roll, the body rolling away from it."""
         if j >= grid.block_size:
-            return outputs[ROW["roll_angle"], column] - grid.point_rolls[j]
+            return outputs[ROW["roll_angle"], column] - sign * grid.point_rolls[j]
         return outputs[2, column] - grid.point_strokes[j]
 
     layout = row_layout(problem)
@@ -323,7 +337,7 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     if axle.size:
         k = len(axle)
         g_parts += ([mirrored[0, i] for i in range(k)] + [mirrored[1, i] for i in range(k)]
-                    + [position(mirrored, int(j), i) for i, j in enumerate(axle)])
+                    + [position(mirrored, int(j), i, -1.0) for i, j in enumerate(axle)])
     g_parts += [value(quantity, j) for _, j, quantity in layout.constrained]
 
     targets = target_values(problem)

@@ -18,7 +18,12 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES, unavailable
+from ..characteristics.catalogue import (
+    AXLE_QUANTITY_NAMES,
+    QUANTITY_NAMES,
+    ROLL_AXLE_QUANTITIES,
+    unavailable,
+)
 from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
 from ..model.layout import Layout
@@ -359,7 +364,11 @@ class Problem:
         if name not in names:
             raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
                                f"{did_you_mean(name, names)}")
-        if name in AXLE_QUANTITY_NAMES and selection.roll is not None:
+        if name in ROLL_AXLE_QUANTITIES:
+            if selection.roll is None:
+                raise ProblemError(keypath + ("quantity",), f"{name} is a quantity of the axle "
+                                   "in body roll: select roll points (roll: [...])")
+        elif name in AXLE_QUANTITY_NAMES and selection.roll is not None:
             raise ProblemError(keypath + ("roll",), f"{name} is a quantity of the axle in "
                                "steering, at stroke and rack points, not at roll points")
         why = unavailable(name, self.start)

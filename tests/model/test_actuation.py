@@ -275,3 +275,61 @@ def test_the_shipped_pushrod_design_solves_and_its_motion_ratio_is_rechecked(tmp
     assert np.max(np.abs(a["motion_ratio"] - 1.0)) < 0.01
     assert a["arb_ratio"][problem.grid.index(3, 0)] == pytest.approx(-0.4, abs=1e-6)
     np.testing.assert_allclose(solution.nlp_values["motion_ratio"], a["motion_ratio"], atol=1e-9)
+
+
+ROLL_TWIST_PROBLEM = """
+name: arb-twist-design
+start: {start}
+design:
+  droplink_end: {{x: {{within: 30}}, z: {{within: 30}}}}
+grid:
+  wheel_stroke: [-20, 0, 20]
+  rack_stroke: 0
+  roll: [1, 2]
+normalise: mean
+targets:
+  - {{quantity: arb_twist, roll: [1, 2], target: [-4, -8], weight: 100}}
+  - {{quantity: toe_change, target: 0, weight: 1}}
+constraints:
+  - {{quantity: arb_twist, roll: 2, min: -9}}
+"""
+
+
+def test_the_bar_twist_in_roll_is_a_target_with_the_opposite_wheel_at_the_opposite_roll(tmp_path):
+    """At a roll point the NLP carries the opposite corner at the opposite roll; the twist it
+    reaches is the one the axle's roll analysis (both wheels rolled, its own formula) finds
+    for the solved layout, and its derivatives equal AD of the plain construction."""
+    from dwbopt.analysis.axle import roll_axle
+    from dwbopt.io.problem_file import read_problem
+    from dwbopt.nlp.solution import solve
+    from dwbopt.nlp.structured import transcribe
+    from dwbopt.nlp.transcription import transcribe_expanded
+
+    from ..nlp.test_structured import assert_derivatives_match
+
+    path = tmp_path / "p.yaml"
+    path.write_text(ROLL_TWIST_PROBLEM.format(start=example("fs_pushrod_corner.yaml")))
+    problem = read_problem(path)
+    assert problem.axle_points.tolist() == [3, 4]          # the two roll points
+    structured, plain = transcribe(problem), transcribe_expanded(problem)
+    assert structured.rows == plain.rows
+    assert_derivatives_match(structured, plain, seed=4, points=2, inside=(0.45, 0.55))
+    solution = solve(problem)
+    assert solution.verified
+    twist = solution.values["arb_twist"]
+    assert np.isnan(twist[:3]).all()                       # not a quantity of heave
+    np.testing.assert_allclose(twist[3:], [-4.0, -8.0], atol=1e-6)
+    # A left corner rolled towards itself by φ is roll −φ of roll.csv (left side down).
+    rolled = roll_axle(axle_of(solution.layout), np.array([-1.0, -2.0]))
+    np.testing.assert_allclose(rolled.values["arb_twist"], twist[3:], atol=1e-9)
+
+
+def test_the_bar_twist_is_refused_at_stroke_points(tmp_path):
+    path = tmp_path / "p.yaml"
+    path.write_text(ROLL_TWIST_PROBLEM.format(start=example("fs_pushrod_corner.yaml")).replace(
+        "{quantity: arb_twist, roll: 2, min: -9}", "{quantity: arb_twist, stroke: 0, min: -9}"))
+    from dwbopt.io.problem_file import read_problem
+
+    with pytest.raises(InputError) as err:
+        read_problem(path)
+    assert err.value.field == "constraints.0.quantity" and "select roll points" in str(err.value)
