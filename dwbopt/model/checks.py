@@ -87,7 +87,7 @@ def check_linkage(layout: Layout) -> None:
             radius = float(np.linalg.norm(np.cross(hp[lever] - hp[a], axis / length)))
             if radius < MIN_LENGTH:
                 raise LinkageError(lever, f"lies on the {what}'s axis ({radius:.3g} mm off it): "
-                                   "the {what} cannot move it".replace("{what}", what))
+                                   f"the {what} cannot move it")
         end, start, name = link
         if np.linalg.norm(hp[end] - hp[start]) < MIN_LENGTH:
             raise LinkageError(end, f"the {name}'s ends coincide: it has no length")

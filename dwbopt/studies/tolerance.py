@@ -240,7 +240,7 @@ class Robustness:
     solutions' Monte Carlo against the hard limits."""
 
     nominal: Solution              # the problem solved without its tolerances
-    robust_check: LimitCheck       # the robust solution's Monte Carlo
+    robust_check: LimitCheck | None    # the robust solution's Monte Carlo (None: not solved)
     nominal_check: LimitCheck | None   # the nominal solution's (None: it did not solve)
 
 
@@ -250,7 +250,8 @@ def robustness(problem: Problem, solution: Solution, samples: int = 10_000, seed
     tolerances, and count for both solutions the Monte Carlo samples within every hard limit
     (the same samples for both)."""
     tol = problem.tolerances
-    nominal = solve(problem.replace(tolerances=None), compile=bool(compile))
+    compile = wanted() if compile is None else compile
+    nominal = solve(problem.replace(tolerances=None), compile=compile)
     checks = [limit_check(s.layout, problem, tol, samples, seed, compile) if s.verified else None
               for s in (solution, nominal)]
     return Robustness(nominal, *checks)
