@@ -220,15 +220,6 @@ def analyze(layout: Layout, grid: Grid) -> Analysis:
 ROLL_TOL = 1e-10      # deg: the roll each wheel's stroke is solved to
 
 
-def roll_rate(layout: Layout, a: Analysis, z_ground: float) -> np.ndarray:
-    """d roll_angle / ds at each state of ``a``, from the exact contact-point rates (deg per
-    mm of stroke); ``z_ground``: the design contact point's height."""
-    x = a["contact_point_x"] * layout.sign
-    z = a["contact_point_z"] - z_ground
-    dx, dz = a["contact_x_rate"] * layout.sign, a["contact_z_rate"]
-    return np.degrees((dz * x - z * dx) / (x**2 + z**2))
-
-
 def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> Analysis:
     """The states whose contact point lies on the ground line rolled by ``roll_deg`` towards
     the corner (its ``roll_angle``): Newton on the wheel stroke with the exact slope of the
@@ -236,7 +227,6 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
     target = np.asarray(roll_deg, dtype=float)
     design = analyze_points(layout, np.array([rack]), strokes=np.zeros(1))
     require_assembled(design)
-    z_ground = design["contact_point_z"][0]
     strokes = design["half_track"][0] * np.tan(np.radians(target))
     failed: dict[int, str] = {}
     active = np.arange(len(target))
@@ -247,14 +237,18 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
         active = active[a.assembled]
         err = a["roll_angle"] - target[active]
         if np.all(np.abs(err) < ROLL_TOL):
+            converged = True
             break
-        slope = roll_rate(layout, a, z_ground)
-        strokes[active] = strokes[active] - np.clip(err / slope, -20.0, 20.0)
+        # d roll_angle / ds from the exact contact-point rates (the model's roll_rate).
+        strokes[active] = strokes[active] - np.clip(err / a["roll_rate"], -20.0, 20.0)
     else:
+        converged = False
         for k in active[np.abs(err) >= ROLL_TOL]:
             failed[int(k)] = "the wheel cannot reach the rolled ground (no convergence)"
     ok = np.array([i not in failed for i in range(len(target))], dtype=bool)
-    result = analyze_points(layout, np.full(int(ok.sum()), rack), strokes=strokes[ok])
+    # Converged: the last iterate is every state that assembles, already evaluated.
+    result = a if converged else analyze_points(layout, np.full(int(ok.sum()), rack),
+                                                strokes=strokes[ok])
     result.failures = [Failure(None, None, rack, failed[i], float(target[i])) for i in sorted(failed)]
     result.assembled = ok
     return result

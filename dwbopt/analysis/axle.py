@@ -23,7 +23,7 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIE
 from ..model.axle import Axle, axle_of
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls, roll_rate
+from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls
 
 
 @lru_cache(maxsize=1)
@@ -103,13 +103,18 @@ def _ground_z(layout: Layout) -> float:
     return float(analyze(layout, Grid([0.0], [0.0]))["contact_point_z"][0])
 
 
+def _axle_and_other(layout: Layout) -> tuple[Axle, Layout]:
+    """The axle of ``layout`` and its opposite corner."""
+    axle = axle_of(layout)
+    return axle, axle.corner("right" if layout.side == "left" else "left")
+
+
 def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.ndarray,
                size: int) -> Analysis:
     """``mine`` with the axle quantities at its first ``len(racks)`` states (stroke × rack
     points), NaN up to ``size`` states: the opposite corner analysed at the same states.  Either
     corner's failures are the result's."""
-    axle = axle_of(layout)
-    other = axle.right if layout.side == "left" else axle.left
+    axle, other = _axle_and_other(layout)
     theirs = analyze_points(other, racks, strokes=strokes)
     failures = mine.failures + [_opposite(f) for f in theirs.failures]
     if failures:
@@ -127,8 +132,7 @@ def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.nd
 def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
     """The roll axle quantities at roll points (``mine``: this corner's values there), the
     opposite wheel at the opposite roll; or its failures."""
-    axle = axle_of(layout)
-    other = axle.right if layout.side == "left" else axle.left
+    axle, other = _axle_and_other(layout)
     theirs = analyze_rolls(other, -rolls)
     if theirs.failures:
         return None, [_opposite(f) for f in theirs.failures]
@@ -139,7 +143,8 @@ def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
 
 def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
     """:func:`analyze` on ``grid``, with the axle quantities among the values when ``axle``
-    (NaN at the roll points); the opposite corner's failures count as the analysis' own."""
+    (those of steering at the stroke × rack points, those of roll at the roll points, NaN
+    elsewhere); the opposite corner's failures count as the analysis' own."""
     analysis = analyze(layout, grid)
     if not axle:
         return analysis
@@ -182,9 +187,7 @@ def _opposite(failure: Failure) -> Failure:
 
 ROLL_COLUMNS = ("roll", "stroke_left", "stroke_right", "ground_camber_left", "ground_camber_right",
                 "steer_angle_left", "steer_angle_right", "roll_centre_x", "roll_centre_height",
-                "roll_camber", "roll_steer")
-#: With an anti-roll bar on both corners, also the bar's twist and its rate per degree of roll.
-BAR_ROLL_COLUMNS = ("arb_twist", "arb_twist_per_roll")
+                "roll_camber", "roll_steer")   # with a bar on both corners, arb_twist(_per_roll)
 
 
 @dataclass
@@ -237,16 +240,15 @@ def roll_axle(axle: Axle, roll_deg: np.ndarray) -> AxleRoll:
         "roll_steer": np.where(outer, right["roll_steer"], left["roll_steer"]),
     }
     if axle.left.has("anti_roll_bar") and axle.right.has("anti_roll_bar"):
-        values |= _bar_in_roll(axle, left, right, z_g)
+        values |= _bar_in_roll(axle, left, right)
     return AxleRoll(axle, values)
 
 
-def _bar_in_roll(axle: Axle, left: Analysis, right: Analysis, z_ground: float) -> dict:
-    """The anti-roll bar's twist, left lever minus right lever about the left corner's bar
-    axis, and its exact rate per degree of roll (each lever's d angle/ds over its wheel's
-    d roll/ds; the left wheel rolls by −φ)."""
+def _bar_in_roll(axle: Axle, left: Analysis, right: Analysis) -> dict:
+    """The anti-roll bar's twist (the axle quantity) and its exact rate per degree of roll:
+    each lever's d angle/ds over its wheel's d roll/ds, the left wheel rolling by −φ."""
     same = bar_axes(axle)       # ±1 for one bar
-    twist = left["arb_lever_angle"] - same * right["arb_lever_angle"]
-    rate_left = left["arb_ratio"] / roll_rate(axle.left, left, z_ground)
-    rate_right = right["arb_ratio"] / roll_rate(axle.right, right, z_ground)
+    twist = axle_values(axle, left.values, right.values, np.zeros(len(left.rack)))["arb_twist"]
+    rate_left = left["arb_ratio"] / left["roll_rate"]
+    rate_right = right["arb_ratio"] / right["roll_rate"]
     return {"arb_twist": twist, "arb_twist_per_roll": -rate_left - same * rate_right}

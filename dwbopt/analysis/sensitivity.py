@@ -57,8 +57,8 @@ def _design_entries(layout: Layout | None = None) -> list[int]:
 def total_derivatives(p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX, roll: bool = False) -> ca.SX:
     """d values / dp at the state q(p) that keeps the wheel stroke (or, with ``roll``, the roll
     angle) and the rack: ∂v/∂p + ∂v/∂q·dq/dp, dq/dp = −(∂h/∂q)⁻¹ ∂h/∂p."""
-    exprs = characteristic_exprs(p, q, rack)
-    held = exprs["roll_angle"] if roll else km.wheel_stroke(p, q, rack)
+    held = (characteristic_exprs(p, q, rack, ("roll_angle",))["roll_angle"] if roll
+            else km.wheel_stroke(p, q, rack))
     state = ca.vertcat(km.loop_closures(p, q, rack), held)
     dq_dp = -ca.solve(ca.jacobian(state, q), ca.jacobian(state, p))
     return ca.jacobian(values, p) + ca.jacobian(values, q) @ dq_dp
@@ -84,7 +84,7 @@ def stack_function(quantities: tuple[str, ...], indices: tuple[int, ...],
     if stack not in STACKS:
         raise ValueError(f"stack must be one of {', '.join(STACKS)}, got {stack!r}")
     p, q, rack = km.symbols()
-    exprs = characteristic_exprs(p, q, rack)
+    exprs = characteristic_exprs(p, q, rack, quantities)
     values = ca.vertcat(*[exprs[name] for name in quantities])
     d = total_derivatives(p, q, rack, values, roll)[:, list(indices)]
     if stack == "worst_case":

@@ -171,9 +171,10 @@ STATE_POINT_GROUPS = {"damper_arm": "damper", "spring_arm": "spring", "rod_outbo
                       "rod_inboard": "rocker", "droplink_end": "anti_roll_bar",
                       "arb_lever": "anti_roll_bar"}
 
-#: Reported with each state beside the characteristics: stroke, dZ_W/dθ_L, closure residuals.
+#: Reported with each state beside the characteristics: stroke, dZ_W/dθ_L, the contact
+#: point's and the roll angle's rates per mm of stroke, closure residuals.
 STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_z_rate",
-                "upper_closure", "tie_rod_closure")
+                "roll_rate", "upper_closure", "tie_rod_closure")
 #: The rocker's and the drop link's loop cosines (magnitude above 1: the loop cannot close),
 #: checked by the analysis where the layout has them.
 LOOP_REACHES = {"rocker": "rocker_reach", "anti_roll_bar": "droplink_reach"}

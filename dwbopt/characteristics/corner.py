@@ -151,12 +151,22 @@ class StateContext:
         return {k: rates[i] for i, k in enumerate(named)}
 
     @cached_property
+    def roll(self) -> tuple[ca.SX, ca.SX]:
+        """(ψ, dψ/dθ_L): the body roll towards this wheel that puts the contact point on the
+        ground line through the design ground point on the centre plane, and its rate."""
+        x_r, z_r = self.contact[0], self.contact[2]
+        lateral = self.sign * x_r
+        rise = z_r - km.design_contact_point(self.p)[2]
+        rt = self.rates
+        rate = (rt["contact_z"] * lateral - rise * self.sign * rt["contact_x"]) / (lateral**2 + rise**2)
+        return ca.atan(rise / lateral), rate
+
+    @cached_property
     def motion(self) -> tuple[ca.SX, ca.SX]:
         """The upright's instantaneous motion along the stroke: (ω, velocity of the wheel
         centre), per unit θ_L."""
         st = self.state
-        rotation = km.upright_rotation(self.p, st.lower_ball_joint, st.upper_ball_joint, self.q[2])
-        omega = _angular_rate(rotation, self.q, self.tangent)
+        omega = _angular_rate(st.rotation, self.q, self.tangent)
         return omega, ca.jtimes(st.wheel_centre, self.q, self.tangent)
 
 
@@ -320,13 +330,8 @@ def roll(c: StateContext) -> dict[str, ca.SX]:
     line (through the design ground point on the centre plane, tilted by ψ), and the rates per
     degree of that roll of the ground camber γ + ψ and of the toe, holding the contact point on
     the line: what this wheel does as the outer wheel of a mirror-symmetric axle in a turn."""
-    z0 = km.design_contact_point(c.p)[2]
-    x_r, z_r = c.contact[0], c.contact[2]
-    lateral = c.sign * x_r
-    rise = z_r - z0
-    psi = ca.atan(rise / lateral)
+    psi, dpsi = c.roll
     rt = c.rates
-    dpsi = (rt["contact_z"] * lateral - rise * c.sign * rt["contact_x"]) / (lateral**2 + rise**2)
     _, camber = c.angles
     return {"roll_angle": psi * DEG, "roll_ground_camber": (camber + psi) * DEG,
             "roll_camber": 1 + rt["camber"] / dpsi, "roll_steer": rt["toe"] / dpsi}
@@ -365,12 +370,14 @@ GROUPS = {"alignment": alignment, "steering": steering, "kingpin": kingpin,
 
 def state_report(c: StateContext) -> dict[str, ca.SX]:
     """What is reported with every state beside the characteristics: the stroke, dZ_W/dθ_L,
-    the closure residuals and the moving points."""
+    the contact point's and the roll angle's rates per mm of stroke, the closure residuals and
+    the moving points."""
     closures = km.loop_closures(c.p, c.q, c.rack)
     rt = c.rates
     out = {"wheel_stroke": c.stroke, "dstroke_dtheta": rt["stroke"],
            "contact_x_rate": rt["contact_x"] / rt["stroke"],
            "contact_z_rate": rt["contact_z"] / rt["stroke"],
+           "roll_rate": c.roll[1] * DEG / rt["stroke"],
            "upper_closure": closures[0], "tie_rod_closure": closures[1],
            "rocker_reach": c.state.rocker_reach, "droplink_reach": c.state.droplink_reach}
     for name in STATE_POINTS:

@@ -293,7 +293,8 @@ def read_table(path: str | Path, frame: str | None = None,
         raise InputError(where, "tire_radius", "the table needs the loaded tyre radius (tire_radius)")
     if "rack_axis" in info:
         corner["rack_axis"] = (inverse @ _vector(where, "rack_axis", info["rack_axis"], "x,y,z")).tolist()
-    block = {("type" if k == "actuation" else k): info[k] for k in ACTUATION_KEYS[:4] if k in info}
+    block = {("type" if k == "actuation" else k): info[k]
+             for k in ("actuation", "damper_on", "rod_on", "spring_rate") if k in info}
     if "spring_rate" in block:
         block["spring_rate"] = float(block["spring_rate"])
     if block:

@@ -127,8 +127,8 @@ def lower_arm_circle(p: Expr, point: str = "lower_ball_joint"):
                              hardpoint(p, "lower_rear_pivot"))
 
 
-def upper_arm_circle(p: Expr):
-    return circle_about_axis(hardpoint(p, "upper_ball_joint"), hardpoint(p, "upper_front_pivot"),
+def upper_arm_circle(p: Expr, point: str = "upper_ball_joint"):
+    return circle_about_axis(hardpoint(p, point), hardpoint(p, "upper_front_pivot"),
                              hardpoint(p, "upper_rear_pivot"))
 
 
@@ -178,13 +178,11 @@ class CornerState:
         p = self.p
         upper, upright = setting(p, f"{prefix}_on_upper_arm"), setting(p, f"{prefix}_on_upright")
         on_rocker = setting(p, f"{prefix}_on_rocker") if rocker is not None else 0
-        point = hardpoint(p, name)
         out = ((1 - upper - upright - on_rocker)
                * point_on_circle(*lower_arm_circle(p, name), self.theta_l)
-               + upper * point_on_circle(*circle_about_axis(point, hardpoint(p, "upper_front_pivot"),
-                                                            hardpoint(p, "upper_rear_pivot")),
-                                         self.theta_u)
-               + upright * upright_point(p, self.rotation, self.lower_ball_joint, point))
+               + upper * point_on_circle(*upper_arm_circle(p, name), self.theta_u)
+               + upright * upright_point(p, self.rotation, self.lower_ball_joint,
+                                         hardpoint(p, name)))
         if rocker is not None:
             out += on_rocker * point_on_circle(*rocker_circle(p, name), rocker)
         return out

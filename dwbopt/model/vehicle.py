@@ -2,7 +2,8 @@
 other tools that a user may ask for.
 
 Values only; the characteristics read them from the parameter vector
-(:data:`dwbopt.model.parameters.SETTINGS`), where a missing vehicle datum is NaN.
+(:data:`dwbopt.model.parameters.SETTINGS`), where a missing vehicle datum has a finite
+stand-in (:data:`STAND_INS`) and what needs it is absent.
 """
 
 from __future__ import annotations

@@ -275,5 +275,4 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
-                         derivatives=derivatives, axle_values=axle_values,
-                         constrained=layout.constrained)
+                         derivatives=derivatives, axle_values=axle_values)

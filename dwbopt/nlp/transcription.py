@@ -28,7 +28,7 @@ row per axle point), then ``constraints.K`` (one row per selected point of hard 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import casadi as ca
@@ -118,7 +118,6 @@ class Transcription:
     p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
-    constrained: list[tuple[int, int, str]] = field(default_factory=list)   # RowLayout's
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as 3 × N) — the design corner's states."""
@@ -358,4 +357,4 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
     values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
-                         values, params, axle_values=axle_values, constrained=layout.constrained)
+                         values, params, axle_values=axle_values)
