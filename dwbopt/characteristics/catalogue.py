@@ -180,6 +180,17 @@ STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_z_r
 LOOP_REACHES = {"rocker": "rocker_reach", "anti_roll_bar": "droplink_reach"}
 
 
+def wrong_states(quantity: str, at_rolls: bool) -> tuple[str, str] | None:
+    """(the field to name, why) when an axle quantity is asked for at the wrong kind of state:
+    one of roll away from roll points, one of steering at them; None when it is right."""
+    if quantity in ROLL_AXLE_QUANTITIES and not at_rolls:
+        return "quantity", f"{quantity} is a quantity of the axle in body roll: select roll points"
+    if quantity in AXLE_QUANTITY_NAMES and quantity not in ROLL_AXLE_QUANTITIES and at_rolls:
+        return "roll", (f"{quantity} is a quantity of the axle in steering, at stroke and rack "
+                        "points, not at roll points")
+    return None
+
+
 def unavailable(quantity: str, layout: object) -> str | None:
     """Why ``quantity`` cannot be computed for ``layout`` (a :class:`~dwbopt.model.layout.Layout`),
     naming the missing key, or None when it can."""

@@ -19,7 +19,7 @@ from ..errors import LinkageError
 from ..model.actuation import ARM_MEMBERS, DROPLINK_MEMBERS, TYPES, Actuation
 from ..model.checks import check_linkage
 from ..model.layout import Layout, spindle_direction, spindle_point_for
-from ..model.parameters import OPTIONAL_GROUPS, OPTIONAL_POINTS, POINT_NAMES
+from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
 from ..model.vehicle import (
     AXLES,
     BRAKES,
@@ -91,13 +91,6 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     allowed = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in required)
     hp_raw = schema.check_keys(doc, keypath + ("hardpoints",), corner["hardpoints"], required, allowed)
     hp = {n: np.array(schema.vector3(doc, keypath + ("hardpoints", n), v)) for n, v in hp_raw.items()}
-    for group, names in OPTIONAL_GROUPS.items():
-        given = [n for n in names if n in hp]
-        if given and len(given) < len(names):
-            lacking = next(n for n in names if n not in hp)
-            raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (the "
-                            f"{group.replace('_', '-')} points come together: "
-                            f"{', '.join(names)}; give all or none)")
     actuation = parse_actuation(doc, keypath, corner, hp)
     side = _choice(doc, keypath + ("side",), corner.get("side", "left"), ("left", "right"))
     toe = schema.number(doc, keypath + ("static_toe",), corner["static_toe"])
@@ -132,8 +125,18 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
         rack_axis = schema.vector3(doc, keypath + ("rack_axis",), corner["rack_axis"])
         if np.linalg.norm(rack_axis) < 1e-9:
             raise doc.error(keypath + ("rack_axis",), "has no direction (all zero)")
-    return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
-                  rack_axis=tuple(rack_axis), wheel_centre_given=by_centre, actuation=actuation)
+    try:
+        return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
+                      rack_axis=tuple(rack_axis), wheel_centre_given=by_centre,
+                      actuation=actuation)
+    except ValueError as exc:   # the layout's own rules, said at the field they name
+        raise _placed(doc, keypath, exc) from None
+
+
+def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
+    """A layout's or actuation's ``"field.path: message"`` as the file's error at that field."""
+    field, _, message = str(exc).partition(": ")
+    return doc.error(keypath + tuple(field.split(".")), message)
 
 
 def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Actuation:
@@ -151,23 +154,12 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Ac
         values["spring_rate"] = schema.number(doc, kp + ("spring_rate",), block["spring_rate"],
                                               positive=True)
     rocker = values.get("type", "direct") != "direct"
-    rocker_points = OPTIONAL_GROUPS["rocker"] + OPTIONAL_GROUPS["damper"]
-    if rocker and any(n not in hp for n in rocker_points):
-        lacking = next(n for n in rocker_points if n not in hp)
-        raise doc.error(keypath + ("hardpoints",), f"missing key '{lacking}' (a {values['type']} "
-                        "needs rod_outboard, rod_inboard, rocker_axis_a, rocker_axis_b and the "
-                        "damper's points, damper_arm on the rocker)")
-    if not rocker and "rod_outboard" in hp:
-        raise doc.error(kp + ("type",), "the hardpoints give a rocker (rod_outboard ...): say "
-                        "which rod it is, type: pushrod or pullrod")
+    # Which points a type needs is the layout's rule (Layout); which keys a type takes, the file's.
     if rocker and "damper_on" in values:
         raise doc.error(kp + ("damper_on",), f"a {values['type']}'s damper is on the rocker; "
                         "damper_on is for type: direct")
     if not rocker and "rod_on" in values:
         raise doc.error(kp + ("rod_on",), "rod_on is for type: pushrod or pullrod")
-    if "spring_body" in hp and "damper_body" not in hp:
-        raise doc.error(keypath + ("hardpoints", "spring_body"), "a separate spring rides on the "
-                        "damper's member; give the damper points too")
     bar = corner.get("anti_roll_bar")
     if bar is not None:
         bk = keypath + ("anti_roll_bar",)
@@ -178,10 +170,7 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Ac
         if "droplink_on" in bar:
             values["droplink_on"] = _choice(doc, bk + ("droplink_on",), bar["droplink_on"],
                                             DROPLINK_MEMBERS)
-            if values["droplink_on"] == "rocker" and not rocker:
-                raise doc.error(bk + ("droplink_on",), "a direct-acting damper has no rocker to "
-                                "carry the drop link")
-    return Actuation(**values)
+    return Actuation(**values)      # every value checked above
 
 
 def check_corner(doc: Document, keypath: tuple, layout: Layout) -> None:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from ..characteristics.catalogue import BY_NAME, unavailable
+from ..characteristics.catalogue import BY_NAME, unavailable, wrong_states
 from ..problem.grid import Grid
 from ..studies.study import MEASURES, SENSES, STATE_AXES, Figure, Spread, States, Study
 from . import schema
@@ -96,6 +96,9 @@ def _figure(doc: Document, keypath: tuple, key: str, item: object, layouts: dict
     item = schema.check_keys(doc, keypath, item, ("quantity",), FIGURE_KEYS)
     states = _states(doc, keypath, item)
     quantity = _quantity(doc, keypath + ("quantity",), item["quantity"], layouts)
+    wrong = wrong_states(quantity, bool(states.rolls))
+    if wrong:
+        raise doc.error(keypath + (wrong[0],), wrong[1])
     measure = schema.text(doc, keypath + ("measure",), item.get("measure", "value"))
     if measure not in MEASURES:
         raise doc.error(keypath + ("measure",), f"expected one of {', '.join(MEASURES)}, got "

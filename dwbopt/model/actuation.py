@@ -46,8 +46,6 @@ class Actuation:
         if self.spring_rate is not None and not (math.isfinite(self.spring_rate)
                                                  and self.spring_rate > 0):
             raise ValueError(f"spring_rate: must be a positive number of N/mm, got {self.spring_rate}")
-        if self.type == "direct" and self.droplink_on == "rocker":
-            raise ValueError("droplink_on: a direct-acting damper has no rocker to carry the drop link")
 
     @property
     def rocker(self) -> bool:

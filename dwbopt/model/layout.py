@@ -95,22 +95,30 @@ class Layout:
         unknown = [n for n in self.hardpoints if n not in POINT_NAMES]
         if missing or unknown:
             raise ValueError(f"hardpoints: missing {missing}, unknown {unknown}")
+        # Each message starts with the field of a corner block it is about (the file reader
+        # places it there).
         for group, names in OPTIONAL_GROUPS.items():
             given = [n for n in names if n in self.hardpoints]
             if given and len(given) != len(names):
-                lacking = [n for n in names if n not in given]
-                raise ValueError(f"hardpoints: {given[0]} needs {', '.join(lacking)} (the {group} "
-                                 "points come together)")
-        if self.actuation.rocker and not (self.has("rocker") and self.has("damper")):
-            raise ValueError(f"actuation: a {self.actuation.type} needs the rocker points "
-                             "(rod_outboard, rod_inboard, rocker_axis_a, rocker_axis_b) and the "
-                             "damper's (damper_body, damper_arm on the rocker)")
+                lacking = next(n for n in names if n not in given)
+                raise ValueError(f"hardpoints: missing key '{lacking}' (the "
+                                 f"{group.replace('_', '-')} points come together: "
+                                 f"{', '.join(names)}; give all or none)")
+        rocker_points = OPTIONAL_GROUPS["rocker"] + OPTIONAL_GROUPS["damper"]
+        if self.actuation.rocker and not all(n in self.hardpoints for n in rocker_points):
+            lacking = next(n for n in rocker_points if n not in self.hardpoints)
+            raise ValueError(f"hardpoints: missing key '{lacking}' (a {self.actuation.type} needs "
+                             "rod_outboard, rod_inboard, rocker_axis_a, rocker_axis_b and the "
+                             "damper's points, damper_arm on the rocker)")
         if self.has("rocker") and not self.actuation.rocker:
-            raise ValueError("hardpoints: rocker points given with a direct actuation; set "
-                             "actuation: {type: pushrod} (or pullrod)")
+            raise ValueError("actuation.type: the hardpoints give a rocker (rod_outboard ...): "
+                             "say which rod it is, type: pushrod or pullrod")
+        if self.actuation.droplink_on == "rocker" and not self.actuation.rocker:
+            raise ValueError("anti_roll_bar.droplink_on: a direct-acting damper has no rocker to "
+                             "carry the drop link")
         if self.has("spring") and not self.has("damper"):
-            raise ValueError("hardpoints: a separate spring rides on the damper's member; give "
-                             "the damper points too")
+            raise ValueError("hardpoints.spring_body: a separate spring rides on the damper's "
+                             "member; give the damper points too")
         frozen = {n: _frozen(self.hardpoints[n]) for n in POINT_NAMES if n in self.hardpoints}
         object.__setattr__(self, "hardpoints", MappingProxyType(frozen))
         for key in ("spindle_length", "static_toe", "static_camber", "tire_radius"):

@@ -21,8 +21,8 @@ import numpy as np
 from ..characteristics.catalogue import (
     AXLE_QUANTITY_NAMES,
     QUANTITY_NAMES,
-    ROLL_AXLE_QUANTITIES,
     unavailable,
+    wrong_states,
 )
 from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
@@ -364,13 +364,9 @@ class Problem:
         if name not in names:
             raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
                                f"{did_you_mean(name, names)}")
-        if name in ROLL_AXLE_QUANTITIES:
-            if selection.roll is None:
-                raise ProblemError(keypath + ("quantity",), f"{name} is a quantity of the axle "
-                                   "in body roll: select roll points (roll: [...])")
-        elif name in AXLE_QUANTITY_NAMES and selection.roll is not None:
-            raise ProblemError(keypath + ("roll",), f"{name} is a quantity of the axle in "
-                               "steering, at stroke and rack points, not at roll points")
+        wrong = wrong_states(name, selection.roll is not None)
+        if wrong:
+            raise ProblemError(keypath + (wrong[0],), wrong[1])
         why = unavailable(name, self.start)
         if why:
             raise ProblemError(keypath + ("quantity",), f"{name} cannot be a target or "

@@ -8,14 +8,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.analyze import Analysis, analyze_rolls, steering_racks, steering_sweep
-from ..analysis.axle import analyze_with_axle, steer_axle
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
+from ..analysis.analyze import Analysis, steering_racks, steering_sweep
+from ..analysis.axle import analyze_at, analyze_with_axle, steer_axle
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME, ROLL_AXLE_QUANTITIES
 from ..io import tables
 from ..io.layout_file import layout_yaml
 from ..model.axle import axle_of
 from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
 from ..nlp.solution import RECHECK_TOL, Solution
+from ..problem.grid import Grid
 from ..studies.tolerance import Robustness
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
@@ -307,7 +308,8 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     from .views import pose, view_figures
 
     view_figures([pose(layout, label=label) for label, layout in layouts], folder)
-    axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES})
+    axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES
+                          and m.quantity not in ROLL_AXLE_QUANTITIES})
     if axle_marked:
         sweep = steering_racks(racks)
         axles = [(label, steer_axle(axle_of(layout), sweep).values) for label, layout in layouts]
@@ -320,10 +322,17 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     if roll_marked:
         reach = 1.5 * float(np.max(np.abs(grid.rolls)))
         sweep = np.linspace(-reach, reach, 31)
-        rolled = [(label, analyze_rolls(layout, sweep)) for label, layout in layouts]
+        # The axle's roll quantities need the opposite wheel at the opposite roll.
+        roll_grid = Grid([0.0], [0.0], rolls=sweep)
+        with_axle = any(q in ROLL_AXLE_QUANTITIES for q in roll_marked)
+        rolled = [(label, analyze_at(layout, roll_grid, np.arange(1, roll_grid.size), with_axle))
+                  for label, layout in layouts]
         rolled = [(label, a.values | {"roll": sweep[a.assembled]}) for label, a in rolled]
         for quantity in roll_marked:
-            plots.versus(rolled, "roll", quantity, folder / f"{quantity}_in_roll.png",
+            shown = [(label, v) for label, v in rolled if quantity in v]
+            if not shown:       # the opposite wheel cannot reach some roll of the sweep
+                continue
+            plots.versus(shown, "roll", quantity, folder / f"{quantity}_in_roll.png",
                          f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
                          "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
                          all_marks, mark_at="rolls")

@@ -77,7 +77,8 @@ def values_at(layout: Layout, quantity: str, states: States) -> np.ndarray:
     the first state that cannot be assembled."""
     grid = states.grid
     if states.rolls:
-        a = analyze_at(layout, grid, np.arange(grid.block_size, grid.size))
+        a = analyze_at(layout, grid, np.arange(grid.block_size, grid.size),
+                       quantity in AXLE_QUANTITY_NAMES)
     elif quantity in AXLE_QUANTITY_NAMES:
         a = analyze_at(layout, grid, np.arange(grid.size), axle=True)
     else:

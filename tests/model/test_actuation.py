@@ -322,6 +322,31 @@ def test_the_bar_twist_in_roll_is_a_target_with_the_opposite_wheel_at_the_opposi
     # A left corner rolled towards itself by φ is roll −φ of roll.csv (left side down).
     rolled = roll_axle(axle_of(solution.layout), np.array([-1.0, -2.0]))
     np.testing.assert_allclose(rolled.values["arb_twist"], twist[3:], atol=1e-9)
+    # The solve's report plots it over a roll sweep, the opposite wheel rolled too.
+    code, _, err = run_cli(["solve", str(path), "--out", str(tmp_path / "out")])
+    assert code == 0, err
+    assert (tmp_path / "out" / "arb_twist_in_roll.png").stat().st_size > 0
+
+
+def test_a_study_figure_of_the_bar_twist_is_taken_in_roll(tmp_path):
+    """A study's arb_twist figure at roll states, against the axle's roll analysis; at stroke
+    states it is refused, naming the field."""
+    from dwbopt.analysis.axle import roll_axle
+    from dwbopt.io.study_file import read_study
+    from dwbopt.studies.study import Entry, evaluate
+
+    car = example("fs_pushrod_corner.yaml")
+    path = tmp_path / "study.yaml"
+    path.write_text(f"name: bar\nlayouts: {{car: {car}}}\nfigures:\n"
+                    "  twist: {quantity: arb_twist, roll: [1, 2], measure: max_abs}\n")
+    layout = read_layout(car)
+    result = evaluate(read_study(path), [Entry("car", layout)])
+    twist = roll_axle(axle_of(layout), np.array([-1.0, -2.0])).values["arb_twist"]
+    assert result.figures["twist"]["car"] == pytest.approx(np.max(np.abs(twist)), abs=1e-9)
+    path.write_text(path.read_text().replace("roll: [1, 2]", "stroke: 0"))
+    with pytest.raises(InputError) as err:
+        read_study(path)
+    assert err.value.field == "figures.twist.quantity" and "select roll points" in str(err.value)
 
 
 def test_the_bar_twist_is_refused_at_stroke_points(tmp_path):
@@ -333,3 +358,10 @@ def test_the_bar_twist_is_refused_at_stroke_points(tmp_path):
     with pytest.raises(InputError) as err:
         read_problem(path)
     assert err.value.field == "constraints.0.quantity" and "select roll points" in str(err.value)
+
+
+def test_a_drop_link_on_a_rocker_needs_a_rocker():
+    """The layout's own rule, for scripts and files alike (a file names the bar block's key)."""
+    layout = read_layout(example("fs_front_axle.yaml"))
+    with pytest.raises(ValueError, match="anti_roll_bar.droplink_on: a direct-acting damper has no rocker"):
+        dataclasses.replace(layout, actuation=Actuation(droplink_on="rocker"))
