@@ -77,13 +77,14 @@ def sensitivity_function() -> ca.Function:
 
 def stack_function(quantities: tuple[str, ...], indices: tuple[int, ...],
                    plus_minus: tuple[float, ...], sigma: tuple[float, ...], stack: str,
-                   roll: bool = False) -> ca.Function:
+                   roll: bool = False, n_states: int = km.ARM_STATES) -> ca.Function:
     """(p, q, x_rs) → each quantity's linear tolerance stack at the state (the ± half-width):
     Σ_i |∂c/∂p_i|·t_i (``worst_case``) or 3·√Σ_i (∂c/∂p_i·σ_i)² (``rss``) over the toleranced
-    parameter entries ``indices`` (t_i: ``plus_minus``, σ_i: ``sigma``)."""
+    parameter entries ``indices`` (t_i: ``plus_minus``, σ_i: ``sigma``); ``q`` of ``n_states``
+    angles (:func:`dwbopt.model.kinematics.state_size`)."""
     if stack not in STACKS:
         raise ValueError(f"stack must be one of {', '.join(STACKS)}, got {stack!r}")
-    p, q, rack = km.symbols()
+    p, q, rack = km.symbols(n_states)
     exprs = characteristic_exprs(p, q, rack, quantities)
     values = ca.vertcat(*[exprs[name] for name in quantities])
     d = total_derivatives(p, q, rack, values, roll)[:, list(indices)]

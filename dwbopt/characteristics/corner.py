@@ -1,7 +1,8 @@
 """Every kinematic characteristic of one corner state (paper, ch. 3.5-3.6), in CasADi.
 
 A characteristic is an expression in the hardpoint parameters ``p``, the state angles
-``q = [θ_L, θ_U, θ_P]`` and the rack stroke.  Those that are derivatives along the wheel
+``q = [θ_L, θ_U, θ_P]`` (with the rocker's φ_R as a fourth in the design NLP of a rocker
+layout) and the rack stroke.  Those that are derivatives along the wheel
 stroke (camber gain, bump steer, kinematic roll centre, lever ratio) are exact: the state's
 tangent dq/dθ_L comes from implicit differentiation of the loop closures g(p, q, x_rs) = 0,
 
@@ -48,9 +49,10 @@ def front_view_camber(spindle: ca.SX, sign: ca.SX = 1) -> ca.SX:
 
 
 def state_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
-    """dq/dθ_L on the closure manifold, by implicit differentiation of the loop closures."""
+    """dq/dθ_L on the closure manifold, by implicit differentiation of the loop closures (with
+    the rocker's state, dφ_R/dθ_L through the rod's closure too)."""
     jac = ca.jacobian(km.loop_closures(p, q, rack), q)
-    rest = -ca.solve(jac[:, 1:3], jac[:, 0])
+    rest = -ca.solve(jac[:, 1:], jac[:, 0])
     return ca.vertcat(1, rest)
 
 

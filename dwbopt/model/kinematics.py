@@ -1,6 +1,8 @@
 """The symbolic kinematic model of the corner (paper, ch. 3.2-3.4), written once in CasADi.
 
-State of the corner: ``q = [θ_L, θ_U, θ_P]`` and the rack stroke ``x_rs``.
+State of the corner: ``q = [θ_L, θ_U, θ_P]`` and the rack stroke ``x_rs``; with a rocker
+(pushrod or pullrod) the design NLP carries its angle as a fourth state, ``q = [θ_L, θ_U, θ_P,
+φ_R]``.
 
 * θ_L: lower arm rotation about the axis C_L→A_L (the paper's θ_L of eq. 12), right-handed
   on a left corner and left-handed on a right one, so that on both sides positive θ_L moves the
@@ -14,8 +16,9 @@ Loop closures (the two equations the design NLP imposes at every grid point):
 
 * upper: |B_U − B_L|² = L²    (kingpin length L, eq. 18-20)
 * tie rod: |K − S_B|² = l_T²  (tie-rod length l_T, eqs. 32-34)
+* rod (with the rocker's state φ_R): |rod_outboard − rod_inboard(φ_R)|² = l_R²
 
-both written as (|d|² − ℓ²)/(2ℓ), which is in millimetres and equals |d| − ℓ to first order.
+all written as (|d|² − ℓ²)/(2ℓ), which is in millimetres and equals |d| − ℓ to first order.
 The rack moves S_B along the rack axis (X in eq. 35).  The wheel stroke is s = Z_W − Z_W0
 (bump positive), or Z_R − Z_R0 at the contact point when the layout asks for it.
 
@@ -23,7 +26,7 @@ One expression serves both sides: the side sign σ (+1 left, −1 right) enters 
 definition refers to "outboard" (the spindle's direction, the lower arm's sense of rotation);
 everything else is geometry in the body frame.
 
-For analysis the two closures are solved in closed form (circle-sphere intersections) on the
+For analysis the closures are solved in closed form (circle-sphere intersections) on the
 branch continuous with the design position; the paper's Newton-Raphson (eqs. 21, 34) is kept
 only as a benchmark baseline.
 """
@@ -47,6 +50,14 @@ from .geometry import (
 from .parameters import CORNER
 
 Expr = ca.SX | ca.MX
+
+#: The state's size with the rocker's angle φ_R in it, and without.
+ROCKER_STATES, ARM_STATES = 4, 3
+
+
+def state_size(rocker: bool) -> int:
+    """How many state angles the design NLP carries per corner state (φ_R with a rocker)."""
+    return ROCKER_STATES if rocker else ARM_STATES
 
 
 def hardpoint(p: Expr, name: str) -> Expr:
@@ -171,6 +182,7 @@ class CornerState:
     theta_l: Expr          # σ·θ_L, the lower arm's turn
     theta_u: Expr
     rotation: Expr         # the upright's, from design
+    rocker_state: Expr | None = None   # φ_R when the state carries it (else the closed form)
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
@@ -193,7 +205,11 @@ class CornerState:
 
     @cached_property
     def _rocker(self) -> tuple[Expr, Expr]:
-        """The rocker turned until the rod from its member keeps its length (closed form)."""
+        """The rocker's angle: the state's φ_R (its closure is :func:`loop_closures`' rod row,
+        so its reach is not asked), or turned until the rod from its member keeps its length
+        (closed form)."""
+        if self.rocker_state is not None:
+            return self.rocker_state, 0 * self.rocker_state
         return _lever_angle(self.p, rocker_circle(self.p, "rod_inboard"), self.rod_outboard,
                             hardpoint(self.p, "rod_outboard"), rod_length(self.p))
 
@@ -269,13 +285,15 @@ def _lever_angle(p: Expr, circle, end: Expr, design_end: Expr, length: Expr):
 
 
 def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
-    """Positions of the moving points for state angles ``q = [θ_L, θ_U, θ_P]`` and rack ``rack``.
+    """Positions of the moving points for state angles ``q = [θ_L, θ_U, θ_P(, φ_R)]`` and rack
+    ``rack``.
 
     Lower arm: B_L, E_L rotate by θ_L about C_L–A_L (eqs. 12-15, 68-69).
     Upper arm: B_U rotates by θ_U about C_U–A_U (eqs. 16-22).
     Upright: K, W', W carried by the upright rotation (eqs. 30-31, 39-43).
-    Rocker: turned about its body axis until the rod from its member keeps its length
-    (circle-sphere, closed form); the damper (and a separate spring) ride on their member.
+    Rocker: turned by the state's φ_R about its body axis, or without it until the rod from
+    its member keeps its length (circle-sphere, closed form); the damper (and a separate
+    spring) ride on their member.
     Anti-roll bar lever: turned about the bar's axis until the drop link keeps its length.
     """
     theta_l, theta_u, theta_p = side(p) * q[0], q[1], q[2]
@@ -287,17 +305,23 @@ def corner_state(p: Expr, q: Expr, rack: Expr) -> CornerState:
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
     spindle = rot @ design_spindle(p)
     return CornerState(p, b_l, b_u, k, rack_point(p, rack), wp, w, spindle,
-                       w + contact_offset(spindle, tire_radius(p)), theta_l, theta_u, rot)
+                       w + contact_offset(spindle, tire_radius(p)), theta_l, theta_u, rot,
+                       q[3] if q.shape[0] == ROCKER_STATES else None)
+
+
+def _closure(d: Expr, length: Expr) -> Expr:
+    return (ca.dot(d, d) - length**2) / (2 * length)
 
 
 def loop_closures(p: Expr, q: Expr, rack: Expr) -> Expr:
-    """[upper, tie rod] closure residuals in mm: (|d|² − ℓ²)/(2ℓ)."""
+    """[upper, tie rod(, rod)] closure residuals in mm: (|d|² − ℓ²)/(2ℓ); the rod's when the
+    state carries the rocker's angle."""
     st = corner_state(p, q, rack)
-    kp = st.upper_ball_joint - st.lower_ball_joint
-    tr = st.tie_rod_outer - st.tie_rod_inner
-    big_l, l_t = kingpin_length(p), tie_rod_length(p)
-    return ca.vertcat((ca.dot(kp, kp) - big_l**2) / (2 * big_l),
-                      (ca.dot(tr, tr) - l_t**2) / (2 * l_t))
+    rows = [_closure(st.upper_ball_joint - st.lower_ball_joint, kingpin_length(p)),
+            _closure(st.tie_rod_outer - st.tie_rod_inner, tie_rod_length(p))]
+    if st.rocker_state is not None:
+        rows.append(_closure(st.rod_outboard - st.rod_inboard, rod_length(p)))
+    return ca.vertcat(*rows)
 
 
 def stroke_of(p: Expr, state: CornerState) -> Expr:
@@ -338,6 +362,6 @@ def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
     return ca.vertcat(theta_l, theta_u, theta_p), ca.vertcat(reach_u, reach_p)
 
 
-def symbols():
+def symbols(n_states: int = ARM_STATES):
     """Fresh SX symbols (p, q, rack) for building model functions."""
-    return ca.SX.sym("p", CORNER.size), ca.SX.sym("q", 3), ca.SX.sym("rack")
+    return ca.SX.sym("p", CORNER.size), ca.SX.sym("q", n_states), ca.SX.sym("rack")

@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.sensitivity import stack_function
+from ..model.kinematics import ARM_STATES
 from ..problem.problem import Constraint, Problem
 from ..problem.tolerances import Tolerances
 
@@ -54,16 +55,17 @@ def sides(problem: Problem, c: Constraint) -> list[ConstraintSide]:
 
 
 @lru_cache(maxsize=32)
-def _stacks(quantities: tuple[str, ...], tol: Tolerances, stack: str) -> ca.Function:
+def _stacks(quantities: tuple[str, ...], tol: Tolerances, stack: str, n_states: int) -> ca.Function:
     return stack_function(quantities, tuple(int(i) for i in tol.indices),
                           tuple(float(t) for t in tol.plus_minus), tuple(float(s) for s in tol.sigma),
-                          stack)
+                          stack, n_states=n_states)
 
 
-def stacks_function(problem: Problem, quantities: tuple[str, ...]) -> ca.Function:
+def stacks_function(problem: Problem, quantities: tuple[str, ...],
+                    n_states: int = ARM_STATES) -> ca.Function:
     """(p, q, x_rs) → the tolerance stack of each of ``quantities`` under the problem's
-    tolerances (see the module's text)."""
-    return _stacks(tuple(quantities), problem.tolerances, problem.robust)
+    tolerances (see the module's text), ``q`` of ``n_states`` angles."""
+    return _stacks(tuple(quantities), problem.tolerances, problem.robust, n_states)
 
 
 def robust_exprs(problem: Problem, keys: tuple[str, ...], p, q, rack, exprs: dict) -> dict:
@@ -73,7 +75,7 @@ def robust_exprs(problem: Problem, keys: tuple[str, ...], p, q, rack, exprs: dic
     if not robust:
         return exprs
     names = tuple(dict.fromkeys(s.quantity for s in robust))
-    w = stacks_function(problem, names)(p, q, rack)
+    w = stacks_function(problem, names, q.shape[0])(p, q, rack)
     out = dict(exprs)
     for s in robust:
         out[s.key] = exprs[s.quantity] + s.sign * w[names.index(s.quantity)]
@@ -82,9 +84,9 @@ def robust_exprs(problem: Problem, keys: tuple[str, ...], p, q, rack, exprs: dic
 
 def stack_values(problem: Problem, params: np.ndarray, q: np.ndarray, racks: np.ndarray,
                  quantity: str) -> np.ndarray:
-    """The tolerance stack of ``quantity`` at states ``q`` (3 × n) and ``racks`` of the layout
-    with parameter vector ``params``: for reports, from the closed-form re-analysis."""
-    f = stacks_function(problem, (quantity,)).map(q.shape[1])
+    """The tolerance stack of ``quantity`` at states ``q`` (3 × n, or 4 × n with the rocker's
+    state) and ``racks`` of the layout with parameter vector ``params``: for reports."""
+    f = stacks_function(problem, (quantity,), q.shape[0]).map(q.shape[1])
     return np.asarray(f(params, q, np.asarray(racks, float)[None, :])).ravel()
 
 

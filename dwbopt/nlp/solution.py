@@ -19,6 +19,7 @@ from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
+from ..model.kinematics import ROCKER_STATES
 from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
@@ -26,7 +27,7 @@ from .ipopt import STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, ranked
 from .robust import RowValue, row_values
 from .structured import transcribe
-from .transcription import ROW, Transcription
+from .transcription import ROD_ROW, ROW, Transcription
 
 #: The largest difference allowed between the NLP's values and the closed-form re-analysis.
 RECHECK_TOL = 1e-6
@@ -155,7 +156,8 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
             full = np.full(problem.grid.size, np.nan)
             full[axle] = axle_out[i]
             nlp_values[name] = full
-    closure = float(np.abs(out[0:2]).max())
+    loop_rows = [0, 1] + ([ROD_ROW] if tr.n_states == ROCKER_STATES else [])
+    closure = float(np.abs(out[loop_rows]).max())
     diff = recheck_difference(reanalysis, nlp_values)
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                       int(stats.get("iter_count", -1)), solver_seconds,

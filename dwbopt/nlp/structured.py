@@ -1,7 +1,7 @@
 """The design NLP with structured derivatives: its set-up does not grow with the grid.
 
 Every grid point couples only the free coordinates ``pf`` and its own state angles ``q_j``
-(at an axle point with the opposite corner's ``q'_k`` too: six states).  The points are
+(three, or four with a rocker; at an axle point with the opposite corner's ``q'_k`` too).  The points are
 grouped by what they need (closures and stroke only; plus the quantities of their targets and
 hard constraints; stroke or roll points; with or without the opposite corner).  For each
 group, small SX functions of ``(pf, q_j, point data)`` give the point's rows of g, its dense
@@ -36,10 +36,12 @@ from .transcription import (
     axle_quantity_exprs,
     free_map,
     grid_values_function,
+    loops,
     mirror_signs,
     n_variables,
     row_layout,
     start_and_bounds,
+    state_size,
     target_values,
 )
 
@@ -50,8 +52,8 @@ PARALLEL = "serial"
 
 @dataclass
 class _Point:
-    rows: list[int]          # global rows of g: kingpin, tie rod, position (and the opposite
-    #                          corner's three), then constraints
+    rows: list[int]          # global rows of g: kingpin, tie rod, position(, rod) (and the
+    #                          opposite corner's), then constraints
     constrained: list[str]   # the quantities of its constraint rows
     targets: list[tuple[str, float, float]]   # (quantity, target value, weight factor)
     roll: bool = False       # a roll point: its position row is the roll angle
@@ -63,13 +65,14 @@ def _points(problem: Problem, targets: list[np.ndarray]) -> tuple[list[_Point], 
     target's values, :func:`target_values`)."""
     layout = row_layout(problem)
     grid = problem.grid
-    n = grid.size
-    points = [_Point([j, n + j, 2 * n + j], [], [], bool(j >= grid.block_size)) for j in range(n)]
+    n, blocks = grid.size, len(loops(problem))
+    points = [_Point([b * n + j for b in range(blocks)], [], [], bool(j >= grid.block_size))
+              for j in range(n)]
     axle = problem.axle_points
     k = len(axle)
     for i, j in enumerate(axle):
         points[j].mirror = i
-        points[j].rows += [3 * n + i, 3 * n + k + i, 3 * n + 2 * k + i]
+        points[j].rows += [blocks * n + b * k + i for b in range(blocks)]
     for row, j, quantity in layout.constrained:
         points[j].rows.append(row)
         points[j].constrained.append(quantity)
@@ -100,8 +103,8 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     """One point's SX functions: its rows of g; its objective share and gradient; its rows and
     their Jacobian; its share of the Lagrangian's Hessian in three blocks.  ``roll``: the
     position row is the roll angle; ``mirror``: the point carries the opposite corner too."""
-    nf = len(problem.free)
-    nq = 6 if mirror else 3
+    nf, ns = len(problem.free), state_size(problem)
+    nq = 2 * ns if mirror else ns
     pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", nq), ca.SX.sym("base", CORNER.size)
     nt = len(targets)
     data = ca.SX.sym("d", 2 + 2 * nt)     # rack, stroke (or roll), target values, weight factors
@@ -111,19 +114,22 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     # Only what this point's rows and targets need (a robust row's key names its quantity).
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {"roll_angle" if roll else "wheel_stroke"}
     axle_inputs = {"heading_angle", "heading_rate", "arb_lever_angle"} if mirror else set()
-    exprs = characteristic_exprs(p, q[:3], rack, needed | axle_inputs)
+    mine = q[:ns]
+    exprs = characteristic_exprs(p, mine, rack, needed | axle_inputs)
     at = exprs["roll_angle"] if roll else exprs["wheel_stroke"]
-    g_parts = [km.loop_closures(p, q[:3], rack), at - position]
+    closures = km.loop_closures(p, mine, rack)     # in the row order: kingpin, tie rod, rod
+    g_parts = [closures[:2], at - position, closures[2:]]
     if mirror:
         p_mirror = p * ca.DM(mirror_signs())
-        theirs = characteristic_exprs(p_mirror, q[3:], rack,
+        theirs = characteristic_exprs(p_mirror, q[ns:], rack,
                                       axle_inputs | {"roll_angle" if roll else "wheel_stroke"})
         # At a roll point the opposite wheel is at the opposite roll.
         at_theirs = theirs["roll_angle"] + position if roll else theirs["wheel_stroke"] - position
-        g_parts += [km.loop_closures(p_mirror, q[3:], rack), at_theirs]
+        closures = km.loop_closures(p_mirror, q[ns:], rack)
+        g_parts += [closures[:2], at_theirs, closures[2:]]
         exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
-    exprs = robust_exprs(problem, constrained, p, q[:3], rack, exprs)
+    exprs = robust_exprs(problem, constrained, p, mine, rack, exprs)
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     f = ca.SX(0)
     for k, name in enumerate(targets):
@@ -156,7 +162,7 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     """The NLP of ``problem`` with structured derivatives (see the module's text); with
     ``compile``, the point functions come from the compile cache (:mod:`.compiled`)."""
     grid = problem.grid
-    n, nf = grid.size, len(problem.free)
+    n, nf, ns = grid.size, len(problem.free), state_size(problem)
     nx = n_variables(problem)
     n_mirror = len(problem.axle_points)
     targets = target_values(problem)
@@ -174,7 +180,8 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
             free = ",".join(f.name for f in problem.free)
             settings = f"{problem.start.side}|{problem.start.conventions}" if mirror else ""
             point = compiled(point, f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}"
-                                    f"|{tolerance_key(problem)}")
+                                    f"|{tolerance_key(problem)}"
+                                    + ("" if ns == km.ARM_STATES else f"|{ns} states"))
         fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
@@ -190,8 +197,8 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     p = ca.MX.sym("p", CORNER.size + sum(sizes))
     x = ca.MX.sym("x", nx)
     lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", m)
-    pf, qs = x[:nf], ca.reshape(x[nf:nf + 3 * n], 3, n)
-    q_mirror = ca.reshape(x[nf + 3 * n:], 3, n_mirror)
+    pf, qs = x[:nf], ca.reshape(x[nf:nf + ns * n], ns, n)
+    q_mirror = ca.reshape(x[nf + ns * n:], ns, n_mirror)
     base = p[:CORNER.size]
 
     offset = CORNER.size
@@ -202,20 +209,20 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     hpp, hpq, hqq = 0, [], []
     hpq_r, hpq_c, hqq_r, hqq_c = [], [], [], []
     for grp, size, d in zip(groups, sizes, data_values, strict=True):
-        nq = 6 if grp.mirror else 3
+        nq = 2 * ns if grp.mirror else ns
         iu, ju = np.triu_indices(nq)
         n_g, m_g = len(grp.points), nq + len(grp.constrained)
         data = ca.reshape(p[offset:offset + size], d.shape[0], n_g)
         offset += size
         q = qs[:, grp.points.tolist()]
         row_ids = np.array([points[j].rows for j in grp.points]).T        # m_g × n_g
-        q_cols = nf + 3 * grp.points[None, :] + np.arange(3)[:, None]     # 3 × n_g
+        q_cols = nf + ns * grp.points[None, :] + np.arange(ns)[:, None]   # ns × n_g
         if grp.mirror:
             k = np.array([points[j].mirror for j in grp.points])
             q = ca.vertcat(q, q_mirror[:, k.tolist()])
             # The opposite corner's states come after every design state: the local upper
             # triangle stays the global one.
-            q_cols = np.vstack([q_cols, nf + 3 * n + 3 * k[None, :] + np.arange(3)[:, None]])
+            q_cols = np.vstack([q_cols, nf + ns * n + ns * k[None, :] + np.arange(ns)[:, None]])
 
         g_parts.append(ca.vec(grp.g(pf, q, base, data)))
         g_rows.append(row_ids.T.ravel())
@@ -275,4 +282,4 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
-                         derivatives=derivatives, axle_values=axle_values)
+                         derivatives=derivatives, axle_values=axle_values, n_states=ns)

@@ -1,13 +1,14 @@
 """The design problem as one nonlinear program (simultaneous formulation).
 
 Decision variables ``x = [free hardpoint coordinates; q_1; …; q_N; q'_1; …; q'_K]``,
-``q_j = [θ_L, θ_U, θ_P]`` the state angles of grid point j and ``q'_k`` those of the opposite
+``q_j = [θ_L, θ_U, θ_P]`` the state angles of grid point j (with a rocker ``[θ_L, θ_U, θ_P,
+φ_R]``, the rocker's angle one more state) and ``q'_k`` those of the opposite
 corner (the design corner's mirror image) at the K points where an axle quantity is asked for
 (:attr:`dwbopt.problem.problem.Problem.axle_points`).  At every grid point (wheel stroke s_j,
 rack x_j):
 
 * loop closures g(p, q_j, x_j) = 0 from :func:`dwbopt.model.kinematics.loop_closures`, with L
-  and l_T functions of the free hardpoints at the design position;
+  and l_T (and the rod's l_R) functions of the free hardpoints at the design position;
 * the position: stroke definition Z_W(p, q_j, x_j) − Z_W0(p) = s_j, or at a roll point the
   roll towards the corner, roll_angle(p, q_j) = φ_j;
 * at the axle points the same for the opposite corner, with the mirrored parameters.
@@ -21,9 +22,9 @@ constraints: bounds on characteristics at their grid points.  Packaging: box bou
 free coordinates.
 
 The rows of g come in named blocks (:attr:`Transcription.blocks`): ``kingpin_loop``,
-``tie_rod_loop`` and ``stroke`` (one row per grid point each, in grid order), then the
-opposite corner's ``mirror_kingpin_loop``, ``mirror_tie_rod_loop`` and ``mirror_stroke`` (one
-row per axle point), then ``constraints.K`` (one row per selected point of hard constraint K).
+``tie_rod_loop``, ``stroke`` and with a rocker ``rod_loop`` (one row per grid point each, in
+grid order), then the opposite corner's ``mirror_kingpin_loop`` … (one row per axle point),
+then ``constraints.K`` (one row per selected point of hard constraint K).
 """
 
 from __future__ import annotations
@@ -77,19 +78,26 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
                       km.setting(p, "rack_travel_per_revolution"), *conventions, bar_axes)
 
 
-@lru_cache(maxsize=1)
-def point_function() -> ca.Function:
-    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic] (the
-    characteristics' rows are :data:`ROW`)."""
-    p, q, rack = km.symbols()
+def state_size(problem: Problem) -> int:
+    """The state angles per corner state in the problem's NLP (the rocker's angle with one)."""
+    return km.state_size(problem.start.actuation.rocker)
+
+
+@lru_cache(maxsize=2)
+def point_function(n_states: int = km.ARM_STATES) -> ca.Function:
+    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic(, rod
+    closure)] (the characteristics' rows are :data:`ROW`, the rod's :data:`ROD_ROW`)."""
+    p, q, rack = km.symbols(n_states)
     exprs = characteristic_exprs(p, q, rack)
-    out = ca.vertcat(km.loop_closures(p, q, rack), exprs["wheel_stroke"],
-                     *[exprs[name] for name in QUANTITY_NAMES])
+    closures = km.loop_closures(p, q, rack)
+    out = ca.vertcat(closures[:2], exprs["wheel_stroke"],
+                     *[exprs[name] for name in QUANTITY_NAMES], closures[2:])
     return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
 
 
-#: Row of :func:`point_function`'s output for each characteristic.
+#: Row of :func:`point_function`'s output for each characteristic, and the rod's closure.
 ROW = {name: 3 + i for i, name in enumerate(QUANTITY_NAMES)}
+ROD_ROW = 3 + len(QUANTITY_NAMES)
 
 
 @dataclass
@@ -118,12 +126,13 @@ class Transcription:
     p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
+    n_states: int = km.ARM_STATES          # state angles per corner state (:func:`state_size`)
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(free coordinates, q as 3 × N) — the design corner's states."""
+        """(free coordinates, q as n_states × N) — the design corner's states."""
         x = np.asarray(x, float).ravel()
-        n = self.problem.grid.size
-        return x[:self.n_free], x[self.n_free:self.n_free + 3 * n].reshape(-1, 3).T
+        n, ns = self.problem.grid.size, self.n_states
+        return x[:self.n_free], x[self.n_free:self.n_free + ns * n].reshape(-1, ns).T
 
     @property
     def n_variables(self) -> int:
@@ -146,26 +155,29 @@ def _require(problem: Problem, result) -> None:
                                if len(result.failures) > 1 else ""))
 
 
-def initial_states(problem: Problem) -> np.ndarray:
-    """Closed-form analysis of the start layout at every grid point (3 × N), then of its
-    mirror image at the axle points (3 × K)."""
-    result = analyze(problem.start, problem.grid)
+def _states(problem: Problem, result) -> np.ndarray:
+    """An analysis' states as the NLP holds them: with a rocker, its closed-form angle too."""
     _require(problem, result)
+    if state_size(problem) == km.ARM_STATES:
+        return result.q
+    return np.vstack([result.q, np.radians(result["rocker_angle"])[None, :]])
+
+
+def initial_states(problem: Problem) -> np.ndarray:
+    """Closed-form analysis of the start layout at every grid point (n_states × N), then of
+    its mirror image at the axle points (n_states × K)."""
+    parts = [_states(problem, analyze(problem.start, problem.grid))]
     axle = problem.axle_points
     if not axle.size:
-        return result.q
+        return parts[0]
     grid = problem.grid
     block, rolls = axle[axle < grid.block_size], axle[axle >= grid.block_size]
     mirrored = problem.start.mirrored()
-    parts = [result.q]
     if block.size:
-        mirror = analyze_points(mirrored, grid.point_racks[block], strokes=grid.point_strokes[block])
-        _require(problem, mirror)
-        parts.append(mirror.q)
+        parts.append(_states(problem, analyze_points(mirrored, grid.point_racks[block],
+                                                     strokes=grid.point_strokes[block])))
     if rolls.size:   # the opposite wheel at the opposite roll
-        mirror = analyze_rolls(mirrored, -grid.point_rolls[rolls])
-        _require(problem, mirror)
-        parts.append(mirror.q)
+        parts.append(_states(problem, analyze_rolls(mirrored, -grid.point_rolls[rolls])))
     return np.hstack(parts)
 
 
@@ -212,19 +224,19 @@ def free_map(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
 def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | None]:
     """(every point's outputs of :func:`point_function`, the model's parameter vector, the
     axle quantities at the axle points or None) at x."""
-    n_free, n = len(problem.free), problem.grid.size
+    n_free, n, ns = len(problem.free), problem.grid.size, state_size(problem)
     keep, select = free_map(problem)
     p = ca.DM(problem.start.params() * keep) + ca.DM(select) @ x[:n_free]
-    q = ca.reshape(x[n_free:n_free + 3 * n], 3, n)
+    q = ca.reshape(x[n_free:n_free + ns * n], ns, n)
     racks = problem.grid.point_racks
-    out = point_function().map(n)(p, q, ca.DM(racks).T)
+    out = point_function(ns).map(n)(p, q, ca.DM(racks).T)
     axle = problem.axle_points
     if not axle.size:
         return out, p, None, None
     # The opposite corner at the axle points, once: its closures and the axle quantities.
-    q_mirror = ca.reshape(x[n_free + 3 * n:], 3, len(axle))
-    mirrored = point_function().map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
-                                               ca.DM(racks[axle]).T)
+    q_mirror = ca.reshape(x[n_free + ns * n:], ns, len(axle))
+    mirrored = point_function(ns).map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
+                                                 ca.DM(racks[axle]).T)
 
     def rows(outputs: ca.MX, columns: list[int] | slice) -> dict[str, ca.MX]:
         return {name: outputs[ROW[name], columns]
@@ -250,13 +262,14 @@ def grid_values_function(problem: Problem, x: ca.MX) -> tuple[ca.Function, ca.Fu
 
 
 def n_variables(problem: Problem) -> int:
-    return len(problem.free) + 3 * (problem.grid.size + len(problem.axle_points))
+    return len(problem.free) + state_size(problem) * (problem.grid.size + len(problem.axle_points))
 
 
 @dataclass
 class RowLayout:
     """The rows of g, shared by both constructions: per grid point a kingpin-loop, a tie-rod
-    loop and a stroke row (in three blocks), then each hard constraint's rows."""
+    loop, a stroke row and with a rocker a rod loop (one block each), then each hard
+    constraint's rows."""
 
     rows: list[ConstraintRow]
     blocks: dict[str, slice]
@@ -267,7 +280,12 @@ class RowLayout:
 
 
 LOOPS = (("kingpin_loop", "closure", "kingpin loop"), ("tie_rod_loop", "closure", "tie-rod loop"),
-         ("stroke", "stroke", "wheel stroke"))
+         ("stroke", "stroke", "wheel stroke"), ("rod_loop", "closure", "rod loop"))
+
+
+def loops(problem: Problem) -> tuple[tuple[str, str, str], ...]:
+    """The per-state row blocks of the problem's NLP (the rod's loop with a rocker)."""
+    return LOOPS if state_size(problem) == km.ROCKER_STATES else LOOPS[:3]
 
 
 def row_layout(problem: Problem) -> RowLayout:
@@ -278,7 +296,7 @@ def row_layout(problem: Problem) -> RowLayout:
     for prefix, points, whose in (("", range(n), ""), ("mirror_", axle, "opposite corner's ")):
         if not len(points):
             continue
-        for block, kind, what in LOOPS:
+        for block, kind, what in loops(problem):
             start = len(rows)
             for j in points:
                 label = what if block != "stroke" or j < grid.block_size else "roll"
@@ -307,13 +325,13 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     group A with those of group B as one more row, block ``epsilon``, ≤ ε (ε is its upper bound,
     ``ubg``, +inf as built)."""
     grid = problem.grid
-    n_free, n = len(problem.free), grid.size
+    n_free, n, ns = len(problem.free), grid.size, state_size(problem)
     x = ca.MX.sym("x", n_variables(problem))
     out, p, axle_out, mirrored = _grid_outputs(problem, x)
     axle = problem.axle_points
     where = {int(j): k for k, j in enumerate(axle)}
 
-    q = ca.reshape(x[n_free:n_free + 3 * n], 3, n)
+    q = ca.reshape(x[n_free:n_free + ns * n], ns, n)
 
     def value(key: str, j: int) -> ca.MX:
         if key in AXLE_ROW:
@@ -331,12 +349,15 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
         return outputs[2, column] - grid.point_strokes[j]
 
     layout = row_layout(problem)
+    rod = ns == km.ROCKER_STATES
     g_parts = ([out[0, j] for j in range(n)] + [out[1, j] for j in range(n)]
-               + [position(out, j, j) for j in range(n)])
+               + [position(out, j, j) for j in range(n)]
+               + ([out[ROD_ROW, j] for j in range(n)] if rod else []))
     if axle.size:
         k = len(axle)
         g_parts += ([mirrored[0, i] for i in range(k)] + [mirrored[1, i] for i in range(k)]
-                    + [position(mirrored, int(j), i, -1.0) for i, j in enumerate(axle)])
+                    + [position(mirrored, int(j), i, -1.0) for i, j in enumerate(axle)]
+                    + ([mirrored[ROD_ROW, i] for i in range(k)] if rod else []))
     g_parts += [value(quantity, j) for _, j, quantity in layout.constrained]
 
     targets = target_values(problem)
@@ -357,4 +378,4 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
     values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
-                         values, params, axle_values=axle_values)
+                         values, params, axle_values=axle_values, n_states=ns)

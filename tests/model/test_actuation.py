@@ -263,6 +263,57 @@ def test_motion_ratio_targets_have_exact_derivatives_in_both_constructions():
     assert_derivatives_match(structured, plain, seed=2, points=2, inside=(0.45, 0.55))
 
 
+ROCKER_QUANTITIES = ("rocker_angle", "damper_length", "motion_ratio", "motion_ratio_gradient",
+                     "spring_motion_ratio", "wheel_rate", "arb_lever_angle", "arb_ratio",
+                     "lever_ratio", "toe_change", "camber_gain")
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_the_rocker_as_a_state_with_the_rod_closure_gives_the_closed_form_rates(pushrod, seed):
+    """The NLP's formulation (φ_R a state, its rate dφ_R/dθ_L by implicit differentiation of
+    the rod's closure with the other two) against the analysis' (φ_R in closed form, its rate
+    by differentiating the circle-sphere solution): the same quantities, first and second
+    stroke derivatives included, on layouts with the rod on each member."""
+    from dwbopt.nlp.transcription import ROD_ROW, ROW, point_function
+
+    layout = pushrod if seed == 0 else random_variants(pushrod, seed)
+    a = assembled(layout, [-25.0, -4.0, 0.0, 18.0], [6.0, -8.0, 0.0, 0.0])
+    params = layout.params()
+    arm, rocker = point_function(3), point_function(4)
+    for i in range(a.n):
+        q4 = np.append(a.q[:, i], math.radians(a["rocker_angle"][i]))
+        closed, state = (np.asarray(f(params, q, a.rack[i])).ravel()
+                         for f, q in ((arm, a.q[:, i]), (rocker, q4)))
+        assert abs(state[ROD_ROW]) < 1e-10 and np.abs(state[:2]).max() < 1e-10
+        for name in ROCKER_QUANTITIES:
+            assert state[ROW[name]] == pytest.approx(closed[ROW[name]], rel=1e-9, abs=1e-10), name
+        # Off the rod's closure the state's φ_R, not the closed form, drives the rocker.
+        off = rocker(params, q4 + np.array([0, 0, 0, 0.01]), a.rack[i]).full().ravel()
+        assert off[ROW["rocker_angle"]] == pytest.approx(a["rocker_angle"][i] + math.degrees(0.01))
+        assert abs(off[ROD_ROW]) > 1e-3
+
+
+def test_the_rocker_is_one_more_state_of_the_nlp_and_its_rod_one_more_closure():
+    from dwbopt.io.problem_file import read_problem
+    from dwbopt.nlp.solution import solve
+    from dwbopt.nlp.structured import transcribe
+
+    problem = read_problem(example("fs_pushrod_design.yaml")).regrid(strokes=[-20, 0, 20])
+    tr = transcribe(problem)
+    n = problem.grid.size
+    assert tr.n_states == 4 and tr.n_variables == len(problem.free) + 4 * n
+    assert list(tr.blocks)[:4] == ["kingpin_loop", "tie_rod_loop", "stroke", "rod_loop"]
+    assert all(r.kind == "closure" and r.label.startswith("rod loop") for r in tr.rows[tr.blocks["rod_loop"]])
+    solution = solve(problem)
+    assert solution.verified
+    _, q = tr.split(solution.x)
+    # The NLP's rocker angle where its rod closes is the closed form's on the solved layout.
+    a = analyze(solution.layout, problem.grid)
+    np.testing.assert_allclose(np.degrees(q[3]), a["rocker_angle"], atol=1e-7)
+    np.testing.assert_allclose(q[:3], a.q, atol=1e-9)
+    assert solution.closure_residual < 1e-8
+
+
 @pytest.mark.slow
 def test_the_shipped_pushrod_design_solves_and_its_motion_ratio_is_rechecked(tmp_path):
     from dwbopt.io.problem_file import read_problem
