@@ -27,19 +27,21 @@ def closed_form_function() -> ca.Function:
 
 
 @lru_cache(maxsize=1)
-def output_names() -> tuple[str, ...]:
-    """Names of :func:`characteristics_function`'s rows."""
-    p, q, rack = km.symbols()
-    return tuple(ch.characteristic_exprs(p, q, rack))
-
-
-@lru_cache(maxsize=1)
-def characteristics_function() -> ca.Function:
-    """(p, q, x_rs) → every characteristic, state point and closure, in ``output_names()`` order."""
+def _characteristics() -> tuple[tuple[str, ...], ca.Function]:
     p, q, rack = km.symbols()
     exprs = ch.characteristic_exprs(p, q, rack)
-    return ca.Function("characteristics", [p, q, rack], [ca.vertcat(*exprs.values())],
-                       ["p", "q", "rack"], ["values"])
+    return tuple(exprs), ca.Function("characteristics", [p, q, rack], [ca.vertcat(*exprs.values())],
+                                     ["p", "q", "rack"], ["values"])
+
+
+def output_names() -> tuple[str, ...]:
+    """Names of :func:`characteristics_function`'s rows."""
+    return _characteristics()[0]
+
+
+def characteristics_function() -> ca.Function:
+    """(p, q, x_rs) → every characteristic, state point and closure, in ``output_names()`` order."""
+    return _characteristics()[1]
 
 
 @lru_cache(maxsize=1)

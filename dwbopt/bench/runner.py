@@ -247,27 +247,63 @@ def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
             "exponent": exponent, "exponent_per_iteration": exponent_iter}
 
 
+#: The code as it was when the whole-process goal was set (issue 10: "about 2 s"), from this
+#: repository's history: today's ``dwbopt solve`` of the flagship is measured against it.
+FILED_AT = "5b3e54e2b9ffb97f5a16fab4c0a224f0c16369bc"
+FILED_LABEL = "dwbopt when the goal was set (5b3e54e)"
+
+
+def _code_at(commit: str, into: str) -> bool:
+    """The package and problems of ``commit``, from the git history of this checkout (or of the
+    working directory), into ``into``; False where there is no such history."""
+    import io
+    import subprocess
+    import tarfile
+
+    package = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    for where in (package, os.getcwd()):
+        try:
+            archive = subprocess.run(["git", "-C", where, "archive", "--format=tar", commit,
+                                      "dwbopt", "problems"], capture_output=True, check=True)
+        except (OSError, subprocess.CalledProcessError):
+            continue
+        with tarfile.open(fileobj=io.BytesIO(archive.stdout)) as tar:
+            # Plain files only (the filter where this Python has it).
+            tar.extractall(into, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
+        return True
+    return False
+
+
 def bench_process(repeats: int = 3) -> dict:
-    """``dwbopt solve`` of the flagship as whole processes, side by side: the expanded
-    construction with its figures (as before the structured one), the structured one compiled
-    from a warm cache, and the same without figures.  Median seconds of ``repeats``."""
+    """``dwbopt solve`` of the flagship as whole processes, side by side: the code when the goal
+    was set (:data:`FILED_AT`, where the git history is at hand), the expanded construction
+    in CasADi's VM with today's reports, the structured one compiled from a warm cache, and the
+    same without figures.  Median seconds of ``repeats``, after a run that warms the cache and
+    the disk (and writes the old code's bytecode, as an installation would)."""
     import subprocess
     import sys
     import tempfile
 
-    runs = {"expanded construction": ["--construction", "expanded", "--no-compile"],
-            "structured, compiled, warm cache": [],
-            "structured, compiled, warm cache, --no-plots": ["--no-plots"]}
+    flagship = str(example(FLAGSHIP))
+    runs = {"expanded construction": ([flagship, "--construction", "expanded", "--no-compile",
+                                       "--quiet"], None),
+            "structured, compiled, warm cache": ([flagship, "--quiet"], None),
+            "structured, compiled, warm cache, --no-plots": ([flagship, "--quiet", "--no-plots"], None)}
     out = {}
     with tempfile.TemporaryDirectory(prefix="dwbopt-bench-") as work:
-        env = {**os.environ, "MPLBACKEND": "Agg"}
-        for label, extra in runs.items():
+        old = os.path.join(work, "filed")
+        if _code_at(FILED_AT, old):
+            runs = {FILED_LABEL: ([os.path.join("problems", os.path.basename(flagship))], old)} | runs
+        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        env["MPLBACKEND"] = "Agg"
+        for label, (args, cwd) in runs.items():
+            run_env = env if cwd is None else {**env, "PYTHONPATH": cwd}
             times = []
-            for k in range(repeats + 1):   # the first run warms the cache and the disk
+            for k in range(repeats + 1):
                 t0 = time.perf_counter()
-                subprocess.run([sys.executable, "-m", "dwbopt", "solve", str(example(FLAGSHIP)),
-                                "--out", os.path.join(work, "out"), "--force", "--quiet", *extra],
-                               check=True, capture_output=True, env=env)
+                subprocess.run([sys.executable, "-m", "dwbopt", "solve", *args,
+                                "--out", os.path.join(work, "out"), "--force"],
+                               check=True, capture_output=True, env=run_env, cwd=cwd)
                 if k:
                     times.append(time.perf_counter() - t0)
             out[label] = float(np.median(times))
@@ -514,11 +550,14 @@ def bench_markdown(data: dict) -> str:
                   f"{'compiled' if tl['compiled'] else 'in CasADi VM'}: "
                   f"**{tl['sample_states_per_s']:,.0f} sample-states per second** "
                   f"({tl['seconds']:.2f} s, the median of 3 runs after a warm-up).", ""]
-    lines += ["## `dwbopt solve` of the flagship, whole processes side by side", "",
-              "| run | seconds | ratio to the expanded construction |", "|---|---:|---:|"]
     pr = data["process"]
-    first = pr["expanded construction"]
-    lines += [f"| {label} | {sec:.2f} | {sec / first:.2f} |" for label, sec in pr.items()]
+    base = FILED_LABEL if FILED_LABEL in pr else "expanded construction"
+    against = "the code when the goal was set" if base == FILED_LABEL else "the expanded construction"
+    lines += ["## `dwbopt solve` of the flagship, whole processes side by side", "",
+              f"| run | seconds | ratio to {against} |", "|---|---:|---:|"]
+    lines += [f"| {label} | {sec:.2f} | {sec / pr[base]:.2f} |" for label, sec in pr.items()]
+    if base != FILED_LABEL:
+        lines += ["", f"(No git history beside the package: {FILED_LABEL} not measured.)"]
     mem = data["memory"]
     lines += ["", "## Peak memory of one solve (a process each, flagship problem × 3 rack strokes)", "",
               "| wheel strokes | grid points | structured [MB] | expanded baseline [MB] |",

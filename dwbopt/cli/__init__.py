@@ -15,17 +15,18 @@ if sys.argv and Path(sys.argv[0]).name == "dwbopt":
     interrupts.install()
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run one ``dwbopt`` command; returns its exit code."""
+def main(argv: list[str] | None = None, renderer: bool = False) -> int:
+    """Run one ``dwbopt`` command; returns its exit code.  ``renderer``: a plotting command
+    starts its figures' renderer at once (:func:`dwbopt.report.render.start`)."""
     from .main import main as run
 
-    return run(argv)
+    return run(argv, renderer)
 
 
 def console() -> None:
     """The ``dwbopt`` console command: run, flush, and leave without the interpreter's
     shutdown, during which a signal would kill the process instead of stopping it cleanly."""
-    code = main()
+    code = main(renderer=True)
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()

@@ -4,8 +4,9 @@ Each group's point functions are generated as C (CasADi's code generator), compi
 the system C compiler into a shared library and kept in the user's cache folder
 (``$DWBOPT_CACHE``, else ``$XDG_CACHE_HOME/dwbopt`` or ``~/.cache/dwbopt``) under a key made of
 the structure: the free coordinates, the group's rows and targets, a hash of the model's source
-and the CasADi version.  A warm cache loads the library and needs no code generation or
-compiling at all.  Without a compiler the functions stay in CasADi's virtual machine.
+and the CasADi version.  A warm cache loads the library and needs no symbolic work, code
+generation or compiling at all: the functions are built only for a cold cache.  Without a
+compiler the functions stay in CasADi's virtual machine.
 
 Large functions are compiled with ``-O0`` (the roll-centre group's Hessian takes tens of
 seconds at ``-O1`` for little gain), the others with ``-O1``.
@@ -18,6 +19,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Callable, Sequence
 from functools import lru_cache
 from pathlib import Path
 
@@ -56,21 +58,27 @@ def model_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-def compiled(functions: list[ca.Function], key: str) -> list[ca.Function]:
-    """``functions`` from a shared library compiled once for ``key`` (see the module's text);
-    the functions themselves where no compiler is installed."""
+def compiled(build: Callable[[], list[ca.Function]], names: Sequence[str],
+             key: str) -> list[ca.Function]:
+    """The functions ``names`` from a shared library compiled once for ``key`` (see the
+    module's text); ``build()`` makes them, and is called only for a cold cache or where no
+    compiler is installed (then its functions are returned as they are)."""
     cc = compiler()
     if cc is None:
-        return functions
+        return build()
     digest = hashlib.sha256(f"{model_hash()}|{key}".encode()).hexdigest()[:24]
     library = cache_folder() / f"dwbopt_{digest}.so"
+    functions = None
     try:
         if not library.is_file():
+            functions = build()
+            if [f.name() for f in functions] != list(names):
+                raise ValueError(f"compiled: built {[f.name() for f in functions]}, not {names}")
             _build(functions, library, cc)
-        return [ca.external(f.name(), str(library)) for f in functions]
+        return [ca.external(name, str(library)) for name in names]
     except (OSError, RuntimeError, subprocess.CalledProcessError):
         # A compiler that fails, a cache that cannot be written: the same functions, uncompiled.
-        return functions
+        return build() if functions is None else functions
 
 
 def _build(functions: list[ca.Function], library: Path, cc: str) -> None:

@@ -49,6 +49,9 @@ from .transcription import (
 #: slower here: it starts a thread per point.)
 PARALLEL = "serial"
 
+#: A group's point functions, by name (their names in a compiled library too).
+POINT_FUNCTIONS = ("point_g", "point_grad", "point_jac", "point_hess")
+
 
 @dataclass
 class _Point:
@@ -139,11 +142,12 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     hess = ca.hessian(sigma * f + ca.dot(lam, g), z)[0]
     grad = ca.gradient(f, z)
     args, names = [pf, q, base, data], ["pf", "q", "base", "d"]
-    g_fn = ca.Function("point_g", args, [g], names, ["g"])
-    grad_fn = ca.Function("point_grad", args, [f, grad[:nf], grad[nf:]], names, ["f", "gp", "gq"])
-    jac_fn = ca.Function("point_jac", args, [g, ca.jacobian(g, z)], names, ["g", "J"])
-    hess_fn = ca.Function("point_hess", [*args, sigma, lam], [hess[:nf, :nf], hess[:nf, nf:],
-                                                        hess[nf:, nf:]],
+    g_name, grad_name, jac_name, hess_name = POINT_FUNCTIONS
+    g_fn = ca.Function(g_name, args, [g], names, ["g"])
+    grad_fn = ca.Function(grad_name, args, [f, grad[:nf], grad[nf:]], names, ["f", "gp", "gq"])
+    jac_fn = ca.Function(jac_name, args, [g, ca.jacobian(g, z)], names, ["g", "J"])
+    hess_fn = ca.Function(hess_name, [*args, sigma, lam], [hess[:nf, :nf], hess[:nf, nf:],
+                                                     hess[nf:, nf:]],
                           [*names, "sigma", "lam"], ["Hpp", "Hpq", "Hqq"])
     return [g_fn, grad_fn, jac_fn, hess_fn]
 
@@ -175,13 +179,18 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
         keys.setdefault(key, []).append(j)
     groups = []
     for (constrained, aims, roll, mirror), members in keys.items():
-        point = _point_functions(problem, constrained, aims, roll, mirror)
-        if compile:
+        def build(constrained=constrained, aims=aims, roll=roll, mirror=mirror) -> list[ca.Function]:
+            return _point_functions(problem, constrained, aims, roll, mirror)
+
+        if compile:   # a warm cache builds nothing
             free = ",".join(f.name for f in problem.free)
             settings = f"{problem.start.side}|{problem.start.conventions}" if mirror else ""
-            point = compiled(point, f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}"
-                                    f"|{tolerance_key(problem)}"
-                                    + ("" if ns == km.ARM_STATES else f"|{ns} states"))
+            point = compiled(build, POINT_FUNCTIONS,
+                             f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}"
+                             f"|{tolerance_key(problem)}"
+                             + ("" if ns == km.ARM_STATES else f"|{ns} states"))
+        else:
+            point = build()
         fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 

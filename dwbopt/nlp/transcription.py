@@ -37,6 +37,7 @@ import numpy as np
 
 from ..analysis.analyze import analyze, analyze_points, analyze_rolls
 from ..analysis.axle import analyze_at
+from ..analysis.functions import characteristics_function, output_names
 from ..characteristics.axle import axle_exprs
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
@@ -86,12 +87,20 @@ def state_size(problem: Problem) -> int:
 @lru_cache(maxsize=2)
 def point_function(n_states: int = km.ARM_STATES) -> ca.Function:
     """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic(, rod
-    closure)] (the characteristics' rows are :data:`ROW`, the rod's :data:`ROD_ROW`)."""
-    p, q, rack = km.symbols(n_states)
-    exprs = characteristic_exprs(p, q, rack)
-    closures = km.loop_closures(p, q, rack)
-    out = ca.vertcat(closures[:2], exprs["wheel_stroke"],
-                     *[exprs[name] for name in QUANTITY_NAMES], closures[2:])
+    closure)] (the characteristics' rows are :data:`ROW`, the rod's :data:`ROD_ROW`).  With the
+    arms' three states, the rows of the analysis' own function (built once per process)."""
+    if n_states == km.ARM_STATES:
+        names = output_names()
+        rows = [names.index(n) for n in ("upper_closure", "tie_rod_closure", "wheel_stroke",
+                                         *QUANTITY_NAMES)]
+        p, q, rack = ca.MX.sym("p", CORNER.size), ca.MX.sym("q", n_states), ca.MX.sym("rack")
+        out = characteristics_function()(p, q, rack)[rows]
+    else:
+        p, q, rack = km.symbols(n_states)
+        exprs = characteristic_exprs(p, q, rack)
+        closures = km.loop_closures(p, q, rack)
+        out = ca.vertcat(closures[:2], exprs["wheel_stroke"],
+                         *[exprs[name] for name in QUANTITY_NAMES], closures[2:])
     return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
 
 

@@ -11,12 +11,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from ..characteristics.catalogue import BY_NAME
 from . import render
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#555555")
 STYLES = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1)))
@@ -59,7 +62,7 @@ AXES_BOX = {"left": 0.075, "right": 0.655, "bottom": 0.115, "top": 0.87}
 
 
 def _new(title: str) -> tuple[Figure, object]:
-    fig = Figure(figsize=(9.0, 4.8), dpi=110)
+    fig = render.figure(figsize=(9.0, 4.8), dpi=110)
     fig.subplots_adjust(**AXES_BOX)
     ax = fig.add_subplot(1, 1, 1)
     ax.set_title(title)
@@ -165,7 +168,8 @@ def camber_versus(datasets: list[Dataset], along: str, path: Path, title: str) -
 
 def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: Path,
                      half_track: float, marks: list[Mark] = ()) -> list[str]:
-    """The figures a chassis engineer looks at first; returns the file names written."""
+    """The figures a chassis engineer looks at first, one :func:`render.job` each; returns the
+    file names written."""
     written = []
 
     def out(name: str) -> Path:
@@ -173,32 +177,32 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
         return folder / name
 
     several_racks = len(_racks(datasets)) > 1
-    versus_stroke(datasets, "toe_change", out("toe_change.png"),
-                  "Bump steer: toe change versus wheel stroke"
-                  + ("\n(each rack from its own toe at stroke 0)" if several_racks else ""),
-                  relative=several_racks, marks=marks)
-    versus_stroke(datasets, "camber", out("camber.png"),
-                  "Camber versus wheel stroke", zero_line=half_track, marks=marks)
-    camber_versus(steering, "steer_angle", out("camber_vs_steer.png"),
-                  "Camber versus tyre steer angle (wheel stroke 0)")
-    versus_stroke(datasets, "caster_trail", out("caster_trail.png"),
-                  "Caster trail versus wheel stroke", marks=marks)
-    versus_stroke(datasets, "roll_centre_height", out("roll_centre_height.png"),
-                  "Kinematic roll-centre height versus wheel stroke", marks=marks)
+    render.job(versus_stroke, datasets, "toe_change", out("toe_change.png"),
+               "Bump steer: toe change versus wheel stroke"
+               + ("\n(each rack from its own toe at stroke 0)" if several_racks else ""),
+               relative=several_racks, marks=marks)
+    render.job(versus_stroke, datasets, "camber", out("camber.png"),
+               "Camber versus wheel stroke", zero_line=half_track, marks=marks)
+    render.job(camber_versus, steering, "steer_angle", out("camber_vs_steer.png"),
+               "Camber versus tyre steer angle (wheel stroke 0)")
+    render.job(versus_stroke, datasets, "caster_trail", out("caster_trail.png"),
+               "Caster trail versus wheel stroke", marks=marks)
+    render.job(versus_stroke, datasets, "roll_centre_height", out("roll_centre_height.png"),
+               "Kinematic roll-centre height versus wheel stroke", marks=marks)
     shown = {"toe_change", "camber", "caster_trail", "roll_centre_height"}
     on_strokes = {m.quantity for m in marks if m.quantity in datasets[0][1]
                   and np.isfinite(m.strokes).any()}
     for quantity in sorted(on_strokes - shown):
         name = f"{quantity}.png"
-        versus_stroke(datasets, quantity, out(name),
-                      f"{quantity.replace('_', ' ').capitalize()} versus wheel stroke", marks=marks)
+        render.job(versus_stroke, datasets, quantity, out(name),
+                   f"{quantity.replace('_', ' ').capitalize()} versus wheel stroke", marks=marks)
     return written
 
 
 def roll_figure(datasets: list[Dataset], path: Path, title: str) -> Figure:
     """Body roll: both ground cambers (left) and the roll centre's height and lateral position
     (right) against the roll angle; ``values`` as :func:`dwbopt.analysis.axle.roll_axle` gives."""
-    fig = Figure(figsize=(10.0, 4.6), dpi=110)
+    fig = render.figure(figsize=(10.0, 4.6), dpi=110)
     fig.subplots_adjust(left=0.07, right=0.98, bottom=0.26, top=0.88, wspace=0.32)
     fig.suptitle(title)
     camber, centre = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
@@ -348,7 +352,7 @@ def heat_map(matrix: np.ndarray, rows: list[str], columns: list[str], path: Path
     the magnitudes (so that one huge entry does not wash out the rest)."""
     finite = np.where(np.isfinite(matrix), matrix, 0.0)
     scale = float(np.percentile(np.abs(finite), 95)) or 1.0
-    fig = Figure(figsize=(max(8.0, 0.28 * len(columns) + 3), max(4.0, 0.3 * len(rows) + 2)), dpi=110,
+    fig = render.figure(figsize=(max(8.0, 0.28 * len(columns) + 3), max(4.0, 0.3 * len(rows) + 2)), dpi=110,
                  layout="constrained")  # one figure per run: the layout engine's cost is nothing
     ax = fig.add_subplot(1, 1, 1)
     image = ax.imshow(np.clip(finite, -scale, scale), cmap="RdBu_r", vmin=-scale, vmax=scale,

@@ -1,41 +1,148 @@
-"""Writing a report's figures on both cores.
+"""Writing a report's figures on both cores, with matplotlib imported while the command works.
 
-Drawing and encoding a PNG is most of a report's time, and each figure is independent of the
-others.  Inside :func:`in_parallel` every :func:`save` is held back; when the block ends (before
-anything that reads the files, such as the HTML page that embeds them), a
-forked child draws every other figure while this process draws the rest (a fork shares the
-figures already built, so nothing is sent).  Where there is no ``fork``, one core, or few
-figures, they are drawn here in order.  A child that fails leaves its share to this process;
-an interrupt stops both.
+A figure is *a job*: a module-level function that builds and saves it (:func:`job`), or a
+figure already built and held back by :func:`save`.  Inside :func:`in_parallel` both are
+taken; when the block ends (before anything that reads the files, such as the HTML page that
+embeds them) every one is written.
+
+* With a *renderer* (:func:`start`, called by the command line as a plotting command starts):
+  two processes forked at launch import matplotlib and warm its fonts on the second core
+  while this one reads, builds and solves.  Each job is sent to one of them as it is taken
+  (pickled: plain data, functions by reference), so they draw while this process goes on
+  with the rest of the block (tables, the report's text); figures held here are drawn here
+  at the block's end.  This process needs no matplotlib for its jobs.
+* Without one (``DWBOPT_NO_RENDERER`` set, no ``fork``, one core, or a job that cannot be
+  pickled): at the block's end a forked child writes every other item while this process
+  writes the rest (a fork shares what is built, so nothing is sent); with few items, they
+  are written here in order.
+
+A renderer that fails leaves its jobs to this process; an interrupt stops it (it is a process
+group of its own, so that it and its helper stop together).
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
+import pickle
+import queue
 import signal
+import struct
 import sys
-from collections.abc import Iterator
+import threading
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:      # no fork there either: no renderer
+    fcntl = None
 
 #: Fewer figures than this are not worth a fork.
 MIN_TO_SPLIT = 4
+_HEADER = struct.Struct("!Q")      # each job's pickled length, before it on the pipe
+PIPE_SIZE = 1 << 20                # Linux's largest pipe by default
 
-_held: list[tuple[object, Path, dict]] | None = None
+
+@dataclass
+class _Job:
+    function: Callable
+    args: tuple
+    kwargs: dict = field(default_factory=dict)
+    sent: bool = False             # drawn by the renderer
+
+    def run(self) -> None:
+        self.function(*self.args, **self.kwargs)
+
+
+@dataclass
+class _Renderer:
+    pid: int
+    pipes: list[int]               # the write ends, one per drawing process
+    sent: int = 0
+    status: int | None = None      # its exit status, once it has finished
+
+    def send(self, job: _Job) -> bool:
+        """Job to the next drawing process; False (nothing sent) if it cannot be pickled or
+        the renderer has gone."""
+        try:
+            payload = pickle.dumps(job, protocol=pickle.HIGHEST_PROTOCOL)
+        except (pickle.PicklingError, TypeError, AttributeError):
+            return False
+        try:
+            _write_all(self.pipes[self.sent % 2], _HEADER.pack(len(payload)) + payload)
+        except OSError:               # it has gone (its status will say so)
+            return False
+        self.sent += 1
+        return True
+
+    def finish(self) -> int:
+        """Say that every job is sent, close the pipes and wait for the drawing to end: its
+        exit status (0: all drawn)."""
+        if self.status is None:
+            for fd in self.pipes:
+                with contextlib.suppress(OSError):
+                    _write_all(fd, _HEADER.pack(0))
+                with contextlib.suppress(OSError):
+                    os.close(fd)
+            _, self.status = os.waitpid(self.pid, 0)
+        return self.status
+
+    def stop(self) -> None:
+        if self.status is None:
+            with contextlib.suppress(OSError):
+                os.killpg(self.pid, signal.SIGKILL)
+            self.finish()
+
+
+_held: list[_Job] | None = None
+_renderer: _Renderer | None = None
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
+
+
+def job(function: Callable, *args: object, **kwargs: object) -> None:
+    """``function(*args, **kwargs)``, a module-level function that builds and saves one
+    figure: now, or inside :func:`in_parallel` by the block's end, perhaps in the renderer."""
+    if _held is None:
+        function(*args, **kwargs)
+        return
+    item = _Job(function, args, kwargs)
+    item.sent = _renderer is not None and _renderer.status is None and _renderer.send(item)
+    _held.append(item)
+
+
+def _savefig(fig, path: Path, **kwargs: object) -> None:
+    fig.savefig(path, **kwargs)
 
 
 def save(fig, path: Path, **kwargs: object) -> None:
     """``fig.savefig(path, **kwargs)``, now or when the enclosing :func:`in_parallel` ends."""
     if _held is not None:
-        _held.append((fig, path, kwargs))
+        _held.append(_Job(_savefig, (fig, path), kwargs))
     else:
         fig.savefig(path, **kwargs)
 
 
+def figure(**kwargs: object):
+    """A new ``matplotlib.figure.Figure`` (matplotlib is imported here, by what draws)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
+
+
 @contextmanager
 def in_parallel() -> Iterator[None]:
-    """Hold every :func:`save` of the block and write them on two cores at its end (a nested
-    block writes its own at its own end: what follows it may read them)."""
+    """Take every :func:`job` and :func:`save` of the block and have them all written by its
+    end, on two cores (a nested block writes its own at its own end: what follows it may read
+    them)."""
     global _held
     outer, _held = _held, []
     try:
@@ -46,32 +153,148 @@ def in_parallel() -> Iterator[None]:
         _held = outer
 
 
-def _save_all(items: list) -> None:
-    for fig, path, kwargs in items:
-        fig.savefig(path, **kwargs)
+def _two_cores() -> bool:
+    return hasattr(os, "fork") and (os.cpu_count() or 1) >= 2
 
 
-def _write(items: list) -> None:
-    if len(items) < MIN_TO_SPLIT or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
-        _save_all(items)
+def start() -> None:
+    """Fork the renderer (see the module's text), unless ``DWBOPT_NO_RENDERER`` is set or this
+    machine cannot use one."""
+    global _renderer
+    if _renderer is not None or os.environ.get("DWBOPT_NO_RENDERER") or not _two_cores():
         return
-    mine, theirs = items[0::2], items[1::2]
+    pipes = [os.pipe(), os.pipe()]
+    for _, write in pipes:   # room for the jobs sent before the renderer reads (Linux)
+        with contextlib.suppress(AttributeError, OSError):
+            fcntl.fcntl(write, fcntl.F_SETPIPE_SZ, PIPE_SIZE)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            for _, write in pipes:
+                os.close(write)
+            code = _serve([read for read, _ in pipes])
+        except BaseException:      # an interrupt or a failure: the command draws its own
+            pass
+        os._exit(code)
+    with contextlib.suppress(OSError):   # here too, so that it is a group before it runs
+        os.setpgid(pid, pid)
+    for read, _ in pipes:
+        os.close(read)
+    _renderer = _Renderer(pid, [write for _, write in pipes])
+
+
+def stop() -> None:
+    """End a renderer that is still running (a command that stopped before its figures)."""
+    global _renderer
+    if _renderer is not None:
+        _renderer.stop()
+        _renderer = None
+
+
+def _warm_up() -> None:
+    """Import matplotlib and draw a little text, so that fonts and glyphs are loaded."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(2.0, 1.0), dpi=50)
+    ax = fig.add_subplot(1, 1, 1)
+    ax.plot([0.0, 1.0], [0.0, 1.0], label="warm-up 0123456789")
+    ax.set_title("Warm-up: camber [deg] (top outward +)")
+    ax.legend()
+    fig.savefig(io.BytesIO(), format="png")
+
+
+def _serve(reads: list[int]) -> int:
+    """The renderer: warm up, fork its helper, and each draws the jobs of its pipe."""
+    with contextlib.suppress(OSError):
+        os.setpgid(0, 0)
+    for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", signal.SIGTERM)):
+        signal.signal(s, signal.SIG_DFL)   # a stop ends it at once
+    _warm_up()
+    helper = os.fork()
+    if helper == 0:
+        code = 1
+        try:
+            os.close(reads[0])
+            code = _draw(reads[1])
+        except BaseException:
+            pass
+        os._exit(code)
+    os.close(reads[1])
+    code = _draw(reads[0])
+    _, status = os.waitpid(helper, 0)
+    return code or (1 if status else 0)
+
+
+def _draw(read: int) -> int:
+    """Draw every job that comes down ``read`` until the end mark (a job of no length): 0 if
+    all were drawn.  A pipe that closes without the mark is a command that has gone: the jobs
+    left are dropped (1).  A thread reads the jobs as they come, so that the command never
+    waits on a full pipe."""
+    jobs: queue.Queue = queue.Queue()
+
+    def reader() -> None:
+        with os.fdopen(read, "rb") as pipe:
+            while len(header := pipe.read(_HEADER.size)) == _HEADER.size:
+                size = _HEADER.unpack(header)[0]
+                if not size:
+                    jobs.put(b"")
+                    return
+                jobs.put(pipe.read(size))
+        jobs.put(None)
+
+    threading.Thread(target=reader, daemon=True).start()
+    while payload := jobs.get():
+        pickle.loads(payload).run()
+    return 0 if payload == b"" else 1
+
+
+def _run_all(jobs: list[_Job]) -> None:
+    for j in jobs:
+        j.run()
+
+
+def _split(jobs: list[_Job]) -> None:
+    """Every other job in a forked child, the rest here (a failed child's half here too)."""
+    if len(jobs) < MIN_TO_SPLIT or not _two_cores():
+        _run_all(jobs)
+        return
+    mine, theirs = jobs[0::2], jobs[1::2]
     sys.stdout.flush()
     sys.stderr.flush()
     pid = os.fork()
     if pid == 0:                      # the child: its share, then out without cleanup
         code = 0
         try:
-            _save_all(theirs)
+            _run_all(theirs)
         except BaseException:         # an interrupt or a failure: the parent will know
             code = 1
         os._exit(code)
     try:
-        _save_all(mine)
+        _run_all(mine)
     except BaseException:
         os.kill(pid, signal.SIGTERM)
         os.waitpid(pid, 0)
         raise
     _, status = os.waitpid(pid, 0)
     if status != 0:
-        _save_all(theirs)
+        _run_all(theirs)
+
+
+def _write(items: list[_Job]) -> None:
+    sent = [j for j in items if j.sent]
+    here = [j for j in items if not j.sent]
+    if not sent:
+        _split(here)
+        return
+    renderer = _renderer              # one batch per command: it ends here, later jobs stay
+    try:
+        _run_all(here)
+        status = renderer.finish()
+    except BaseException:             # an interrupt or a failure here: stop it and its helper
+        renderer.stop()
+        raise
+    if status != 0:
+        _run_all(sent)

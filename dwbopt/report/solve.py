@@ -242,25 +242,25 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
                    robustness: Robustness | None = None) -> None:
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder); the
     figures unless ``plots_too`` is false; a robust solve's check with ``robustness``."""
+    from .render import in_parallel
+
     problem = solution.problem
     start = analyze_with_axle(problem.start, problem.grid, bool(problem.axle_points.size))
     solved = solution.reanalysis
-    (folder / "solution.yaml").write_text(solution_header(solution) + layout_yaml(solution.layout),
-                                          encoding="utf-8")
-    if solution.elastic is not None:
-        (folder / "closest.yaml").write_text(
-            f"# The layout closest to the hard constraints of {problem.name} (dwbopt's elastic mode; "
-            "see report.md)\n" + layout_yaml(solution.elastic.layout), encoding="utf-8")
-    if not solved.failures:
-        tables.write_csv(folder / "characteristics.csv", solved.values)
-    tables.write_csv(folder / "start_characteristics.csv", start.values)
-    doc = solve_document(solution, start.values, robustness)
-    (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
-    if plots_too:
-        from .render import in_parallel
-
-        with in_parallel():
+    with in_parallel():   # the figures first: a renderer draws them while the rest is written
+        if plots_too:
             _figures(solution, start, folder)
+        (folder / "solution.yaml").write_text(solution_header(solution)
+                                              + layout_yaml(solution.layout), encoding="utf-8")
+        if solution.elastic is not None:
+            (folder / "closest.yaml").write_text(
+                f"# The layout closest to the hard constraints of {problem.name} (dwbopt's elastic "
+                "mode; see report.md)\n" + layout_yaml(solution.elastic.layout), encoding="utf-8")
+        if not solved.failures:
+            tables.write_csv(folder / "characteristics.csv", solved.values)
+        tables.write_csv(folder / "start_characteristics.csv", start.values)
+        doc = solve_document(solution, start.values, robustness)
+        (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     write_html(doc, folder)
 
 
@@ -285,7 +285,7 @@ def marks(solution: Solution) -> list:
 
 
 def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
-    from . import plots  # matplotlib only for the commands that plot
+    from . import plots, render
 
     problem = solution.problem
     grid = problem.grid
@@ -314,9 +314,9 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
         sweep = steering_racks(racks)
         axles = [(label, steer_axle(axle_of(layout), sweep).values) for label, layout in layouts]
         for quantity in axle_marked:
-            plots.versus(axles, "rack_stroke", quantity, folder / f"{quantity}.png",
-                         f"{quantity.replace('_', ' ').capitalize()} versus rack stroke "
-                         "(wheel stroke 0)", STEERING_AXIS, all_marks)
+            render.job(plots.versus, axles, "rack_stroke", quantity, folder / f"{quantity}.png",
+                       f"{quantity.replace('_', ' ').capitalize()} versus rack stroke "
+                       "(wheel stroke 0)", STEERING_AXIS, all_marks)
     roll_marked = sorted({m.quantity for m in all_marks if m.rolls is not None
                           and np.isfinite(m.rolls).any()})
     if roll_marked:
@@ -332,7 +332,7 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
             shown = [(label, v) for label, v in rolled if quantity in v]
             if not shown:       # the opposite wheel cannot reach some roll of the sweep
                 continue
-            plots.versus(shown, "roll", quantity, folder / f"{quantity}_in_roll.png",
-                         f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
-                         "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
-                         all_marks, mark_at="rolls")
+            render.job(plots.versus, shown, "roll", quantity, folder / f"{quantity}_in_roll.png",
+                       f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
+                       "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
+                       all_marks, mark_at="rolls")

@@ -16,9 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
 
-from ..analysis.analyze import analyze
 from ..characteristics.catalogue import STATE_POINTS
 from ..errors import GeometryError
 from ..model.layout import Layout
@@ -49,6 +47,8 @@ class Pose:
 
 def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = "") -> Pose:
     """The layout's points at (stroke, rack), from the closed-form analysis."""
+    from ..analysis.analyze import analyze  # the model here, not where the views are drawn
+
     a = analyze(layout, Grid([stroke], [rack]))
     if a.failures:
         raise GeometryError(f"{layout.name}: cannot assemble at {a.failures[0].describe()}")
@@ -164,21 +164,29 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
     ax.grid(True, color="#eeeeee", linewidth=0.5)
 
 
+VIEW_BOX = {"left": 0.13, "right": 0.97, "bottom": 0.1, "top": 0.88}
+
+
+def view_figure(poses: list[Pose], view: str, path: Path) -> None:
+    """One view of ``poses`` into ``path``."""
+    fig = render.figure(figsize=(6.4, 5.2), dpi=100)
+    ax = fig.add_subplot(1, 1, 1)
+    draw_view(ax, view, poses)
+    if len(poses) > 1:
+        ax.legend(fontsize=7, frameon=False, loc="best")
+    state = poses[0]
+    fig.suptitle(f"stroke {state.stroke:g} mm, rack {state.rack:g} mm", fontsize=9)
+    # Fixed margins that hold the labels: a layout engine would draw the figure twice.
+    fig.subplots_adjust(**VIEW_BOX)
+    render.save(fig, path, pil_kwargs={"compress_level": 3})
+
+
 def view_figures(poses: list[Pose], folder: Path, prefix: str = "view") -> list[str]:
-    """``<prefix>_front.png`` … ``<prefix>_iso.png`` of ``poses``; the file names."""
-    names = []
-    for view in VIEWS:
-        fig = Figure(figsize=(6.4, 5.2), dpi=100)
-        ax = fig.add_subplot(1, 1, 1)
-        draw_view(ax, view, poses)
-        if len(poses) > 1:
-            ax.legend(fontsize=7, frameon=False, loc="best")
-        state = poses[0]
-        fig.suptitle(f"stroke {state.stroke:g} mm, rack {state.rack:g} mm", fontsize=9)
-        fig.tight_layout()
-        name = f"{prefix}_{view}.png"
-        render.save(fig, folder / name, pil_kwargs={"compress_level": 3})
-        names.append(name)
+    """``<prefix>_front.png`` … ``<prefix>_iso.png`` of ``poses``, one :func:`render.job`
+    each; the file names."""
+    names = [f"{prefix}_{view}.png" for view in VIEWS]
+    for view, name in zip(VIEWS, names, strict=True):
+        render.job(view_figure, poses, view, folder / name)
     return names
 
 
@@ -194,7 +202,7 @@ def animation(layout: Layout, strokes: np.ndarray, racks: np.ndarray, path: Path
             p = pose(layout, stroke, rack)
         except GeometryError:
             continue
-        fig = Figure(figsize=(8.0, 6.4), dpi=70)
+        fig = render.figure(figsize=(8.0, 6.4), dpi=70)
         for k, view in enumerate(VIEWS):
             draw_view(fig.add_subplot(2, 2, k + 1), view, [p], construction=False)
         fig.suptitle(f"{layout.name}: stroke {stroke:g} mm, rack {rack:g} mm", fontsize=10)

@@ -66,7 +66,7 @@ def sample_function(quantities: tuple[str, ...], compile: bool) -> ca.Function:
                      ["p", "theta0", "rack", "stroke"], ["out"], {"cse": True})
     if compile:   # keyed by the function itself: any change to it is a new library
         digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:16]
-        return compiled([fn], f"tolerance|{digest}")[0]
+        return compiled(lambda: [fn], [fn.name()], f"tolerance|{digest}")[0]
     return fn
 
 

@@ -1,5 +1,5 @@
-"""The compile cache: compiled once per structure, loaded warm without compiling, and the
-same optimum as the virtual machine's."""
+"""The compile cache: compiled once per structure, loaded warm without compiling or any
+symbolic work, and the same optimum as the virtual machine's."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
-from dwbopt.nlp import compiled
+from dwbopt.nlp import compiled, structured
 from dwbopt.nlp.solution import solve_transcription
 from dwbopt.nlp.structured import transcribe
 
@@ -30,6 +30,11 @@ def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
     libraries = sorted((tmp_path / "cache").glob("dwbopt_*.so"))
     assert libraries  # one per group of grid points
     stamps = [lib.stat().st_mtime_ns for lib in libraries]
+
+    def no_symbolic_work(*args):
+        raise AssertionError("a warm cache built the point functions")
+
+    monkeypatch.setattr(structured, "_point_functions", no_symbolic_work)
     t0 = time.perf_counter()
     warm = solve_transcription(transcribe(problem.regrid(strokes=[-60, -20, 0, 20, 60]), compile=True))
     assert time.perf_counter() - t0 < 5  # loaded, not compiled: another grid, the same structure
@@ -46,5 +51,5 @@ def test_a_failing_compiler_falls_back_to_the_virtual_machine(tmp_path, monkeypa
     monkeypatch.setattr(compiled, "compiler", lambda: "false")  # a "compiler" that always fails
     x = ca.SX.sym("x")
     f = ca.Function("twice", [x], [2 * x])
-    assert compiled.compiled([f], "key") == [f]
+    assert compiled.compiled(lambda: [f], ["twice"], "key") == [f]
     assert not list((tmp_path / "cache").glob("*.so"))
