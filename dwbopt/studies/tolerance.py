@@ -5,11 +5,15 @@ tolerance (``dwbopt tolerance``).
   Σ |∂q/∂p_i|·t_i and the RSS standard deviation √Σ (∂q/∂p_i·σ_i)², and each coordinate's
   share of that variance.
 * Monte Carlo: sampled layouts through one CasADi function of (parameters, nominal θ_L, rack,
-  stroke) that takes :data:`NEWTON` unrolled Newton steps on the stroke from the nominal arm
-  angle and evaluates the characteristics; compiled through the compile cache where a C
-  compiler is installed, mapped over all sample-states on two threads, and split across Dask
-  workers for large sample counts.  A sample-state whose loops cannot close, or whose stroke
-  is not reached, counts as one that cannot assemble.
+  stroke, nominal dZ/dθ_L) that finds the arm angle reaching the stroke in
+  :data:`ROOT_STEPS` unrolled steps from the nominal one (a chord step with the nominal slope,
+  then secant steps: no derivative of the closed form per sample) and evaluates the
+  characteristics.  Every sample-state's stroke error is checked: a sample with a state that
+  did not converge (far deviations) is evaluated again with :data:`REFINE_STEPS`.  The
+  function is compiled through the compile cache where a C compiler is installed, mapped over
+  chunks of :data:`CHUNK` samples on two threads, and split across Dask workers for large
+  sample counts.  A sample-state whose loops cannot close, or whose stroke is still not
+  reached, counts as one that cannot assemble.
 """
 
 from __future__ import annotations
@@ -33,9 +37,17 @@ from ..problem.problem import Problem
 from ..problem.tolerances import Tolerances
 from .engine import run_tasks
 
-#: Newton steps from the nominal arm angle: the stroke error falls from ~t to ~t⁸/r⁷ (the
-#: shipped study's statistics are the same with 4 steps, up to tolerances scaled ×100).
-NEWTON = 3
+#: Steps on the way to the stroke: a chord step, then secant steps (superlinear, each one
+#: evaluation of the closed form without its derivative, a third of a Newton step's work).
+#: Three reach the stroke to round-off for the shipped tolerances (the same statistics as
+#: five Newton steps, to 1e-12); the sample-states further out are refined.
+ROOT_STEPS = 3
+#: Steps of the second pass, for the samples whose stroke the first did not reach to within
+#: this (mm).
+REFINE_STEPS, REFINE_ABOVE = 10, 1e-10
+#: Samples per mapped call: CasADi's map takes time that grows faster than its length to build
+#: (0.09 s for 10,000), so one map of this length is built and called chunk by chunk.
+CHUNK = 500
 #: A sample-state whose stroke is off by more than this (mm) did not converge.
 STROKE_TOL = 1e-7
 #: Above this many sample-states, the Monte Carlo is split across Dask workers.
@@ -46,24 +58,32 @@ DEFAULT_QUANTITIES = ("toe", "camber", "caster", "kpi", "caster_trail", "scrub_r
 
 
 @lru_cache(maxsize=8)
-def sample_function(quantities: tuple[str, ...], compile: bool) -> ca.Function:
-    """(p, θ_L nominal, rack, stroke) → [quantities; stroke error; worst |reach|] for one
-    sample-state (see the module's text)."""
+def sample_function(quantities: tuple[str, ...], compile: bool,
+                    steps: int = ROOT_STEPS) -> ca.Function:
+    """(p, θ_L nominal, rack, stroke, nominal dZ/dθ_L) → [quantities; stroke error; worst
+    |reach|] for one sample-state, in ``steps`` root steps (see the module's text)."""
     p, _, rack = km.symbols()
-    theta0, stroke = ca.SX.sym("theta0"), ca.SX.sym("stroke")
+    theta0, stroke, slope = ca.SX.sym("theta0"), ca.SX.sym("stroke"), ca.SX.sym("slope")
     closed = closed_form_function()
-    theta = theta0
-    for _ in range(NEWTON):
-        _, _, s, ds = closed(p, theta, rack)
-        theta = theta - (s - stroke) / ds
+
+    def miss(theta: ca.SX) -> ca.SX:
+        return closed(p, theta, rack)[2] - stroke
+
+    before, f_before = theta0, miss(theta0)
+    theta = theta0 - f_before / slope                  # the chord step
+    for _ in range(steps - 1):
+        f = miss(theta)
+        change = f - f_before     # zero once converged to round-off: then stay
+        step = ca.if_else(change == 0, 0, f * (theta - before) / ca.if_else(change == 0, 1, change))
+        before, f_before, theta = theta, f, theta - step
     q, reach, s, _ = closed(p, theta, rack)
     rows = [output_names().index(n) for n in quantities]
     values = characteristics_function()(p, q, rack)
     out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
     # Common subexpressions merged: the Newton steps repeat every hardpoint-only expression
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
-    fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke], [out],
-                     ["p", "theta0", "rack", "stroke"], ["out"], {"cse": True})
+    fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
+                     ["p", "theta0", "rack", "stroke", "slope"], ["out"], {"cse": True})
     if compile:   # keyed by the function itself: any change to it is a new library
         digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:16]
         return compiled(lambda: [fn], [fn.name()], f"tolerance|{digest}")[0]
@@ -72,8 +92,21 @@ def sample_function(quantities: tuple[str, ...], compile: bool) -> ca.Function:
 
 def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
     """Samples × states × (quantities + 2): the sample-states of ``deltas`` (samples × the
-    toleranced coordinates), as one mapped call (a Dask task, or local)."""
-    base, indices, theta0, racks, strokes, quantities, compile = shared
+    toleranced coordinates), as mapped calls (a Dask task, or local); the samples with a state
+    that did not converge, again with :data:`REFINE_STEPS`."""
+    raw = _evaluate(shared, deltas, ROOT_STEPS)
+    k = len(shared[-2])       # the quantities
+    error, reach = raw[..., k], raw[..., k + 1]
+    # Loops that close but a stroke not reached to round-off (or NaN): more steps reach it.
+    again = np.any((reach <= 1.0) & ~(np.abs(error) < REFINE_ABOVE), axis=1)
+    if again.any():
+        raw[again] = _evaluate(shared, deltas[again], REFINE_STEPS)
+    return raw
+
+
+def _evaluate(shared: tuple, deltas: np.ndarray, steps: int) -> np.ndarray:
+    """:func:`evaluate_samples` in ``steps`` root steps, without the second pass."""
+    base, indices, theta0, racks, strokes, slopes, quantities, compile = shared
     n_samples, n_states = len(deltas), len(strokes)
     # One sample: its deviations scattered into the layout's parameters, its states sharing
     # them; the states' data are constants of the function, not inputs repeated per sample.
@@ -81,21 +114,27 @@ def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
     scatter = np.zeros((len(base), len(indices)))
     scatter[indices, np.arange(len(indices))] = 1.0
     p = ca.DM(base) + ca.mtimes(ca.DM(ca.sparsify(ca.DM(scatter))), delta)
-    states = sample_function(quantities, compile).map("states", "serial", n_states, [0], [])
+    states = sample_function(quantities, compile, steps).map("states", "serial", n_states, [0], [])
     one = ca.Function("sample", [delta], [states(p, ca.DM(theta0).T, ca.DM(racks).T,
-                                                 ca.DM(strokes).T)])
-    fn = one.map(n_samples, "thread", 2)
+                                                 ca.DM(strokes).T, ca.DM(slopes).T)])
+    chunk = min(CHUNK, n_samples)
+    n_chunks = -(-n_samples // chunk)
+    fn = one.map(chunk, "thread", 2)
     # Evaluated on numpy's own memory: converting 10⁶ values to and from CasADi's matrices
-    # costs more than the kinematics.
-    arg = np.ascontiguousarray(deltas, dtype=float).ravel()
-    out = np.empty(n_samples * n_states * (len(quantities) + 2))
+    # costs more than the kinematics.  The last chunk is padded with the nominal layout.
+    arg = np.zeros((n_chunks * chunk, len(indices)))
+    arg[:n_samples] = deltas
+    arg = arg.ravel()
+    width = n_states * (len(quantities) + 2)
+    out = np.empty(n_chunks * chunk * width)
     buffer, evaluate = fn.buffer()
-    buffer.set_arg(0, memoryview(arg))
-    buffer.set_res(0, memoryview(out))
-    evaluate()
-    if buffer.ret() != 0:
-        raise RuntimeError("the Monte Carlo evaluation failed")
-    return out.reshape(n_samples, n_states, -1)
+    for k in range(n_chunks):
+        buffer.set_arg(0, memoryview(arg[k * chunk * len(indices):(k + 1) * chunk * len(indices)]))
+        buffer.set_res(0, memoryview(out[k * chunk * width:(k + 1) * chunk * width]))
+        evaluate()
+        if buffer.ret() != 0:
+            raise RuntimeError("the Monte Carlo evaluation failed")
+    return out[:n_samples * width].reshape(n_samples, n_states, -1)
 
 
 @dataclass
@@ -130,8 +169,11 @@ def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[
     ``nominal_q`` at the same states)."""
     deltas = tol.sample(n, seed)
     points = np.arange(grid.size) if points is None else np.asarray(points, dtype=int)
-    shared = (layout.params(), tol.indices, nominal_q[0] * layout.sign, grid.point_racks[points],
-              grid.point_strokes[points], quantities, compile)
+    params, theta0, racks = layout.params(), nominal_q[0] * layout.sign, grid.point_racks[points]
+    slopes = np.array([float(closed_form_function()(params, t, r)[3])
+                       for t, r in zip(theta0, racks, strict=True)])
+    shared = (params, tol.indices, theta0, racks, grid.point_strokes[points], slopes, quantities,
+              compile)
     if n * len(points) <= SPLIT_ABOVE and workers is None and scheduler is None:
         return evaluate_samples(shared, deltas)
     chunks = np.array_split(deltas, max(1, min(64, n * len(points) // 200_000)))

@@ -71,3 +71,37 @@ def test_the_command_writes_the_stack_and_refuses_bad_files(tmp_path):
                             str(huge), "--stroke", "60", "--samples", "500", "--no-plots",
                             "--out", str(tmp_path / "h")])
     assert code == 1 and "cannot assemble" in err
+
+
+def test_monte_carlo_states_equal_the_analysis_of_each_sampled_layout(offset):
+    """Far deviations (the shipped tolerances ×60): the first pass's few root steps leave some
+    sample-states short of their stroke, the second pass reaches them, and every sample then
+    equals the closed-form analysis of its own layout (its own Newton solve on the stroke)."""
+    from dwbopt.analysis.analyze import analyze
+    from dwbopt.analysis.functions import closed_form_function
+    from dwbopt.studies import tolerance as mc
+
+    tol = read_tolerances(example("mori2014_tolerances.yaml"), tuple(offset.hardpoints)).scaled(60)
+    grid = Grid([-60.0, -20.0, 30.0, 60.0], [0.0])
+    nominal = analyze(offset, grid)
+    base, theta0 = offset.params(), nominal.q[0] * offset.sign
+    slopes = [float(closed_form_function()(base, t, r)[3]) for t, r in zip(theta0, grid.point_racks)]
+    quantities = ("toe", "camber", "caster_trail", "roll_centre_height")
+    shared = (base, tol.indices, theta0, grid.point_racks, grid.point_strokes, np.array(slopes),
+              quantities, False)
+    deltas = tol.sample(60, 3)
+    k = len(quantities)
+    first = mc._evaluate(shared, deltas, mc.ROOT_STEPS)
+    assert (np.abs(first[..., k]) >= mc.REFINE_ABOVE).any()     # some needed the second pass
+    raw = mc.evaluate_samples(shared, deltas)
+    ok = mc._assembled(raw, k)
+    assert ok.mean() > 0.9
+    for i in range(len(deltas)):
+        params = base.copy()
+        params[tol.indices] += deltas[i]
+        a = analyze(offset.with_params(params, "sample"), grid)
+        assembled = np.zeros(grid.size, bool)
+        assembled[a.assembled] = True
+        np.testing.assert_array_equal(ok[i], assembled)
+        for j, name in enumerate(quantities):
+            np.testing.assert_allclose(raw[i, ok[i], j], a[name], rtol=1e-9, atol=1e-9)
