@@ -26,9 +26,9 @@ def tolerance_document(s: ToleranceStudy) -> Document:
         + (", ± = 3σ" if tol.distribution == "normal" else ", anywhere within ±")
         + f"; ± from {tol.plus_minus.min():g} to {tol.plus_minus.max():g} mm). Linear: the worst "
         "case Σ|∂q/∂p|·t and the RSS standard deviation from the exact sensitivities. Monte "
-        f"Carlo: {s.samples:,} sampled layouts (seed {s.seed}) at every state, "
-        f"{s.samples * s.grid.size / s.seconds:,.0f} sample-states per second. Every state is in "
-        "`tolerance.csv`."))
+        f"Carlo: {s.samples:,} sampled layouts (seed {s.seed}) at every state (its speed is "
+        "printed, not written, so that the same study writes the same report). Every state is "
+        "in `tolerance.csv`."))
     for i in range(s.grid.size):
         table = Table([Column("quantity"), Column("unit"), Column("nominal", numeric=True),
                        Column("linear worst ±", numeric=True), Column("RSS σ", numeric=True),
