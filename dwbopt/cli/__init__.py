@@ -15,18 +15,33 @@ if sys.argv and Path(sys.argv[0]).name == "dwbopt":
     interrupts.install()
 
 
-def main(argv: list[str] | None = None, renderer: bool = False) -> int:
-    """Run one ``dwbopt`` command; returns its exit code.  ``renderer``: a plotting command
-    starts its figures' renderer at once (:func:`dwbopt.report.render.start`)."""
+#: The commands that draw figures unless given ``--no-plots``.
+PLOTTING = ("analyze", "solve", "compare", "study", "explore", "pareto", "tolerance")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one ``dwbopt`` command; returns its exit code."""
     from .main import main as run
 
-    return run(argv, renderer)
+    return run(argv)
 
 
 def console() -> None:
     """The ``dwbopt`` console command: run, flush, and leave without the interpreter's
-    shutdown, during which a signal would kill the process instead of stopping it cleanly."""
-    code = main(renderer=True)
+    shutdown, during which a signal would kill the process instead of stopping it cleanly.
+
+    A command that will plot forks its figures' renderer first, before any import of the
+    command line (:mod:`dwbopt.report.render`): matplotlib is then imported on the other core
+    while the command reads, builds and solves."""
+    from ..report import render
+
+    args = sys.argv[1:]
+    if args and args[0] in PLOTTING and not {"--no-plots", "-h", "--help"} & set(args):
+        render.start()
+    try:
+        code = main()
+    finally:   # one still at work belongs to a command that stopped before its figures
+        render.stop()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()

@@ -275,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--no-compile", action="store_true",
                        help="keep the NLP's point functions in CasADi's virtual machine (no C "
                        "compiler, no compile cache)")
-    for p in (a, s, c, st, ex, pa, to):
+    for p in (a, s, c, st, ex, pa, to):   # dwbopt.cli.PLOTTING: a renderer starts for these
         p.add_argument("--no-plots", action="store_true", help="write no PNG figures")
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
@@ -343,10 +343,8 @@ def _say(text: str) -> None:
     print(printable(text), file=sys.stderr)
 
 
-def main(argv: list[str] | None = None, renderer: bool = False) -> int:
-    """Run one command; returns its exit code.  With ``renderer`` (the console command), a
-    command that plots forks its figures' renderer as it starts (:mod:`dwbopt.report.render`):
-    matplotlib is then imported on the other core while the command reads, builds and solves."""
+def main(argv: list[str] | None = None) -> int:
+    """Run one command; returns its exit code."""
     previous = {s: signal.getsignal(s) for s in interrupts.SIGNALS}
     interrupts.install()
     interrupts.reset()
@@ -363,12 +361,8 @@ def main(argv: list[str] | None = None, renderer: bool = False) -> int:
                 # user's to act on; dwbopt reports what matters itself.
                 warnings.simplefilter("ignore")
                 logging.getLogger("matplotlib").setLevel(logging.ERROR)
-            return _run(argv, renderer)
+            return _run(argv)
     finally:
-        if renderer:   # one still at work belongs to a command that stopped before its figures
-            from ..report import render
-
-            render.stop()
         sys.stdout.flush()
         sys.stdout, sys.stderr = streams
         with contextlib.suppress(ValueError, TypeError):
@@ -376,15 +370,11 @@ def main(argv: list[str] | None = None, renderer: bool = False) -> int:
                 signal.signal(s, handler)
 
 
-def _run(argv: list[str] | None, renderer: bool = False) -> int:
+def _run(argv: list[str] | None) -> int:
     interrupts.graceful()
     try:
         parser = build_parser()
         args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
-        if renderer and getattr(args, "no_plots", True) is False:
-            from ..report import render
-
-            render.start()
         return args.func(args)
     except DwboptError as exc:
         _say(f"dwbopt: error: {exc}")

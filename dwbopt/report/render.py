@@ -6,9 +6,10 @@ taken; when the block ends (before anything that reads the files, such as the HT
 embeds them) every one is written.
 
 * With a *renderer* (:func:`start`, called by the command line as a plotting command starts):
-  two processes forked at launch import matplotlib and warm its fonts on the second core
-  while this one reads, builds and solves.  Each job is sent to one of them as it is taken
-  (pickled: plain data, functions by reference), so they draw while this process goes on
+  a process forked at launch imports matplotlib and warms its fonts on the second core while
+  this one reads, builds and solves, then forks a helper.  Each job is sent to both as it is
+  taken (pickled: plain data, functions by reference), and its number down one more pipe,
+  from which whichever of the two is free takes it; they draw while this process goes on
   with the rest of the block (tables, the report's text); figures held here are drawn here
   at the block's end.  This process needs no matplotlib for its jobs.
 * Without one (``DWBOPT_NO_RENDERER`` set, no ``fork``, one core, or a job that cannot be
@@ -26,11 +27,11 @@ import contextlib
 import io
 import os
 import pickle
-import queue
 import signal
 import struct
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -44,6 +45,7 @@ except ImportError:      # no fork there either: no renderer
 #: Fewer figures than this are not worth a fork.
 MIN_TO_SPLIT = 4
 _HEADER = struct.Struct("!Q")      # each job's pickled length, before it on the pipe
+_NUMBER = struct.Struct("!I")      # a job's number on the order pipe (atomic: < PIPE_BUF)
 PIPE_SIZE = 1 << 20                # Linux's largest pipe by default
 
 
@@ -61,19 +63,22 @@ class _Job:
 @dataclass
 class _Renderer:
     pid: int
-    pipes: list[int]               # the write ends, one per drawing process
+    pipes: list[int]               # the write ends: every job to each drawing process
+    order: int                     # the write end of the job numbers, taken by whichever is free
     sent: int = 0
     status: int | None = None      # its exit status, once it has finished
 
     def send(self, job: _Job) -> bool:
-        """Job to the next drawing process; False (nothing sent) if it cannot be pickled or
-        the renderer has gone."""
+        """Job to both drawing processes, then its number to the first that is free; False
+        (nothing sent) if it cannot be pickled or the renderer has gone."""
         try:
             payload = pickle.dumps(job, protocol=pickle.HIGHEST_PROTOCOL)
         except (pickle.PicklingError, TypeError, AttributeError):
             return False
         try:
-            _write_all(self.pipes[self.sent % 2], _HEADER.pack(len(payload)) + payload)
+            for fd in self.pipes:
+                _write_all(fd, _HEADER.pack(len(payload)) + payload)
+            _write_all(self.order, _NUMBER.pack(self.sent))   # one atomic write
         except OSError:               # it has gone (its status will say so)
             return False
         self.sent += 1
@@ -86,6 +91,7 @@ class _Renderer:
             for fd in self.pipes:
                 with contextlib.suppress(OSError):
                     _write_all(fd, _HEADER.pack(0))
+            for fd in (*self.pipes, self.order):
                 with contextlib.suppress(OSError):
                     os.close(fd)
             _, self.status = os.waitpid(self.pid, 0)
@@ -164,6 +170,7 @@ def start() -> None:
     if _renderer is not None or os.environ.get("DWBOPT_NO_RENDERER") or not _two_cores():
         return
     pipes = [os.pipe(), os.pipe()]
+    order = os.pipe()
     for _, write in pipes:   # room for the jobs sent before the renderer reads (Linux)
         with contextlib.suppress(AttributeError, OSError):
             fcntl.fcntl(write, fcntl.F_SETPIPE_SZ, PIPE_SIZE)
@@ -173,17 +180,17 @@ def start() -> None:
     if pid == 0:
         code = 1
         try:
-            for _, write in pipes:
+            for _, write in (*pipes, order):
                 os.close(write)
-            code = _serve([read for read, _ in pipes])
+            code = _serve([read for read, _ in pipes], order[0])
         except BaseException:      # an interrupt or a failure: the command draws its own
             pass
         os._exit(code)
     with contextlib.suppress(OSError):   # here too, so that it is a group before it runs
         os.setpgid(pid, pid)
-    for read, _ in pipes:
+    for read, _ in (*pipes, order):
         os.close(read)
-    _renderer = _Renderer(pid, [write for _, write in pipes])
+    _renderer = _Renderer(pid, [write for _, write in pipes], order[1])
 
 
 def stop() -> None:
@@ -206,10 +213,18 @@ def _warm_up() -> None:
     fig.savefig(io.BytesIO(), format="png")
 
 
-def _serve(reads: list[int]) -> int:
-    """The renderer: warm up, fork its helper, and each draws the jobs of its pipe."""
+def _serve(reads: list[int], order: int) -> int:
+    """The renderer: warm up, fork its helper, and each draws the jobs whose numbers it takes
+    from ``order``, as it becomes free (so that neither waits while the other has work)."""
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)
+    if not os.environ.get("DWBOPT_DEBUG"):
+        # Not a word from it: library warnings (missing glyphs, an unwritable matplotlib
+        # cache) are not the user's to act on, and a failure is the command's to redo.
+        warnings.simplefilter("ignore")
+        quiet = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(quiet, 1)
+        os.dup2(quiet, 2)
     for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", signal.SIGTERM)):
         signal.signal(s, signal.SIG_DFL)   # a stop ends it at once
     _warm_up()
@@ -218,37 +233,56 @@ def _serve(reads: list[int]) -> int:
         code = 1
         try:
             os.close(reads[0])
-            code = _draw(reads[1])
+            code = _draw(reads[1], order)
         except BaseException:
             pass
         os._exit(code)
     os.close(reads[1])
-    code = _draw(reads[0])
+    code = _draw(reads[0], order)
     _, status = os.waitpid(helper, 0)
     return code or (1 if status else 0)
 
 
-def _draw(read: int) -> int:
-    """Draw every job that comes down ``read`` until the end mark (a job of no length): 0 if
-    all were drawn.  A pipe that closes without the mark is a command that has gone: the jobs
-    left are dropped (1).  A thread reads the jobs as they come, so that the command never
-    waits on a full pipe."""
-    jobs: queue.Queue = queue.Queue()
+def _draw(read: int, order: int) -> int:
+    """Draw the jobs whose numbers this process takes from ``order`` (every job comes down
+    ``read``, a thread reading them as they come, so that the command never waits on a full
+    pipe), until ``order`` closes.  0 if the command said every job was sent (the end mark, a
+    job of no length); a command that has gone without it leaves the rest undrawn (1)."""
+    jobs: dict[int, bytes] = {}
+    state = {"ended": False, "done": False}
+    arrived = threading.Condition()
 
     def reader() -> None:
+        count = 0
         with os.fdopen(read, "rb") as pipe:
             while len(header := pipe.read(_HEADER.size)) == _HEADER.size:
                 size = _HEADER.unpack(header)[0]
+                payload = pipe.read(size) if size else b""
+                with arrived:
+                    if size:            # the other process's jobs stay here, unused
+                        jobs[count] = payload
+                        count += 1
+                    else:
+                        state["ended"] = True
+                    arrived.notify_all()
                 if not size:
-                    jobs.put(b"")
-                    return
-                jobs.put(pipe.read(size))
-        jobs.put(None)
+                    break
+        with arrived:
+            state["done"] = True
+            arrived.notify_all()
 
     threading.Thread(target=reader, daemon=True).start()
-    while payload := jobs.get():
+    while len(record := os.read(order, _NUMBER.size)) == _NUMBER.size:
+        number = _NUMBER.unpack(record)[0]
+        with arrived:
+            arrived.wait_for(lambda number=number: number in jobs or state["done"])
+            payload = jobs.pop(number, None)
+        if payload is None:
+            return 1
         pickle.loads(payload).run()
-    return 0 if payload == b"" else 1
+    with arrived:
+        arrived.wait_for(lambda: state["done"])
+    return 0 if state["ended"] else 1
 
 
 def _run_all(jobs: list[_Job]) -> None:

@@ -156,3 +156,14 @@ def test_a_command_stopped_by_a_signal_leaves_no_renderer(tmp_path):
     while _processes_naming(str(out)) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert _processes_naming(str(out)) == []
+
+
+def test_the_console_starts_a_renderer_for_exactly_the_commands_that_plot():
+    from dwbopt.cli import PLOTTING
+    from dwbopt.cli.main import build_parser
+
+    parser = build_parser()
+    commands = next(a for a in parser._actions if a.dest == "command").choices
+    with_flag = {name for name, sub in commands.items()
+                 if any("--no-plots" in a.option_strings for a in sub._actions)}
+    assert with_flag == set(PLOTTING)

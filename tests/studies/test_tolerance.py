@@ -85,7 +85,8 @@ def test_monte_carlo_states_equal_the_analysis_of_each_sampled_layout(offset):
     grid = Grid([-60.0, -20.0, 30.0, 60.0], [0.0])
     nominal = analyze(offset, grid)
     base, theta0 = offset.params(), nominal.q[0] * offset.sign
-    slopes = [float(closed_form_function()(base, t, r)[3]) for t, r in zip(theta0, grid.point_racks)]
+    slopes = [float(closed_form_function()(base, t, r)[3])
+              for t, r in zip(theta0, grid.point_racks, strict=True)]
     quantities = ("toe", "camber", "caster_trail", "roll_centre_height")
     shared = (base, tol.indices, theta0, grid.point_racks, grid.point_strokes, np.array(slopes),
               quantities, False)
