@@ -347,7 +347,8 @@ def bench_memory(sizes: list[int], expanded_up_to: int = 200) -> dict:
 
 def bench_multistart(n_starts: int, seed: int = 0) -> dict:
     """Flagship solves per second from scrambled-Sobol starts inside the packaging box, with
-    one built solver (the structured construction's parameters make that possible)."""
+    one built solver (the structured construction's parameters make that possible), each a
+    whole solve: IPOPT, then the closed-form re-analysis that verifies it."""
     import dataclasses
 
     from scipy.stats import qmc
@@ -355,7 +356,7 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
     problem = read_problem(example(FLAGSHIP))
     t0 = time.perf_counter()
     tr = transcribe(problem, compile=compiler() is not None)
-    solver = make_solver(tr)
+    solver = make_solver(tr, monitor=False)   # as a study's worker builds it
     build = time.perf_counter() - t0
     lo, hi = tr.lbx[:tr.n_free], tr.ubx[:tr.n_free]
     starts = qmc.scale(qmc.Sobol(tr.n_free, scramble=True, seed=seed).random(n_starts), lo, hi)

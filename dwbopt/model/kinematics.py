@@ -12,7 +12,8 @@ State of the corner: ``q = [θ_L, θ_U, θ_P]`` and the rack stroke ``x_rs``; wi
   upright is first carried by the smallest rotation that takes the design kingpin direction
   onto the current one, then turned by θ_P about it (same map as eqs. 23-31).
 
-Loop closures (the two equations the design NLP imposes at every grid point):
+Loop closures (the equations the design NLP imposes at every grid point, two or with a rocker
+three):
 
 * upper: |B_U − B_L|² = L²    (kingpin length L, eq. 18-20)
 * tie rod: |K − S_B|² = l_T²  (tie-rod length l_T, eqs. 32-34)

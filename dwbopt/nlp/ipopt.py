@@ -81,11 +81,10 @@ class IterationMonitor(ca.Callback):
         return ca.Sparsity.dense(n, 1) if n else ca.Sparsity(0, 0)
 
     def eval(self, arg: list) -> list:
-        g = np.asarray(arg[ca.nlpsol_out().index("g")]).ravel()
-        violation = float(max(np.max(self.lbg - g, initial=0), np.max(g - self.ubg, initial=0)))
-        f = float(arg[ca.nlpsol_out().index("f")])
-        if self.report is not None:
-            self.report(self.iteration, f, violation)
+        if self.report is not None:   # the iterate's numbers only for someone to read them
+            g = np.asarray(arg[ca.nlpsol_out().index("g")]).ravel()
+            violation = float(max(np.max(self.lbg - g, initial=0), np.max(g - self.ubg, initial=0)))
+            self.report(self.iteration, float(arg[ca.nlpsol_out().index("f")]), violation)
         self.iteration += 1
         interrupts.test_hook("ipopt-iteration")
         return [1 if interrupts.received() is not None else 0]

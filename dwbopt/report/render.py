@@ -98,10 +98,12 @@ class _Renderer:
         return self.status
 
     def stop(self) -> None:
-        if self.status is None:
+        """End it and its helper now (a helper outliving a failed renderer included; after
+        a clean end, when the renderer has waited for its helper, there is nothing to end)."""
+        if self.status != 0:
             with contextlib.suppress(OSError):
                 os.killpg(self.pid, signal.SIGKILL)
-            self.finish()
+        self.finish()
 
 
 _held: list[_Job] | None = None
@@ -330,5 +332,6 @@ def _write(items: list[_Job]) -> None:
     except BaseException:             # an interrupt or a failure here: stop it and its helper
         renderer.stop()
         raise
-    if status != 0:
+    if status != 0:   # nothing of it may still write while its jobs are drawn here
+        renderer.stop()
         _run_all(sent)

@@ -82,26 +82,16 @@ def _jobs_against_serial(tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(not hasattr(os, "fork") or (os.cpu_count() or 1) < 2, reason="no renderer here")
-def test_a_renderer_draws_the_jobs_sent_to_it(tmp_path, monkeypatch):
+@pytest.mark.parametrize("dies", [False, True])
+def test_a_renderer_draws_its_jobs_or_dying_leaves_them_to_the_command(tmp_path, monkeypatch, dies):
     monkeypatch.delenv("DWBOPT_NO_RENDERER", raising=False)
     render.start()
     renderer = render._renderer
     try:
-        _jobs_against_serial(tmp_path)
-        assert renderer.sent == 5 and renderer.status == 0
-    finally:
-        render.stop()
-
-
-@pytest.mark.skipif(not hasattr(os, "fork") or (os.cpu_count() or 1) < 2, reason="no renderer here")
-def test_a_renderer_that_dies_leaves_its_jobs_to_the_command(tmp_path, monkeypatch):
-    monkeypatch.delenv("DWBOPT_NO_RENDERER", raising=False)
-    render.start()
-    renderer = render._renderer
-    try:
-        os.killpg(renderer.pid, signal.SIGKILL)
-        _jobs_against_serial(tmp_path)
-        assert renderer.status != 0
+        if dies:
+            os.killpg(renderer.pid, signal.SIGKILL)
+        _jobs_against_serial(tmp_path)        # every file there, byte for byte, either way
+        assert (renderer.status != 0) if dies else (renderer.sent == 5 and renderer.status == 0)
     finally:
         render.stop()
 
