@@ -14,7 +14,7 @@ from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POIN
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .functions import mapped, output_names, upright_function
+from .functions import links_function, mapped, output_names, upright_function
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -91,7 +91,13 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
 
     Returns ``(theta, converged)``; where not converged ``theta`` is the last finite iterate.
     """
-    theta = np.zeros_like(strokes, dtype=float)
+    # The first step from the design angle, θ_L = 0, is the same for every state of a rack:
+    # taken once per rack, not once per state.
+    racks, which = np.unique(rack, return_inverse=True)
+    _, _, stroke0, dstroke0 = _closed_form(params, np.zeros(len(racks)), racks)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        first = (stroke0[which] - strokes) / dstroke0[which]
+    theta = np.where(np.isfinite(first), -np.clip(first, -0.5, 0.5), 0.0)
     active = np.ones(len(strokes), dtype=bool)
     converged = np.zeros(len(strokes), dtype=bool)
     for _ in range(MAX_NEWTON):
@@ -136,7 +142,7 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
     """Remove what ``layout`` cannot give: quantities it lacks the points or data for, and the
     moving points of optional groups it leaves out (their stand-ins are no one's)."""
     for name in set(QUANTITY_NAMES) - set(available(layout)):
-        del values[name]
+        values.pop(name, None)
     for point, group in STATE_POINT_GROUPS.items():
         if not layout.has(group):
             for axis in "xyz":
@@ -144,9 +150,10 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
 
 
 def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
-                   arm_angles_deg: np.ndarray | None = None) -> Analysis:
+                   arm_angles_deg: np.ndarray | None = None, states_only: bool = False) -> Analysis:
     """Characteristics at states given pairwise: rack strokes with wheel strokes (mm) or with
-    lower-arm angles θ_L (deg)."""
+    lower-arm angles θ_L (deg).  With ``states_only``, only the states, the failures and the
+    rocker's angle (the start of a design NLP: no characteristics)."""
     params = layout.params()
     rack = np.asarray(rack, dtype=float)
     if rack.size == 0:
@@ -180,7 +187,7 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
             failed[int(i)] = Failure(None if strokes is None else float(strokes[i]),
                                      None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                      float(rack[i]), reason)
-    values = evaluate(params, q[:, ok], rack[ok])
+    values = evaluate(params, q[:, ok], rack[ok], "links" if states_only else "characteristics")
     # The rocker's and the drop link's loops, where the layout has them: closed form too.
     open_link = np.zeros(int(ok.sum()), dtype=bool)
     for group, key in LOOP_REACHES.items():
@@ -203,16 +210,26 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
 def analyze(layout: Layout, grid: Grid) -> Analysis:
     """Every characteristic of ``layout`` at every point of ``grid`` that assembles (the roll
     points last, :func:`analyze_rolls`)."""
-    n = grid.block_size
-    if grid.by == "lower_arm_angle":
-        block = analyze_points(layout, grid.point_racks[:n], arm_angles_deg=grid.point_strokes[:n])
-    else:
-        block = analyze_points(layout, grid.point_racks[:n], strokes=grid.point_strokes[:n])
+    block = analyze_block(layout, grid)
     if not len(grid.rolls):
         return block
-    rolls = analyze_rolls(layout, grid.rolls)
+    return with_rolls(block, analyze_rolls(layout, grid.rolls))
+
+
+def analyze_block(layout: Layout, grid: Grid, states_only: bool = False) -> Analysis:
+    """:func:`analyze_points` at the grid's stroke × rack points (its roll points left out)."""
+    n = grid.block_size
+    if grid.by == "lower_arm_angle":
+        return analyze_points(layout, grid.point_racks[:n], arm_angles_deg=grid.point_strokes[:n],
+                              states_only=states_only)
+    return analyze_points(layout, grid.point_racks[:n], strokes=grid.point_strokes[:n],
+                          states_only=states_only)
+
+
+def with_rolls(block: Analysis, rolls: Analysis) -> Analysis:
+    """The block's analysis and then the roll points' (the block's quantities)."""
     values = {k: np.concatenate([v, rolls.values[k]]) for k, v in block.values.items()}
-    return Analysis(layout, values, np.hstack([block.q, rolls.q]),
+    return Analysis(block.layout, values, np.hstack([block.q, rolls.q]),
                     np.concatenate([block.rack, rolls.rack]), block.failures + rolls.failures,
                     np.concatenate([block.assembled, rolls.assembled]))
 
@@ -254,13 +271,15 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
     return result
 
 
-def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray) -> dict[str, np.ndarray]:
-    """Every output of the characteristics function for solved states ``q`` (3 × n)."""
-    names = output_names()
+def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray,
+             which: str = "characteristics") -> dict[str, np.ndarray]:
+    """Every output of the characteristics function (or with ``which="links"``, of the links
+    function) for solved states ``q`` (3 × n)."""
+    names = output_names() if which == "characteristics" else links_function()[0]
     n = q.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}
-    raw = np.asarray(mapped("characteristics", n)(params, q, rack[None, :]))
+    raw = np.asarray(mapped(which, n)(params, q, rack[None, :]))
     values = {name: raw[i] for i, name in enumerate(names)}
     values["lower_arm_angle"] = np.degrees(q[0])
     values["rack_stroke"] = np.asarray(rack, dtype=float)

@@ -45,6 +45,17 @@ def characteristics_function() -> ca.Function:
 
 
 @lru_cache(maxsize=1)
+def links_function() -> tuple[tuple[str, ...], ca.Function]:
+    """(names, (p, q, x_rs) → the rocker's and the drop link's loop arguments and the rocker's
+    angle): what the states need beyond the arms' closed form, without the characteristics."""
+    p, q, rack = km.symbols()
+    st = km.corner_state(p, q, rack)
+    exprs = {"rocker_reach": st.rocker_reach, "droplink_reach": st.droplink_reach,
+             "rocker_angle": st.rocker_angle * ch.DEG}
+    return tuple(exprs), ca.Function("links", [p, q, rack], [ca.vertcat(*exprs.values())])
+
+
+@lru_cache(maxsize=1)
 def upright_function() -> tuple[tuple[str, ...], ca.Function]:
     """(names, p → the upright dimensions of ch. 3.4.3)."""
     p, _, _ = km.symbols()
@@ -54,6 +65,7 @@ def upright_function() -> tuple[tuple[str, ...], ca.Function]:
 
 @lru_cache(maxsize=64)
 def mapped(which: str, n: int) -> ca.Function:
-    """``closed_form`` or ``characteristics`` mapped over ``n`` states."""
-    base = closed_form_function() if which == "closed_form" else characteristics_function()
+    """``closed_form``, ``characteristics`` or ``links`` mapped over ``n`` states."""
+    base = {"closed_form": closed_form_function, "characteristics": characteristics_function,
+            "links": lambda: links_function()[1]}[which]()
     return base.map(n)

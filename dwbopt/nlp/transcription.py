@@ -35,7 +35,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..analysis.analyze import analyze, analyze_points, analyze_rolls
+from ..analysis.analyze import analyze_block, analyze_points, analyze_rolls, with_rolls
 from ..analysis.axle import analyze_at
 from ..analysis.functions import characteristics_function, output_names
 from ..characteristics.axle import axle_exprs
@@ -174,12 +174,16 @@ def _states(problem: Problem, result) -> np.ndarray:
 
 def initial_states(problem: Problem) -> np.ndarray:
     """Closed-form analysis of the start layout at every grid point (n_states × N), then of
-    its mirror image at the axle points (n_states × K)."""
-    parts = [_states(problem, analyze(problem.start, problem.grid))]
+    its mirror image at the axle points (n_states × K): the states alone at the stroke × rack
+    points, which may be many."""
+    grid = problem.grid
+    start = analyze_block(problem.start, grid, states_only=True)
+    if len(grid.rolls):
+        start = with_rolls(start, analyze_rolls(problem.start, grid.rolls))
+    parts = [_states(problem, start)]
     axle = problem.axle_points
     if not axle.size:
         return parts[0]
-    grid = problem.grid
     block, rolls = axle[axle < grid.block_size], axle[axle >= grid.block_size]
     mirrored = problem.start.mirrored()
     if block.size:

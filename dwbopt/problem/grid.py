@@ -113,19 +113,26 @@ class Grid:
         """The point index of the pair (``strokes[stroke_index]``, ``racks[rack_index]``)."""
         return rack_index * len(self.strokes) + stroke_index
 
+    def _pair(self, j: int) -> tuple[float, float]:
+        """(stroke, rack) of stroke × rack point j, without building the point arrays (the
+        rows of a large NLP are labelled point by point)."""
+        rack_index, stroke_index = divmod(j, len(self.strokes))
+        return float(self.strokes[stroke_index]), float(self.racks[rack_index])
+
     def label(self, j: int) -> str:
         """E.g. "stroke 10 mm, rack 25 mm", or "roll 1.5 deg"."""
         if j >= self.block_size:
             return f"roll {self.rolls[j - self.block_size]:g} deg"
         what, unit = BY[self.by]
-        return f"{what} {self.point_strokes[j]:g} {unit}, rack {self.point_racks[j]:g} mm"
+        stroke, rack = self._pair(j)
+        return f"{what} {stroke:g} {unit}, rack {rack:g} mm"
 
     def short_label(self, j: int) -> str:
         """E.g. "stroke 10, rack 25" (mm), for dense tables."""
         if j >= self.block_size:
             return f"roll {self.rolls[j - self.block_size]:g}"
-        what = BY[self.by][0]
-        return f"{what} {self.point_strokes[j]:g}, rack {self.point_racks[j]:g}"
+        stroke, rack = self._pair(j)
+        return f"{BY[self.by][0]} {stroke:g}, rack {rack:g}"
 
     def axis_indices(self, axis: str, values: list[float] | None) -> list[int]:
         """Indices into ``strokes`` or ``racks`` (``axis`` "stroke" or "rack") of ``values``

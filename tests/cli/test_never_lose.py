@@ -405,10 +405,11 @@ def test_a_nan_characteristic_never_leaves_with_exit_0(tmp_path, files, monkeypa
 
     real = an.evaluate
 
-    def with_a_nan(params, q, rack):
-        values = real(params, q, rack)
-        values["roll_centre_height"] = np.where(np.arange(len(rack)) == 0, np.nan,
-                                                values["roll_centre_height"])
+    def with_a_nan(params, q, rack, *which):
+        values = real(params, q, rack, *which)
+        if "roll_centre_height" in values:
+            values["roll_centre_height"] = np.where(np.arange(len(rack)) == 0, np.nan,
+                                                    values["roll_centre_height"])
         return values
 
     monkeypatch.setattr(an, "evaluate", with_a_nan)

@@ -2,7 +2,7 @@
 name: mori2014-pareto-point-3
 corner:
   hardpoints:
-    lower_rear_pivot: [325, 190, -80.87252228]
+    lower_rear_pivot: [325, 190, -80.872522279]
     lower_ball_joint: [700, 10, -100]
     lower_front_pivot: [325, -210, -106.865272946]
     upper_rear_pivot: [485, 205, 295.000002947]

@@ -1,0 +1,25 @@
+"""The states alone (the start of a design NLP): the same states, failures and rocker angles
+as the full analysis, which computes every characteristic on the way."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dwbopt.analysis.analyze import analyze, analyze_block
+from dwbopt.io.examples import example
+from dwbopt.io.layout_file import read_layout
+from dwbopt.problem.grid import Grid
+
+
+def test_the_states_alone_are_the_full_analysis_states():
+    for name in ("mori2014_offset.yaml", "fs_pushrod_corner.yaml"):
+        layout = read_layout(example(name))
+        # Far strokes and racks: some states cannot assemble, for different reasons.
+        grid = Grid(np.linspace(-300.0, 300.0, 41), [0.0, 30.0, 200.0])
+        full, states = analyze(layout, grid), analyze_block(layout, grid, states_only=True)
+        assert full.failures and not full.assembled.all()
+        np.testing.assert_array_equal(states.assembled, full.assembled)
+        assert [f.describe() for f in states.failures] == [f.describe() for f in full.failures]
+        np.testing.assert_array_equal(states.q, full.q)
+        if layout.actuation.rocker:
+            np.testing.assert_array_equal(states["rocker_angle"], full["rocker_angle"])
