@@ -408,7 +408,7 @@ def bench_tolerance(samples: int, repeats: int = 3) -> dict:
             for _ in range(repeats + 1)]
     seconds = float(np.median([r.seconds for r in runs[1:]]))
     n = samples * grid.size
-    return {"samples": samples, "states": grid.size, "seconds": seconds,
+    return {"samples": samples, "states": grid.size, "seconds": seconds, "repeats": repeats,
             "sample_states_per_s": n / seconds, "compiled": compiler() is not None,
             "quantities": len(runs[0].quantities)}
 
@@ -550,7 +550,8 @@ def bench_markdown(data: dict) -> str:
                   f"{tl['quantities']} characteristics each, "
                   f"{'compiled' if tl['compiled'] else 'in CasADi VM'}: "
                   f"**{tl['sample_states_per_s']:,.0f} sample-states per second** "
-                  f"({tl['seconds']:.2f} s, the median of 3 runs after a warm-up).", ""]
+                  f"({tl['seconds']:.2f} s, the median of {tl.get('repeats', 3)} runs after a "
+                  "warm-up).", ""]
     pr = data["process"]
     base = FILED_LABEL if FILED_LABEL in pr else "expanded construction"
     against = "the code when the goal was set" if base == FILED_LABEL else "the expanded construction"
@@ -602,10 +603,11 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         scaling = bench_scaling(sizes)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
         multistart = bench_multistart(16 if quick else 128)
+        # Before the Dask cluster: its shutdown lingers on the two cores for a while.
+        print("dwbopt bench: tolerance Monte Carlo ...", flush=True)
+        tolerance = bench_tolerance(1000 if quick else 10_000, repeats=5)
         print("dwbopt bench: explore on a local Dask cluster ...", flush=True)
         explored = bench_explore(31 if quick else 255)
-        print("dwbopt bench: tolerance Monte Carlo ...", flush=True)
-        tolerance = bench_tolerance(1000 if quick else 10_000)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3)
         print("dwbopt bench: peak memory ...", flush=True)
