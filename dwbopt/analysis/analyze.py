@@ -14,7 +14,7 @@ from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POIN
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .functions import links_function, mapped, output_names, upright_function
+from .functions import links_function, mapped, output_names, quantities_function, upright_function
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -150,10 +150,12 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
 
 
 def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
-                   arm_angles_deg: np.ndarray | None = None, states_only: bool = False) -> Analysis:
+                   arm_angles_deg: np.ndarray | None = None, states_only: bool = False,
+                   quantities: tuple[str, ...] | None = None) -> Analysis:
     """Characteristics at states given pairwise: rack strokes with wheel strokes (mm) or with
     lower-arm angles θ_L (deg).  With ``states_only``, only the states, the failures and the
-    rocker's angle (the start of a design NLP: no characteristics)."""
+    rocker's angle (the start of a design NLP: no characteristics); with ``quantities``, only
+    those characteristics beside them (a target's reference layout)."""
     params = layout.params()
     rack = np.asarray(rack, dtype=float)
     if rack.size == 0:
@@ -187,7 +189,8 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
             failed[int(i)] = Failure(None if strokes is None else float(strokes[i]),
                                      None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                      float(rack[i]), reason)
-    values = evaluate(params, q[:, ok], rack[ok], "links" if states_only else "characteristics")
+    which = "links" if states_only else (tuple(quantities) if quantities else "characteristics")
+    values = evaluate(params, q[:, ok], rack[ok], which)
     # The rocker's and the drop link's loops, where the layout has them: closed form too.
     open_link = np.zeros(int(ok.sum()), dtype=bool)
     for group, key in LOOP_REACHES.items():
@@ -272,10 +275,16 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
 
 
 def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray,
-             which: str = "characteristics") -> dict[str, np.ndarray]:
-    """Every output of the characteristics function (or with ``which="links"``, of the links
-    function) for solved states ``q`` (3 × n)."""
-    names = output_names() if which == "characteristics" else links_function()[0]
+             which: str | tuple[str, ...] = "characteristics") -> dict[str, np.ndarray]:
+    """Every output of the characteristics function for solved states ``q`` (3 × n); with
+    ``which="links"``, of the links function; with a tuple of quantities, those and the
+    links function's (:func:`dwbopt.analysis.functions.quantities_function`)."""
+    if which == "characteristics":
+        names = output_names()
+    elif which == "links":
+        names = links_function()[0]
+    else:
+        names = quantities_function(which)[0]
     n = q.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}

@@ -160,9 +160,11 @@ def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
     return result
 
 
-def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = False) -> Analysis:
+def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = False,
+               quantities: tuple[str, ...] | None = None) -> Analysis:
     """:func:`analyze_with_axle` at the grid points ``indices`` only (in their order): a
-    reference layout's values where a target needs them, not over the whole grid."""
+    reference layout's values where a target needs them, not over the whole grid; with
+    ``quantities`` (corner quantities, no axle), only those at the stroke × rack points."""
     indices = np.asarray(indices, dtype=int)
     block = indices[indices < grid.block_size]
     rolls = indices[indices >= grid.block_size]
@@ -176,7 +178,7 @@ def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = Fal
         return Analysis(layout, mine.values | (rolled or {}), mine.q, mine.rack, failures,
                         mine.assembled)
     racks, strokes = grid.point_racks[block], grid.point_strokes[block]
-    mine = analyze_points(layout, racks, strokes=strokes)
+    mine = analyze_points(layout, racks, strokes=strokes, quantities=None if axle else quantities)
     return _with_axle(layout, mine, racks, strokes, len(block)) if axle else mine
 
 

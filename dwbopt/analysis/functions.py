@@ -63,9 +63,25 @@ def upright_function() -> tuple[tuple[str, ...], ca.Function]:
     return tuple(exprs), ca.Function("upright", [p], [ca.vertcat(*exprs.values())])
 
 
+@lru_cache(maxsize=16)
+def quantities_function(quantities: tuple[str, ...]) -> tuple[tuple[str, ...], ca.Function]:
+    """(names, (p, q, x_rs) → ``quantities`` and the links function's outputs): only the
+    characteristic groups they need."""
+    p, q, rack = km.symbols()
+    built = ch.characteristic_exprs(p, q, rack, quantities)
+    exprs = {name: built[name] for name in quantities}
+    links = links_function()[1](p, q, rack)
+    names = (*quantities, *links_function()[0])
+    return names, ca.Function("quantities", [p, q, rack],
+                              [ca.vertcat(*exprs.values(), links)])
+
+
 @lru_cache(maxsize=64)
-def mapped(which: str, n: int) -> ca.Function:
-    """``closed_form``, ``characteristics`` or ``links`` mapped over ``n`` states."""
+def mapped(which: str | tuple[str, ...], n: int) -> ca.Function:
+    """``closed_form``, ``characteristics``, ``links`` or a tuple of quantities
+    (:func:`quantities_function`) mapped over ``n`` states."""
+    if isinstance(which, tuple):
+        return quantities_function(which)[1].map(n)
     base = {"closed_form": closed_form_function, "characteristics": characteristics_function,
             "links": lambda: links_function()[1]}[which]()
     return base.map(n)

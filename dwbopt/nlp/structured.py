@@ -195,10 +195,10 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
     # Parameters: the base layout, then each group's point data, column by column.
-    positions = np.where(grid.is_roll, grid.point_rolls, grid.point_strokes)
+    positions, racks = np.where(grid.is_roll, grid.point_rolls, grid.point_strokes), grid.point_racks
     data_values = []
     for grp in groups:
-        d = np.array([[grid.point_racks[j], positions[j]]
+        d = np.array([[racks[j], positions[j]]
                       + [t[1] for t in points[j].targets] + [t[2] for t in points[j].targets]
                       for j in grp.points]).T
         data_values.append(d)

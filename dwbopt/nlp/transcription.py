@@ -210,7 +210,9 @@ def target_values(problem: Problem) -> list[np.ndarray]:
     for i, t in enumerate(problem.targets):
         idx = t.selection.indices(problem.grid)
         if isinstance(t.target, LayoutReference):
-            ref = analyze_at(t.target.layout, problem.grid, idx, t.quantity in AXLE_QUANTITY_NAMES)
+            axle = t.quantity in AXLE_QUANTITY_NAMES
+            ref = analyze_at(t.target.layout, problem.grid, idx, axle,
+                             None if axle else (t.quantity,))
             if ref.failures:
                 raise GeometryError(f"{_where(problem)}: targets.{i}.target.layout: layout "
                                     f"{t.target.label or t.target.layout.name} cannot assemble at "

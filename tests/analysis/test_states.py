@@ -23,3 +23,18 @@ def test_the_states_alone_are_the_full_analysis_states():
         np.testing.assert_array_equal(states.q, full.q)
         if layout.actuation.rocker:
             np.testing.assert_array_equal(states["rocker_angle"], full["rocker_angle"])
+
+
+def test_a_few_quantities_are_those_of_the_full_analysis():
+    from dwbopt.analysis.analyze import analyze_points
+
+    for name, quantities in (("mori2014_offset.yaml", ("camber", "roll_centre_height",
+                                                        "side_view_swing_arm_angle")),
+                             ("fs_pushrod_corner.yaml", ("motion_ratio", "arb_ratio", "toe_change"))):
+        layout = read_layout(example(name))
+        strokes, racks = np.linspace(-80.0, 80.0, 17), np.full(17, 12.0)
+        full = analyze_points(layout, racks, strokes=strokes)
+        few = analyze_points(layout, racks, strokes=strokes, quantities=quantities)
+        np.testing.assert_array_equal(few.q, full.q)
+        for quantity in quantities:
+            np.testing.assert_allclose(few[quantity], full[quantity], rtol=1e-12, atol=1e-12)
