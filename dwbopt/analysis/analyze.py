@@ -14,7 +14,7 @@ from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POIN
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .functions import links_function, mapped, output_names, quantities_function, upright_function
+from .functions import mapped, state_function, upright_function
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -150,16 +150,16 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
 
 
 def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
-                   arm_angles_deg: np.ndarray | None = None, states_only: bool = False,
+                   arm_angles_deg: np.ndarray | None = None,
                    quantities: tuple[str, ...] | None = None) -> Analysis:
     """Characteristics at states given pairwise: rack strokes with wheel strokes (mm) or with
-    lower-arm angles θ_L (deg).  With ``states_only``, only the states, the failures and the
-    rocker's angle (the start of a design NLP: no characteristics); with ``quantities``, only
-    those characteristics beside them (a target's reference layout)."""
+    lower-arm angles θ_L (deg).  With ``quantities``, only those characteristics (a target's
+    reference layout); an empty tuple: only the states, the failures and the rocker's angle
+    (the start of a design NLP)."""
     params = layout.params()
     rack = np.asarray(rack, dtype=float)
     if rack.size == 0:
-        values = evaluate(params, np.zeros((3, 0)), rack)
+        values = evaluate(params, np.zeros((3, 0)), rack, quantities)
         _drop_absent(layout, values)
         return Analysis(layout, values, np.zeros((3, 0)), rack, [], np.zeros(0, dtype=bool))
     if strokes is not None:
@@ -189,8 +189,7 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
             failed[int(i)] = Failure(None if strokes is None else float(strokes[i]),
                                      None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                      float(rack[i]), reason)
-    which = "links" if states_only else (tuple(quantities) if quantities else "characteristics")
-    values = evaluate(params, q[:, ok], rack[ok], which)
+    values = evaluate(params, q[:, ok], rack[ok], quantities)
     # The rocker's and the drop link's loops, where the layout has them: closed form too.
     open_link = np.zeros(int(ok.sum()), dtype=bool)
     for group, key in LOOP_REACHES.items():
@@ -210,29 +209,19 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     return Analysis(layout, values, q[:, ok], rack[ok], failures, ok)
 
 
-def analyze(layout: Layout, grid: Grid) -> Analysis:
+def analyze(layout: Layout, grid: Grid, quantities: tuple[str, ...] | None = None) -> Analysis:
     """Every characteristic of ``layout`` at every point of ``grid`` that assembles (the roll
-    points last, :func:`analyze_rolls`)."""
-    block = analyze_block(layout, grid)
+    points last, :func:`analyze_rolls`); at the stroke × rack points only ``quantities`` when
+    given (:func:`analyze_points`)."""
+    n = grid.block_size
+    along = "arm_angles_deg" if grid.by == "lower_arm_angle" else "strokes"
+    block = analyze_points(layout, grid.point_racks[:n], quantities=quantities,
+                           **{along: grid.point_strokes[:n]})
     if not len(grid.rolls):
         return block
-    return with_rolls(block, analyze_rolls(layout, grid.rolls))
-
-
-def analyze_block(layout: Layout, grid: Grid, states_only: bool = False) -> Analysis:
-    """:func:`analyze_points` at the grid's stroke × rack points (its roll points left out)."""
-    n = grid.block_size
-    if grid.by == "lower_arm_angle":
-        return analyze_points(layout, grid.point_racks[:n], arm_angles_deg=grid.point_strokes[:n],
-                              states_only=states_only)
-    return analyze_points(layout, grid.point_racks[:n], strokes=grid.point_strokes[:n],
-                          states_only=states_only)
-
-
-def with_rolls(block: Analysis, rolls: Analysis) -> Analysis:
-    """The block's analysis and then the roll points' (the block's quantities)."""
+    rolls = analyze_rolls(layout, grid.rolls)
     values = {k: np.concatenate([v, rolls.values[k]]) for k, v in block.values.items()}
-    return Analysis(block.layout, values, np.hstack([block.q, rolls.q]),
+    return Analysis(layout, values, np.hstack([block.q, rolls.q]),
                     np.concatenate([block.rack, rolls.rack]), block.failures + rolls.failures,
                     np.concatenate([block.assembled, rolls.assembled]))
 
@@ -275,20 +264,15 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
 
 
 def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray,
-             which: str | tuple[str, ...] = "characteristics") -> dict[str, np.ndarray]:
-    """Every output of the characteristics function for solved states ``q`` (3 × n); with
-    ``which="links"``, of the links function; with a tuple of quantities, those and the
-    links function's (:func:`dwbopt.analysis.functions.quantities_function`)."""
-    if which == "characteristics":
-        names = output_names()
-    elif which == "links":
-        names = links_function()[0]
-    else:
-        names = quantities_function(which)[0]
+             quantities: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+    """Every output of :func:`dwbopt.analysis.functions.state_function` of ``quantities``
+    (None: every characteristic) for solved states ``q`` (3 × n)."""
+    quantities = None if quantities is None else tuple(quantities)
+    names = state_function(quantities)[0]
     n = q.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}
-    raw = np.asarray(mapped(which, n)(params, q, rack[None, :]))
+    raw = np.asarray(mapped(quantities, n)(params, q, rack[None, :]))
     values = {name: raw[i] for i, name in enumerate(names)}
     values["lower_arm_angle"] = np.degrees(q[0])
     values["rack_stroke"] = np.asarray(rack, dtype=float)

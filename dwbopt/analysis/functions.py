@@ -45,9 +45,9 @@ def characteristics_function() -> ca.Function:
 
 
 @lru_cache(maxsize=1)
-def links_function() -> tuple[tuple[str, ...], ca.Function]:
-    """(names, (p, q, x_rs) → the rocker's and the drop link's loop arguments and the rocker's
-    angle): what the states need beyond the arms' closed form, without the characteristics."""
+def _links() -> tuple[tuple[str, ...], ca.Function]:
+    """The rocker's and the drop link's loop arguments and the rocker's angle: what a state
+    needs beyond the arms' closed form."""
     p, q, rack = km.symbols()
     st = km.corner_state(p, q, rack)
     exprs = {"rocker_reach": st.rocker_reach, "droplink_reach": st.droplink_reach,
@@ -64,24 +64,24 @@ def upright_function() -> tuple[tuple[str, ...], ca.Function]:
 
 
 @lru_cache(maxsize=16)
-def quantities_function(quantities: tuple[str, ...]) -> tuple[tuple[str, ...], ca.Function]:
-    """(names, (p, q, x_rs) → ``quantities`` and the links function's outputs): only the
-    characteristic groups they need."""
+def _some(quantities: tuple[str, ...]) -> tuple[tuple[str, ...], ca.Function]:
     p, q, rack = km.symbols()
     built = ch.characteristic_exprs(p, q, rack, quantities)
-    exprs = {name: built[name] for name in quantities}
-    links = links_function()[1](p, q, rack)
-    names = (*quantities, *links_function()[0])
-    return names, ca.Function("quantities", [p, q, rack],
-                              [ca.vertcat(*exprs.values(), links)])
+    names, links = _links()
+    return (*quantities, *names), ca.Function(
+        "quantities", [p, q, rack], [ca.vertcat(*[built[n] for n in quantities], links(p, q, rack))])
+
+
+def state_function(quantities: tuple[str, ...] | None = None) -> tuple[tuple[str, ...], ca.Function]:
+    """(names, (p, q, x_rs) → their values): every characteristic, state point and closure
+    (``quantities`` None, :func:`characteristics_function`); or only ``quantities`` (built from
+    the groups they need) and the rocker's and drop link's loops and the rocker's angle, which
+    every analysed state needs (an empty tuple: those alone)."""
+    return _characteristics() if quantities is None else _some(tuple(quantities))
 
 
 @lru_cache(maxsize=64)
-def mapped(which: str | tuple[str, ...], n: int) -> ca.Function:
-    """``closed_form``, ``characteristics``, ``links`` or a tuple of quantities
-    (:func:`quantities_function`) mapped over ``n`` states."""
-    if isinstance(which, tuple):
-        return quantities_function(which)[1].map(n)
-    base = {"closed_form": closed_form_function, "characteristics": characteristics_function,
-            "links": lambda: links_function()[1]}[which]()
+def mapped(which: str | tuple[str, ...] | None, n: int) -> ca.Function:
+    """``"closed_form"``, or :func:`state_function` of ``which``, mapped over ``n`` states."""
+    base = closed_form_function() if which == "closed_form" else state_function(which)[1]
     return base.map(n)

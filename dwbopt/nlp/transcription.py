@@ -35,7 +35,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..analysis.analyze import analyze_block, analyze_points, analyze_rolls, with_rolls
+from ..analysis.analyze import analyze, analyze_points, analyze_rolls
 from ..analysis.axle import analyze_at
 from ..analysis.functions import characteristics_function, output_names
 from ..characteristics.axle import axle_exprs
@@ -177,10 +177,7 @@ def initial_states(problem: Problem) -> np.ndarray:
     its mirror image at the axle points (n_states × K): the states alone at the stroke × rack
     points, which may be many."""
     grid = problem.grid
-    start = analyze_block(problem.start, grid, states_only=True)
-    if len(grid.rolls):
-        start = with_rolls(start, analyze_rolls(problem.start, grid.rolls))
-    parts = [_states(problem, start)]
+    parts = [_states(problem, analyze(problem.start, grid, quantities=()))]
     axle = problem.axle_points
     if not axle.size:
         return parts[0]
@@ -188,7 +185,8 @@ def initial_states(problem: Problem) -> np.ndarray:
     mirrored = problem.start.mirrored()
     if block.size:
         parts.append(_states(problem, analyze_points(mirrored, grid.point_racks[block],
-                                                     strokes=grid.point_strokes[block])))
+                                                     strokes=grid.point_strokes[block],
+                                                     quantities=())))
     if rolls.size:   # the opposite wheel at the opposite roll
         parts.append(_states(problem, analyze_rolls(mirrored, -grid.point_rolls[rolls])))
     return np.hstack(parts)

@@ -80,7 +80,7 @@ def sample_function(quantities: tuple[str, ...], compile: bool,
     rows = [output_names().index(n) for n in quantities]
     values = characteristics_function()(p, q, rack)
     out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
-    # Common subexpressions merged: the Newton steps repeat every hardpoint-only expression
+    # Common subexpressions merged: the root steps repeat every hardpoint-only expression
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
     fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
                      ["p", "theta0", "rack", "stroke", "slope"], ["out"], {"cse": True})

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dwbopt.analysis.analyze import analyze, analyze_block
+from dwbopt.analysis.analyze import analyze
 from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
 from dwbopt.problem.grid import Grid
@@ -16,7 +16,7 @@ def test_the_states_alone_are_the_full_analysis_states():
         layout = read_layout(example(name))
         # Far strokes and racks: some states cannot assemble, for different reasons.
         grid = Grid(np.linspace(-300.0, 300.0, 41), [0.0, 30.0, 200.0])
-        full, states = analyze(layout, grid), analyze_block(layout, grid, states_only=True)
+        full, states = analyze(layout, grid), analyze(layout, grid, quantities=())
         assert full.failures and not full.assembled.all()
         np.testing.assert_array_equal(states.assembled, full.assembled)
         assert [f.describe() for f in states.failures] == [f.describe() for f in full.failures]
