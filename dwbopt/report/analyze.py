@@ -139,16 +139,15 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
     doc = summary_document(result)
     (folder / "summary.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
-        from . import plots  # matplotlib only for the commands that plot
-        from .render import in_parallel
+        from . import plots, render
         from .views import pose, view_figures
 
-        with in_parallel():
+        with render.in_parallel():
             plots.standard_figures([(result.layout.name, result.analysis.values)],
                                    [(result.layout.name, result.steering.values)], folder,
                                    result.design["half_track"])
             view_figures([pose(result.layout)], folder)
             if result.roll is not None and len(result.roll.values["roll"]):
-                plots.roll_figure([(result.layout.name, result.roll.values)], folder / "roll.png",
-                                  "Body roll: camber to the ground and the roll centre")
+                render.job(plots.roll_figure, [(result.layout.name, result.roll.values)],
+                           folder / "roll.png", "Body roll: camber to the ground and the roll centre")
     write_html(doc, folder)

@@ -62,8 +62,8 @@ def comparison_document(comparison: Comparison, title: str = "Layout comparison"
 
 def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
     """The paper's Fig. 14-16 and companions, with the same axes for every layout, at the
-    comparison's own states."""
-    from . import plots  # matplotlib only for the commands that plot
+    comparison's own states; one :func:`render.job` each."""
+    from . import plots, render
 
     items, grid = comparison.items, comparison.grid
     racks = grid.racks.tolist()
@@ -73,19 +73,18 @@ def comparison_figures(comparison: Comparison, folder: Path) -> list[str]:
     first = [(c.label, c.sweep.at_rack(r0)) for c in items]
     half_track = comparison.reference.static["half_track"]
     at = ", ".join(f"{r:g}" for r in racks)
-    plots.versus_stroke(first, "toe_change", folder / "toe_change.png",
-                        f"Toe change versus wheel stroke (rack {r0:g})", racks=[r0])
-    plots.versus_stroke(datasets, "camber", folder / "camber.png",
-                        f"Camber versus wheel stroke at rack {at} mm",
-                        racks=racks, zero_line=half_track)
-    plots.camber_versus(steering, "steer_angle", folder / "camber_vs_steer.png",
-                        "Camber versus tyre steer angle (θ_L = 0)")
-    plots.camber_versus(steering, "rack_stroke", folder / "camber_vs_rack.png",
-                        "Camber versus rack stroke (θ_L = 0)")
-    plots.versus_stroke(first, "caster_trail", folder / "caster_trail.png",
-                        f"Caster trail versus wheel stroke (rack {r0:g})", racks=[r0])
-    plots.versus_stroke(first, "roll_centre_height", folder / "roll_centre_height.png",
-                        f"Kinematic roll-centre height versus wheel stroke (rack {r0:g})", racks=[r0])
+    render.job(plots.versus_stroke, first, "toe_change", folder / "toe_change.png",
+               f"Toe change versus wheel stroke (rack {r0:g})", racks=[r0])
+    render.job(plots.versus_stroke, datasets, "camber", folder / "camber.png",
+               f"Camber versus wheel stroke at rack {at} mm", racks=racks, zero_line=half_track)
+    render.job(plots.camber_versus, steering, "steer_angle", folder / "camber_vs_steer.png",
+               "Camber versus tyre steer angle (θ_L = 0)")
+    render.job(plots.camber_versus, steering, "rack_stroke", folder / "camber_vs_rack.png",
+               "Camber versus rack stroke (θ_L = 0)")
+    render.job(plots.versus_stroke, first, "caster_trail", folder / "caster_trail.png",
+               f"Caster trail versus wheel stroke (rack {r0:g})", racks=[r0])
+    render.job(plots.versus_stroke, first, "roll_centre_height", folder / "roll_centre_height.png",
+               f"Kinematic roll-centre height versus wheel stroke (rack {r0:g})", racks=[r0])
     return ["toe_change.png", "camber.png", "camber_vs_steer.png",
             "camber_vs_rack.png", "caster_trail.png", "roll_centre_height.png"]
 

@@ -80,11 +80,10 @@ def write_tolerance(s: ToleranceStudy, folder: Path, plots: bool = True) -> None
     doc = tolerance_document(s)
     (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots:
-        from . import plots as figures  # matplotlib only for the commands that plot
-        from .render import in_parallel
+        from . import plots, render
 
-        with in_parallel():
+        with render.in_parallel():
             for name in ("toe", "camber"):
                 if name in s.quantities:
-                    figures.band_figure(s, name, folder / f"{name}_band.png")
+                    render.job(plots.band_figure, s, name, folder / f"{name}_band.png")
     write_html(doc, folder)
