@@ -1,6 +1,5 @@
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +41,5 @@ def random_layouts(offset: Layout) -> list[Layout]:
     return [perturbed(offset, seed) for seed in range(4)]
 
 
-# The tests solve many problem structures once each: compiling each (seconds) would only slow
-# them down.  The compile cache has its own test (tests/nlp/test_compiled.py).
-os.environ.setdefault("DWBOPT_NO_COMPILE", "1")
+# Compiling is on, as on a user's path: a structure the cache has not seen is solved
+# uncompiled while it compiles in the background; later runs load it from the cache.

@@ -156,14 +156,10 @@ def _progress(quiet: bool):
     return show
 
 
-def _compiling(no_compile: bool, quiet: bool) -> bool:
+def _compiling(no_compile: bool) -> bool:
     from ..nlp.compiled import wanted
 
-    compile = wanted() and not no_compile
-    if compile and not quiet and sys.stderr.isatty():
-        print("  building (the first solve of a problem structure compiles it, once) ...",
-              file=sys.stderr, flush=True)
-    return compile
+    return wanted() and not no_compile
 
 
 def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False,
@@ -180,10 +176,10 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
         if construction == "expanded":
             tr = transcribe_expanded(problem)
         else:
-            tr = transcribe(problem, compile=_compiling(no_compile, quiet))
+            tr = transcribe(problem, compile=_compiling(no_compile))
         print(f"dwbopt solve {problem.name}: {len(problem.free)} free coordinates, "
               f"{problem.n_points} grid points, {tr.n_variables} variables, {tr.n_constraints} "
-              "constraints; IPOPT ...", flush=True)
+              f"constraints, {tr.compilation}; IPOPT ...", flush=True)
         progress = _progress(quiet)
         solution = solve_transcription(tr, progress=progress)
         if progress:
@@ -194,7 +190,7 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
 
             print("  robust design: solving it again without tolerances, and checking both by "
                   "Monte Carlo ...", flush=True)
-            checked = robustness(problem, solution, compile=_compiling(no_compile, True))
+            checked = robustness(problem, solution, compile=_compiling(no_compile))
         with output.writing() as tmp:
             write_solution(solution, tmp, plots, checked)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "
@@ -439,7 +435,7 @@ def run_study(path: Path, out: str | None, force: bool = False, no_compile: bool
     study = read_study(path)
     folder = _folder(out, study.name)
     with OutputFolder(folder, "study", (path,), force) as output:
-        result = evaluate(study, solve_entries(study, _compiling(no_compile, False), told))
+        result = evaluate(study, solve_entries(study, _compiling(no_compile), told))
         with output.writing() as tmp:
             write_study(result, tmp, plots)
     for f in study.figures:

@@ -27,8 +27,59 @@ _BOOL = re.compile(r"^(true|True|TRUE|false|False|FALSE)$")
 _DROPPED = ("int", "float", "bool")
 
 
+#: Limits that keep a hostile or broken file from taking the machine: its size, how many
+#: values it may expand to (aliases count each time they are used) and how deep it may nest.
+MAX_FILE_BYTES = 1 << 20
+MAX_NODES = 200_000
+MAX_DEPTH = 64
+
+
 class _Loader(yaml.SafeLoader):
-    """SafeLoader with decimal-only numbers and true/false-only booleans."""
+    """SafeLoader with decimal-only numbers and true/false-only booleans, which measures
+    every collection as it is composed: how many values it expands to (an alias counts its
+    target's values each time it is used) and how deep it nests.  An alias bomb is refused
+    when its first oversized level is composed, in milliseconds, before anything is
+    expanded; an alias inside the collection it names (a recursive alias) likewise."""
+
+    def compose_document(self) -> yaml.Node:
+        self.measured: dict[int, tuple[int, int]] = {}   # id(node) → (values, depth)
+        return super().compose_document()
+
+    def compose_scalar_node(self, anchor: str | None) -> yaml.Node:
+        node = super().compose_scalar_node(anchor)
+        self.measured[id(node)] = (1, 0)
+        return node
+
+    def compose_sequence_node(self, anchor: str | None) -> yaml.Node:
+        return self._measure(super().compose_sequence_node(anchor), False)
+
+    def compose_mapping_node(self, anchor: str | None) -> yaml.Node:
+        return self._measure(super().compose_mapping_node(anchor), True)
+
+    def _measure(self, node: yaml.CollectionNode, mapping: bool) -> yaml.Node:
+        children = [n for pair in node.value for n in pair] if mapping else node.value
+        values, depth = 1, 0
+        for child in children:
+            if id(child) not in self.measured:   # still being composed: an ancestor
+                raise _Refused("an alias refers to the collection that contains it (a recursive "
+                               "alias)", child.start_mark.line + 1)
+            v, d = self.measured[id(child)]
+            values, depth = values + v, max(depth, d + 1)
+        if values > MAX_NODES:
+            raise _Refused(f"expands to more than {MAX_NODES:,} values (an alias bomb?); a "
+                           "dwbopt file is far smaller", node.start_mark.line + 1)
+        if depth > MAX_DEPTH:
+            raise _Refused(f"nests deeper than {MAX_DEPTH} levels", node.start_mark.line + 1)
+        self.measured[id(node)] = (values, depth)
+        return node
+
+
+class _Refused(Exception):
+    """A file over the limits, found while it is composed (see :class:`_Loader`)."""
+
+    def __init__(self, message: str, line: int):
+        super().__init__(message)
+        self.message, self.line = message, line
 
 
 _Loader.yaml_implicit_resolvers = {
@@ -60,49 +111,16 @@ class Document:
         return InputError(str(self.path), field, message, self.line(keypath))
 
 
-#: Limits that keep a hostile or broken file from taking the machine: its size, how many
-#: values it may expand to (aliases count each time they are used) and how deep it may nest.
-MAX_FILE_BYTES = 1 << 20
-MAX_NODES = 200_000
-MAX_DEPTH = 64
-
-
-class _Budget:
-    def __init__(self, path: Path):
-        self.path = path
-        self.nodes = 0
-        self.open: set[int] = set()   # the nodes being converted: a repeat is a recursive alias
-
-    def spend(self, node: yaml.Node, depth: int) -> None:
-        if id(node) in self.open:
-            raise InputError(str(self.path), None, "an alias refers to the collection that "
-                             "contains it (a recursive alias)", node.start_mark.line + 1)
-        self.nodes += 1
-        if self.nodes > MAX_NODES:
-            raise InputError(str(self.path), None, f"expands to more than {MAX_NODES:,} values "
-                             "(an alias bomb?); a dwbopt file is far smaller",
-                             node.start_mark.line + 1)
-        if depth > MAX_DEPTH:
-            raise InputError(str(self.path), None, f"nests deeper than {MAX_DEPTH} levels",
-                             node.start_mark.line + 1)
-
-
-def _convert(node: yaml.Node, loader: _Loader, budget: _Budget, keypath: tuple,
-             lines: dict) -> Any:
-    budget.spend(node, len(keypath))
+def _convert(node: yaml.Node, loader: _Loader, path: Path, keypath: tuple, lines: dict) -> Any:
+    """Plain data of a node the loader measured (so within the limits and not recursive)."""
     if isinstance(node, yaml.CollectionNode):
-        budget.open.add(id(node))
-        try:
-            return _convert_collection(node, loader, budget, keypath, lines)
-        finally:
-            budget.open.discard(id(node))
+        return _convert_collection(node, loader, path, keypath, lines)
     lines.setdefault(keypath, node.start_mark.line + 1)
     return loader.construct_object(node, deep=True)
 
 
-def _convert_collection(node: yaml.CollectionNode, loader: _Loader, budget: _Budget,
+def _convert_collection(node: yaml.CollectionNode, loader: _Loader, path: Path,
                         keypath: tuple, lines: dict) -> Any:
-    path = budget.path
     lines.setdefault(keypath, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
         out: dict[Any, Any] = {}
@@ -119,9 +137,9 @@ def _convert_collection(node: yaml.CollectionNode, loader: _Loader, budget: _Bud
                 raise InputError(str(path), field, "duplicate key (appears twice in this mapping)",
                                  key_node.start_mark.line + 1)
             lines[keypath + (key,)] = key_node.start_mark.line + 1
-            out[key] = _convert(value_node, loader, budget, keypath + (key,), lines)
+            out[key] = _convert(value_node, loader, path, keypath + (key,), lines)
         return out
-    return [_convert(v, loader, budget, keypath + (i,), lines) for i, v in enumerate(node.value)]
+    return [_convert(v, loader, path, keypath + (i,), lines) for i, v in enumerate(node.value)]
 
 
 def read_text_file(path: Path, limit: int = MAX_FILE_BYTES) -> str:
@@ -167,7 +185,9 @@ def load_yaml(path: str | Path) -> Document:
         if node is None:
             raise InputError(str(path), None, "is empty; expected a YAML mapping")
         lines: dict[tuple, int] = {}
-        data = _convert(node, loader, _Budget(path), (), lines)
+        data = _convert(node, loader, path, (), lines)
+    except _Refused as exc:
+        raise InputError(str(path), None, exc.message, exc.line) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None

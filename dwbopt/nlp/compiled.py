@@ -1,12 +1,19 @@
-"""A compile cache for the structured NLP's per-point functions.
+"""A compile cache for CasADi functions: the structured NLP's point functions, the tolerance
+Monte Carlo's sample function.
 
-Each group's point functions are generated as C (CasADi's code generator), compiled once with
-the system C compiler into a shared library and kept in the user's cache folder
-(``$DWBOPT_CACHE``, else ``$XDG_CACHE_HOME/dwbopt`` or ``~/.cache/dwbopt``) under a key made of
-the structure: the free coordinates, the group's rows and targets, a hash of the model's source
-and the CasADi version.  A warm cache loads the library and needs no symbolic work, code
-generation or compiling at all: the functions are built only for a cold cache.  Without a
-compiler the functions stay in CasADi's virtual machine.
+A group of functions is *derived* from one *model* function (a point's rows of g and share of
+the objective; its derivatives are the derived functions).  The cache key is made of the
+model's own serialisation, the source of the module that derives from it, the C flags and
+CasADi's version: any change to what the functions are made of, wherever in the code it was
+made, is a new key.  A warm cache loads the shared library and derives nothing; the libraries
+are kept in the user's cache folder (``$DWBOPT_CACHE``, else ``$XDG_CACHE_HOME/dwbopt`` or
+``~/.cache/dwbopt``).
+
+A cold cache never makes a solve wait for the compiler unless asked to (``wait``): the derived
+functions are returned as they are, for CasADi's virtual machine, while their C code is
+compiled in the background by a detached, low-priority compiler process that puts the library
+in place in one rename when it is done; the next solve of the same structure loads it.  Without
+a compiler the functions stay in the virtual machine.
 
 Large functions are compiled with ``-O0`` (the roll-centre group's Hessian takes tens of
 seconds at ``-O1`` for little gain), the others with ``-O1``.
@@ -15,18 +22,27 @@ seconds at ``-O1`` for little gain), the others with ``-O1``.
 from __future__ import annotations
 
 import hashlib
+import inspect
 import os
+import shlex
 import shutil
 import subprocess
 import tempfile
+import time
 from collections.abc import Callable, Sequence
-from functools import lru_cache
 from pathlib import Path
 
 import casadi as ca
 
 #: Above this many SX instructions in a group's Hessian, compile without optimisation.
 OPTIMISE_UP_TO = 30_000
+
+#: A background compile whose lock is older than this is taken to have died.
+STALE_LOCK_SECONDS = 600.0
+
+#: What :func:`compiled` did, as said in a command's progress line.
+LOADED, COMPILED, BACKGROUND, UNCOMPILED = ("loaded compiled", "compiled now",
+                                            "compiling in the background", "uncompiled")
 
 
 def cache_folder() -> Path:
@@ -45,56 +61,111 @@ def wanted() -> bool:
     return compiler() is not None and not os.environ.get("DWBOPT_NO_COMPILE")
 
 
-@lru_cache(maxsize=1)
-def model_hash() -> str:
-    """A hash of everything the point functions are made of: the model's and the
-    characteristics' source, this construction, and CasADi's version."""
-    package = Path(__file__).resolve().parent.parent
+def library_for(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]]) -> Path:
+    """The cache's library for the functions ``derive(model)`` (see the module's text)."""
     digest = hashlib.sha256(ca.__version__.encode())
-    for folder in ("model", "characteristics"):
-        for path in sorted((package / folder).glob("*.py")):
-            digest.update(path.read_bytes())
-    digest.update((package / "nlp" / "structured.py").read_bytes())
-    return digest.hexdigest()[:16]
+    digest.update(model.serialize().encode())
+    digest.update(Path(inspect.getsourcefile(derive) or "").read_bytes())
+    digest.update(f"{OPTIMISE_UP_TO}|-fPIC -shared".encode())
+    return cache_folder() / f"dwbopt_{digest.hexdigest()[:24]}.so"
 
 
-def compiled(build: Callable[[], list[ca.Function]], names: Sequence[str],
-             key: str) -> list[ca.Function]:
-    """The functions ``names`` from a shared library compiled once for ``key`` (see the
-    module's text); ``build()`` makes them, and is called only for a cold cache or where no
-    compiler is installed (then its functions are returned as they are)."""
+def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]],
+             names: Sequence[str], wait: bool = False,
+             said: Callable[[str], None] | None = None) -> list[ca.Function]:
+    """The functions ``names`` of ``derive(model)``, from the compile cache (see the module's
+    text): loaded from a warm cache; from a cold one compiled now with ``wait``, else returned
+    uncompiled while a background process compiles them for the next call.  ``said`` is told
+    which of :data:`LOADED`, :data:`COMPILED`, :data:`BACKGROUND`, :data:`UNCOMPILED` it did."""
+    said = said or (lambda _: None)
     cc = compiler()
     if cc is None:
-        return build()
-    digest = hashlib.sha256(f"{model_hash()}|{key}".encode()).hexdigest()[:24]
-    library = cache_folder() / f"dwbopt_{digest}.so"
-    functions = None
+        said(UNCOMPILED)
+        return derive(model)
+    library = library_for(model, derive)
+    if library.is_file():
+        try:
+            functions = [ca.external(name, str(library)) for name in names]
+            said(LOADED)
+            return functions
+        except RuntimeError:   # a damaged library: compiled again below
+            library.unlink(missing_ok=True)
+    functions = derive(model)
+    if [f.name() for f in functions] != list(names):
+        raise ValueError(f"compiled: derived {[f.name() for f in functions]}, not {list(names)}")
     try:
-        if not library.is_file():
-            functions = build()
-            if [f.name() for f in functions] != list(names):
-                raise ValueError(f"compiled: built {[f.name() for f in functions]}, not {names}")
+        if wait:
             _build(functions, library, cc)
-        return [ca.external(name, str(library)) for name in names]
+            loaded = [ca.external(name, str(library)) for name in names]
+            said(COMPILED)
+            return loaded
+        _build_in_background(functions, library, cc)   # or already under way elsewhere
+        said(BACKGROUND)
     except (OSError, RuntimeError, subprocess.CalledProcessError):
         # A compiler that fails, a cache that cannot be written: the same functions, uncompiled.
-        return build() if functions is None else functions
+        said(UNCOMPILED)
+    return functions
+
+
+def _generate(functions: list[ca.Function], work: Path) -> tuple[Path, str]:
+    """The functions' C source in ``work``, and the optimisation level to compile it at."""
+    hessian = max(f.n_instructions() for f in functions)
+    level = "-O1" if hessian <= OPTIMISE_UP_TO else "-O0"
+    source = "dwbopt_points.c"
+    generator = ca.CodeGenerator(source)
+    for f in functions:
+        generator.add(f)
+    generator.generate(str(work) + os.sep)
+    return work / source, level
 
 
 def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
     library.parent.mkdir(parents=True, exist_ok=True)
-    hessian = max(f.n_instructions() for f in functions)
-    level = "-O1" if hessian <= OPTIMISE_UP_TO else "-O0"
     with tempfile.TemporaryDirectory(prefix="dwbopt-cc-") as work:
-        source = "dwbopt_points.c"
-        generator = ca.CodeGenerator(source)
-        for f in functions:
-            generator.add(f)
-        generator.generate(work + os.sep)
+        source, level = _generate(functions, Path(work))
         built = Path(work) / library.name
-        subprocess.run([cc, level, "-fPIC", "-shared", str(Path(work) / source), "-o", str(built)],
+        subprocess.run([cc, level, "-fPIC", "-shared", str(source), "-o", str(built)],
                        check=True, capture_output=True)
         # Into place in one rename: a half-written library is never loaded.
         staged = library.with_name(f".{library.name}.{os.getpid()}")
         shutil.copyfile(built, staged)
         os.replace(staged, library)
+
+
+def _build_in_background(functions: list[ca.Function], library: Path, cc: str) -> bool:
+    """Start a detached compile of ``functions`` into ``library``; False when another process
+    is compiling it already (its lock is fresh), and nothing was started."""
+    library.parent.mkdir(parents=True, exist_ok=True)
+    lock = library.with_name(f".{library.name}.lock")
+    try:
+        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    except FileExistsError:
+        if time.time() - lock.stat().st_mtime < STALE_LOCK_SECONDS:
+            return False
+        lock.unlink(missing_ok=True)    # a compile that died: this one takes over
+        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+    os.close(fd)
+    work = Path(tempfile.mkdtemp(prefix=".dwbopt-cc-", dir=library.parent))
+    try:
+        source, level = _generate(functions, work)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        lock.unlink(missing_ok=True)
+        raise
+    staged = work / library.name
+    q = shlex.quote
+    # Compiled into the work folder, renamed into place whole; the lock and the work folder
+    # go whatever the compiler says.
+    script = (f"nice -n 19 {q(cc)} {level} -fPIC -shared {q(str(source))} -o {q(str(staged))} "
+              f"&& mv -f {q(str(staged))} {q(str(library))}; rm -rf {q(str(work))} {q(str(lock))}")
+    subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                     stderr=subprocess.DEVNULL, start_new_session=True, close_fds=True)
+    return True
+
+
+def wait_for_background(seconds: float = 300.0) -> None:
+    """Wait until no background compile of this cache folder is running (for tests and the
+    bench, which measure the compiled path)."""
+    deadline = time.monotonic() + seconds
+    while any(cache_folder().glob(".dwbopt_*.so.lock")) and time.monotonic() < deadline:
+        time.sleep(0.05)

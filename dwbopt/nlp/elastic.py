@@ -58,6 +58,38 @@ class ElasticResult:
     misses: list[Miss] = field(default_factory=list)
 
 
+def _elastic_derivatives(tr: Transcription, first: int, scale: np.ndarray) -> dict[str, ca.Function]:
+    """The elastic NLP's exact derivatives from the structured construction's own
+    (``tr.derivatives``): nothing to expand, so they hold for compiled point functions too.
+
+    With X = (x, s), g_e = (g_eq, g_c + s, g_c − s) and f_e = Σ s/scale: ∇f_e = (0, 1/scale);
+    ∂g_e/∂X = [J_eq 0; J_c I; J_c −I]; and since f_e and the slacks are linear, the Lagrangian's
+    Hessian is that of g alone, with the two multipliers of each constraint row added."""
+    nx, n_c = tr.n_variables, len(scale)
+    xe, p = ca.MX.sym("x", nx + n_c), ca.MX.sym("p", tr.nlp["p"].numel())
+    lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", first + 2 * n_c)
+    x, s = xe[:nx], xe[nx:]
+    g, jac = tr.derivatives["jac_g"](x, p)
+    weights = ca.DM(1.0 / scale)
+    eye = ca.MX(ca.DM.eye(n_c))
+    jac_e = ca.vertcat(ca.horzcat(jac[:first, :], ca.MX(first, n_c)),
+                       ca.horzcat(jac[first:, :], eye), ca.horzcat(jac[first:, :], -eye))
+    lam = ca.vertcat(lam_g[:first], lam_g[first:first + n_c] + lam_g[first + n_c:])
+    hess = tr.derivatives["hess_lag"](x, p, 0, lam)
+    return {
+        # Dense: IPOPT's interface copies the gradient's nonzeros as if it were.
+        "grad_f": ca.Function("elastic_grad_f", [xe, p], [ca.dot(weights, s),
+                              ca.densify(ca.vertcat(ca.MX(nx, 1), weights))],
+                              ["x", "p"], ["f", "grad_f_x"]),
+        "jac_g": ca.Function("elastic_jac_g", [xe, p],
+                             [ca.vertcat(g[:first], g[first:] + s, g[first:] - s), jac_e],
+                             ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("elastic_hess_l", [xe, p, lam_f, lam_g],
+                                [ca.diagcat(hess, ca.MX(n_c, n_c))],
+                                ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
+    }
+
+
 def solve_elastic(tr: Transcription) -> ElasticResult:
     """The layout closest to meeting every hard constraint of ``tr``."""
     first = tr.blocks["constraints.0"].start
@@ -75,6 +107,9 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
         nlp["p"] = tr.nlp["p"]
     p_arg = {"p": tr.p0} if has_p else {}
     opts = {"expand": True, "print_time": False, "error_on_fail": False}
+    if tr.derivatives:   # structured (perhaps compiled, which cannot be expanded): its own derivatives
+        opts.update({"expand": False, "no_nlp_grad": True, "calc_lam_p": False,
+                     **_elastic_derivatives(tr, first, scale)})
     opts.update(ipopt_options(tr.problem.solver))
     solver = ca.nlpsol("dwbopt_elastic", "ipopt", nlp, opts)
     inputs = [tr.nlp["x"]] + ([tr.nlp["p"]] if has_p else [])
@@ -97,7 +132,7 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
     if reanalysis.failures:
         return result
     for r, row in enumerate(row_values(problem, layout.params(), reanalysis.q, reanalysis.values)):
-        state, side = classify(row.value, row.side.lower, row.side.upper, 0.0, 0.0, 1.0)  # the limits' rule
+        state, side = classify(row.value, row.side.lower, row.side.upper, 0.0, 1.0, 1.0)  # the limits' rule
         if state == "violated":
             limit = row.side.lower if side == "min" else row.side.upper
             result.misses.append(Miss(tr.rows[first + r].label, side, limit, row.value,

@@ -90,15 +90,6 @@ def stack_values(problem: Problem, params: np.ndarray, q: np.ndarray, racks: np.
     return np.asarray(f(params, q, np.asarray(racks, float)[None, :])).ravel()
 
 
-def tolerance_key(problem: Problem) -> str:
-    """What the robust rows depend on beyond the row keys, for the compile cache's key."""
-    tol = problem.tolerances
-    if tol is None:
-        return ""
-    values = ",".join(f"{n}={v:.17g}" for n, v in tol.values.items())
-    return f"{problem.robust}|{tol.distribution}|{values}"
-
-
 @dataclass(frozen=True)
 class RowValue:
     """A hard-constraint row's value at a solution: the nominal value and its stack (0 for a

@@ -24,7 +24,7 @@ from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import STATUS_TEXT, SUCCESS, make_solver
-from .limits import Limit, limit, ranked
+from .limits import Limit, limit, objective_scale, ranked
 from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import ROD_ROW, ROW, Transcription
@@ -64,6 +64,7 @@ class Solution:
     binding: list[Binding] = field(default_factory=list)
     elastic: ElasticResult | None = None   # the closest layout, when no layout is feasible
     constraint_rows: list[RowValue] = field(default_factory=list)   # in the order of g
+    start_objective: float = float("nan")   # the objective at the start (its scale)
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -162,7 +163,8 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                       int(stats.get("iter_count", -1)), solver_seconds,
                       time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
-                      nlp_values, closure, diff, reanalysis, lam_x, lam_g)
+                      nlp_values, closure, diff, reanalysis, lam_x, lam_g,
+                      start_objective=tr.objective(tr.x0))
     states = reanalysis.q if not reanalysis.failures else tr.split(x)[1]
     result.constraint_rows = row_values(problem, params, states, result.values)
     result.limits = limits(result)
@@ -179,7 +181,7 @@ def limits(solution: Solution) -> list[Limit]:
     """Every packaging bound and hard-constraint row, classified (:mod:`.limits`); a robust
     row by its value at the tolerance stack."""
     tr, problem = solution.transcription, solution.problem
-    f = solution.objective
+    f = objective_scale(solution.objective, solution.start_objective)
     out = [limit(b.name, "bound", solution.x[j], b.lower, b.upper, solution.lam_x[j], f, "mm")
            for j, b in enumerate(problem.free)]
     first = tr.blocks["constraints.0"].start if problem.constraints else 0
@@ -188,6 +190,28 @@ def limits(solution: Solution) -> list[Limit]:
         out.append(limit(tr.rows[first + k].label, "constraint", r.value, r.side.lower,
                          r.side.upper, solution.lam_g[first + k], f, unit))
     return out
+
+
+def active_set(tr: Transcription, x: np.ndarray, g: np.ndarray, lam_x: np.ndarray,
+               lam_g: np.ndarray, objective: float, start_objective: float) -> frozenset[str]:
+    """The limits active at an NLP iterate, by the limits' one rule (:mod:`.limits`), each as
+    "label min" or "label max": the packaging bounds and the hard-constraint rows as the NLP
+    holds them (no re-analysis; for telling optima apart)."""
+    problem = tr.problem
+    scale_f = objective_scale(objective, start_objective)
+    out = []
+    for j, b in enumerate(problem.free):
+        lim = limit(b.name, "bound", x[j], b.lower, b.upper, lam_x[j], scale_f, "mm")
+        if lim.state != "met":
+            out.append(f"{lim.label} {lim.side}")
+    first = tr.blocks["constraints.0"].start if problem.constraints else len(g)
+    for i in range(first, len(g)):
+        lo, hi = tr.lbg[i], tr.ubg[i]
+        lim = limit(tr.rows[i].label, "constraint", g[i], lo if np.isfinite(lo) else None,
+                    hi if np.isfinite(hi) else None, lam_g[i], scale_f, "")
+        if lim.state != "met":
+            out.append(f"{lim.label} {lim.side}")
+    return frozenset(out)
 
 
 def recheck_difference(result: Analysis, nlp_values: dict[str, np.ndarray]) -> float:

@@ -28,8 +28,8 @@ from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
-from .compiled import compiled
-from .robust import robust_exprs, tolerance_key
+from .compiled import COMPILED, LOADED, UNCOMPILED, compiled
+from .robust import robust_exprs
 from .transcription import (
     RowLayout,
     Transcription,
@@ -101,11 +101,12 @@ class _Group:
     hess: ca.Function
 
 
-def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tuple[str, ...],
-                     roll: bool, mirror: bool) -> list[ca.Function]:
-    """One point's SX functions: its rows of g; its objective share and gradient; its rows and
-    their Jacobian; its share of the Lagrangian's Hessian in three blocks.  ``roll``: the
-    position row is the roll angle; ``mirror``: the point carries the opposite corner too."""
+def _point_model(problem: Problem, constrained: tuple[str, ...], targets: tuple[str, ...],
+                 roll: bool, mirror: bool) -> ca.Function:
+    """One point's rows of g and share of the objective, ``(pf, q, base, d) → (g, f)``, as an
+    SX function: everything the point's derivatives are made from (:func:`_derived`), and so
+    what the compile cache keys them by.  ``roll``: the position row is the roll angle;
+    ``mirror``: the point carries the opposite corner too."""
     nf, ns = len(problem.free), state_size(problem)
     nq = 2 * ns if mirror else ns
     pf, q, base = ca.SX.sym("pf", nf), ca.SX.sym("q", nq), ca.SX.sym("base", CORNER.size)
@@ -137,11 +138,23 @@ def _point_functions(problem: Problem, constrained: tuple[str, ...], targets: tu
     f = ca.SX(0)
     for k, name in enumerate(targets):
         f += fac[k] * (exprs[name] - tv[k]) ** 2
+    return ca.Function("point_model", [pf, q, base, data], [g, f], ["pf", "q", "base", "d"],
+                       ["g", "f"])
+
+
+def _derived(model: ca.Function) -> list[ca.Function]:
+    """A point's functions from its model: its rows of g; its objective share and gradient;
+    its rows and their Jacobian; its share of the Lagrangian's Hessian in three blocks
+    (pf–pf, pf–q, q–q)."""
+    args = model.sx_in()
+    pf, q = args[0], args[1]
+    g, f = model(*args)
+    nf = pf.numel()
     z = ca.vertcat(pf, q)
     sigma, lam = ca.SX.sym("sigma"), ca.SX.sym("lam", g.numel())
     hess = ca.hessian(sigma * f + ca.dot(lam, g), z)[0]
     grad = ca.gradient(f, z)
-    args, names = [pf, q, base, data], ["pf", "q", "base", "d"]
+    names = model.name_in()
     g_name, grad_name, jac_name, hess_name = POINT_FUNCTIONS
     g_fn = ca.Function(g_name, args, [g], names, ["g"])
     grad_fn = ca.Function(grad_name, args, [f, grad[:nf], grad[nf:]], names, ["f", "gp", "gq"])
@@ -162,9 +175,11 @@ def _mapped(functions: list[ca.Function], n_points: int) -> list[ca.Function]:
             hess_fn.map("hess_map", PARALLEL, n_points, [0, 2, 4], [0])]
 
 
-def transcribe(problem: Problem, compile: bool = False) -> Transcription:
+def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> Transcription:
     """The NLP of ``problem`` with structured derivatives (see the module's text); with
-    ``compile``, the point functions come from the compile cache (:mod:`.compiled`)."""
+    ``compile``, the point functions come from the compile cache (:mod:`.compiled`): loaded
+    when warm, else uncompiled while they are compiled in the background, or, with ``wait``,
+    compiled first."""
     grid = problem.grid
     n, nf, ns = grid.size, len(problem.free), state_size(problem)
     nx = n_variables(problem)
@@ -177,20 +192,13 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     for j, pt in enumerate(points):
         key = (tuple(pt.constrained), tuple(t[0] for t in pt.targets), pt.roll, pt.mirror >= 0)
         keys.setdefault(key, []).append(j)
-    groups = []
+    groups, done = [], []
     for (constrained, aims, roll, mirror), members in keys.items():
-        def build(constrained=constrained, aims=aims, roll=roll, mirror=mirror) -> list[ca.Function]:
-            return _point_functions(problem, constrained, aims, roll, mirror)
-
-        if compile:   # a warm cache builds nothing
-            free = ",".join(f.name for f in problem.free)
-            settings = f"{problem.start.side}|{problem.start.conventions}" if mirror else ""
-            point = compiled(build, POINT_FUNCTIONS,
-                             f"{free}|{constrained}|{aims}|{roll}|{mirror}|{settings}"
-                             f"|{tolerance_key(problem)}"
-                             + ("" if ns == km.ARM_STATES else f"|{ns} states"))
-        else:
-            point = build()
+        model = _point_model(problem, constrained, aims, roll, mirror)
+        # Compiled: keyed by the model itself, so that any change to what it is made of is a
+        # new library; a warm cache differentiates nothing.
+        point = (compiled(model, _derived, POINT_FUNCTIONS, wait, done.append) if compile
+                 else _derived(model))
         fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
@@ -280,7 +288,10 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     hess = ca.MX(hess_sp, ca.vertcat(*h_vals)[perm_h.tolist()])
 
     derivatives = {
-        "grad_f": ca.Function("nlp_grad_f", [x, p], [f_total, grad], ["x", "p"], ["f", "grad_f_x"]),
+        # Dense: IPOPT's interface copies the gradient's nonzeros as if it were (a sparse one
+        # would be read into the wrong variables).
+        "grad_f": ca.Function("nlp_grad_f", [x, p], [f_total, ca.densify(grad)], ["x", "p"],
+                              ["f", "grad_f_x"]),
         "jac_g": ca.Function("nlp_jac_g", [x, p], [g, jac_g], ["x", "p"], ["g", "jac_g_x"]),
         "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
                                 ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
@@ -291,4 +302,18 @@ def transcribe(problem: Problem, compile: bool = False) -> Transcription:
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
-                         derivatives=derivatives, axle_values=axle_values, n_states=ns)
+                         derivatives=derivatives, axle_values=axle_values, n_states=ns,
+                         compilation=compilation(done))
+
+
+def compilation(done: list[str]) -> str:
+    """What the compile cache did for a transcription's groups of points, in words."""
+    n, loaded = len(done), done.count(LOADED)
+    if not done or UNCOMPILED in done:
+        return UNCOMPILED            # not asked to, no compiler, or one that failed
+    if loaded == n:
+        return "compiled (from the cache)"
+    if COMPILED in done:
+        return "compiled now"
+    share = "" if loaded == 0 else f"{loaded} of {n} point groups compiled, the rest "
+    return f"{share or 'uncompiled this time: '}compiling in the background for the next solve"

@@ -30,7 +30,7 @@ then ``constraints.K`` (one row per selected point of hard constraint K).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import casadi as ca
 import numpy as np
@@ -136,12 +136,22 @@ class Transcription:
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
     n_states: int = km.ARM_STATES          # state angles per corner state (:func:`state_size`)
+    compilation: str = "uncompiled"        # what the compile cache did (:mod:`.compiled`)
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as n_states × N) — the design corner's states."""
         x = np.asarray(x, float).ravel()
         n, ns = self.problem.grid.size, self.n_states
         return x[:self.n_free], x[self.n_free:self.n_free + ns * n].reshape(-1, ns).T
+
+    @cached_property
+    def _objective(self) -> ca.Function:
+        inputs = [self.nlp["x"]] + ([self.nlp["p"]] if "p" in self.nlp else [])
+        return ca.Function("objective", inputs, [self.nlp["f"]])
+
+    def objective(self, x: np.ndarray) -> float:
+        """The objective at ``x`` (the problem's own parameter values)."""
+        return float(self._objective(x, *([self.p0] if "p" in self.nlp else [])))
 
     @property
     def n_variables(self) -> int:

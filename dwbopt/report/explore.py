@@ -10,7 +10,7 @@ import numpy as np
 
 from ..io.layout_file import layout_yaml
 from ..nlp.solution import Solution
-from ..studies.explore import Exploration
+from ..studies.explore import OPTIMUM_MM, OPTIMUM_RTOL, OPTIMUM_TOLS, Exploration
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 from .solve import write_solution
@@ -28,9 +28,11 @@ def explore_document(e: Exploration, best: Solution | None) -> Document:
         f"each worker's build included) after {e.startup_seconds:.2f} s to start the cluster; "
         f"a start takes {1000 * e.per_start_seconds:.1f} ms on its worker (median: the closed-form "
         "states of its layout and the solve). Starts reach the "
-        "same optimum when their objectives agree to 1e-6 (relative) and every free coordinate "
-        "to 0.001 mm; each optimum is then solved again from its best start and confirmed by "
-        "the closed-form re-analysis of its layout."))
+        "same optimum when the same limits are active at their ends (the rule of `What binds`) "
+        f"and either their objectives agree within the solver's reach ({OPTIMUM_RTOL:g} relative, "
+        f"or {OPTIMUM_TOLS} × IPOPT's tol) or no free coordinate differs by more than "
+        f"{OPTIMUM_MM:g} mm; each optimum is then solved again from its best start "
+        "and confirmed by the closed-form re-analysis of its layout."))
     table = Table([Column("optimum"), Column("objective", numeric=True), Column("starts", numeric=True),
                    Column("share", "%", True), Column("re-verified"), Column("folder")])
     for k, opt in enumerate(e.optima):

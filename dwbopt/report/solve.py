@@ -14,7 +14,7 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME, ROLL_AXLE_
 from ..io import tables
 from ..io.layout_file import layout_yaml
 from ..model.axle import axle_of
-from ..nlp.limits import ACTIVE_DISTANCE, MULTIPLIER_TOL
+from ..nlp.limits import AT_LIMIT, NEAR
 from ..nlp.solution import RECHECK_TOL, Solution
 from ..problem.grid import Grid
 from ..studies.tolerance import Robustness
@@ -113,8 +113,10 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
     binds.blocks.append(Paragraph(
         "Violated limits first, then every active packaging bound and hard constraint, ranked by "
         "its price: the objective's change per unit of relaxation (IPOPT's multiplier). A limit "
-        f"is active when its multiplier exceeds {MULTIPLIER_TOL:g} × max(1, |objective|) or its "
-        f"value lies within {ACTIVE_DISTANCE:g} × (box width, or the limit's size above 1) of it."))
+        "is active when its value lies within "
+        f"{AT_LIMIT:g} of its size (the box width, or the limit's magnitude above 1), or within "
+        f"{NEAR:g} of it when its price × size, as a share of the objective, is larger than that "
+        "relative distance: a rule that holds at every objective scale."))
     if solution.binding:
         binds.blocks.append(Bullets([f"{b.label}: {b.detail}" for b in solution.binding]))
     else:

@@ -22,17 +22,22 @@ from .. import interrupts
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..nlp.compiled import wanted
-from ..nlp.ipopt import STATUS_TEXT, SUCCESS, make_solver
-from ..nlp.solution import Solution, solve_transcription
+from ..nlp.ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
+from ..nlp.solution import Solution, active_set, solve_transcription
 from ..nlp.structured import transcribe
 from ..nlp.transcription import start_and_bounds
 from ..problem.problem import Problem
 from .engine import built_once, run_tasks
 
-#: Two converged starts reach the same optimum when their objectives agree to this (relative,
-#: of max(1, |objective|)) and every free coordinate to OPTIMUM_MM.
+#: Two converged starts reach the same optimum when the same limits are active at both
+#: (:func:`dwbopt.nlp.solution.active_set`) and either their objectives agree within the
+#: solver's reach (OPTIMUM_RTOL of the objective, or OPTIMUM_TOLS times IPOPT's ``tol``,
+#: absolute) or no free coordinate differs by more than OPTIMUM_MM (a tenth of a typical
+#: hardpoint tolerance: no engineer could build the two apart).  IPOPT stops anywhere within
+#: its tolerance inside an active bound, so a closer test on the coordinates invents optima.
 OPTIMUM_RTOL = 1e-6
-OPTIMUM_MM = 1e-3
+OPTIMUM_TOLS = 100
+OPTIMUM_MM = 0.05
 
 
 def sobol_starts(problem: Problem, n: int, seed: int) -> np.ndarray:
@@ -81,6 +86,7 @@ class Outcome:
     solution: np.ndarray        # the free coordinates at the end
     reason: str = ""
     seconds: float = 0.0        # on its worker: the start's analysis and solve (no build)
+    active: frozenset[str] = frozenset()   # the limits active at its end (label and side)
 
     @property
     def assembled(self) -> bool:
@@ -125,9 +131,12 @@ def start_task(problem: Problem, task: tuple[int, np.ndarray]) -> Outcome:
     stats = solver.stats()
     status = stats.get("return_status", "unknown")
     x = np.asarray(sol["x"]).ravel()
+    f = float(sol["f"])
+    active = active_set(tr, x, np.asarray(sol["g"]).ravel(), np.asarray(sol["lam_x"]).ravel(),
+                        np.asarray(sol["lam_g"]).ravel(), f, tr.objective(tr.x0))
     return Outcome(index, values, status, status in SUCCESS, int(stats.get("iter_count", -1)),
-                   float(sol["f"]), x[:nf].copy(), STATUS_TEXT.get(status, status),
-                   time.perf_counter() - t0)
+                   f, x[:nf].copy(), STATUS_TEXT.get(status, status),
+                   time.perf_counter() - t0, active)
 
 
 @dataclass
@@ -178,21 +187,26 @@ class Exploration:
         return out
 
 
-def cluster(outcomes: list[Outcome]) -> tuple[list[Optimum], dict[int, int]]:
-    """The distinct optima among the converged outcomes, best first, and each start's optimum."""
+def cluster(outcomes: list[Outcome], tol: float = DEFAULT_OPTIONS["tol"]
+            ) -> tuple[list[Optimum], dict[int, int]]:
+    """The distinct optima among the converged outcomes, best first, and each start's optimum
+    (the rule above :data:`OPTIMUM_RTOL`; ``tol``: IPOPT's)."""
     good = sorted((o for o in outcomes if o.success), key=lambda o: (o.objective, o.index))
     optima: list[Optimum] = []
+    active: list[frozenset[str]] = []
     which: dict[int, int] = {}
     for o in good:
         for k, opt in enumerate(optima):
-            same_f = abs(o.objective - opt.objective) <= OPTIMUM_RTOL * max(1.0, abs(opt.objective))
-            if same_f and np.max(np.abs(o.solution - opt.solution), initial=0.0) <= OPTIMUM_MM:
+            reach = max(OPTIMUM_RTOL * abs(opt.objective), OPTIMUM_TOLS * tol)
+            close = np.max(np.abs(o.solution - opt.solution), initial=0.0) <= OPTIMUM_MM
+            if o.active == active[k] and (close or abs(o.objective - opt.objective) <= reach):
                 opt.members.append(o.index)
                 which[o.index] = k
                 break
         else:
             which[o.index] = len(optima)
             optima.append(Optimum(o.objective, o.solution, [o.index], o.index))
+            active.append(o.active)
     for opt in optima:
         opt.members.sort()
     return optima, which
@@ -206,7 +220,7 @@ def explore(problem: Problem, n_starts: int = 64, seed: int = 0, workers: int | 
     starts = sobol_starts(problem, n_starts, seed)
     run = run_tasks(start_task, list(enumerate(starts)), shared=problem, workers=workers,
                     scheduler=scheduler, label="starts", progress=progress)
-    optima, which = cluster(run.results)
+    optima, which = cluster(run.results, float(problem.solver.get("tol", DEFAULT_OPTIONS["tol"])))
     best_solution = None
     for opt in optima:      # each distinct optimum solved again here, and re-verified
         solution, why = solve_start(problem, starts[opt.representative], elastic=False)

@@ -18,7 +18,6 @@ tolerance (``dwbopt tolerance``).
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -84,10 +83,14 @@ def sample_function(quantities: tuple[str, ...], compile: bool,
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
     fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
                      ["p", "theta0", "rack", "stroke", "slope"], ["out"], {"cse": True})
-    if compile:   # keyed by the function itself: any change to it is a new library
-        digest = hashlib.sha256(fn.serialize().encode()).hexdigest()[:16]
-        return compiled(lambda: [fn], [fn.name()], f"tolerance|{digest}")[0]
+    if compile:   # millions of evaluations: worth waiting for the compiler once
+        return compiled(fn, _as_is, [fn.name()], wait=True)[0]
     return fn
+
+
+def _as_is(fn: ca.Function) -> list[ca.Function]:
+    """The sample function compiled as it is (nothing derived from it)."""
+    return [fn]
 
 
 def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:

@@ -49,6 +49,23 @@ def leftovers(parent: Path) -> list[str]:
     return sorted(p.name for p in parent.iterdir() if p.name.startswith(".dwbopt-"))
 
 
+def guarded(proc: subprocess.Popen, timeout: float = 60.0) -> bool:
+    """Wait until ``proc`` handles SIGTERM (its caught-signals mask in /proc) or has ended;
+    True if it handles it.  What comes before is the unguarded window: the interpreter's
+    start-up, which no Python code can shorten."""
+    deadline = time.monotonic() + timeout
+    while proc.poll() is None and time.monotonic() < deadline:
+        try:
+            with open(f"/proc/{proc.pid}/status") as status:
+                mask = next(int(line.split()[1], 16) for line in status if line.startswith("SigCgt:"))
+        except (OSError, StopIteration):
+            mask = 0
+        if mask & (1 << (signal.SIGTERM - 1)):
+            return True
+        time.sleep(0.001)
+    return False
+
+
 @pytest.fixture
 def files(tmp_path):
     layout = tmp_path / "layout.yaml"
@@ -117,12 +134,15 @@ def test_a_signal_during_the_iterations_exits_130_and_keeps_the_results(tmp_path
 # 3. Signals at other moments, and 4. leftovers of killed runs --------------------------------
 
 @pytest.mark.slow
-@pytest.mark.parametrize("delay", [0.08, 0.15, 0.3, 0.6])
+@pytest.mark.parametrize("delay", [0.0, 0.02, 0.08, 0.2, 0.5])
 def test_a_signal_during_start_up_and_imports_is_a_clean_stop(tmp_path, files, delay):
+    """From the moment the handler is installed (``delay`` after it, through the imports and
+    the model build), whatever the machine's load."""
     layout, _ = files
     proc = subprocess.Popen([sys.executable, "-m", "dwbopt", "analyze", str(layout), "--out",
                              str(tmp_path / "res")], stderr=subprocess.PIPE, stdout=subprocess.DEVNULL,
                             text=True, env=ENV)
+    assert guarded(proc)
     time.sleep(delay)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
@@ -131,6 +151,30 @@ def test_a_signal_during_start_up_and_imports_is_a_clean_stop(tmp_path, files, d
     assert proc.returncode == 130, err
     assert err.strip().splitlines() == ["dwbopt: interrupted; previous results were left untouched"]
     assert not (tmp_path / "res").exists() and leftovers(tmp_path) == []
+
+
+def test_the_unguarded_window_is_the_interpreters_own_start_up():
+    """Before its handler a signal kills dwbopt as any program: that window must be no longer
+    than a bare interpreter's start-up to its first statement, measured side by side."""
+    def window(args: list[str]) -> float:
+        t0 = time.perf_counter()
+        proc = subprocess.Popen([sys.executable, *args], stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, env=ENV)
+        try:
+            assert guarded(proc)
+            return time.perf_counter() - t0
+        finally:
+            proc.kill()
+            proc.wait()
+
+    bare = ["-c", "import signal, time; signal.signal(signal.SIGTERM, print); time.sleep(30)"]
+    ours = ["-m", "dwbopt", "analyze", str(OFFSET), "--stroke", "-60:60:1", "--no-plots",
+            "--out", os.devnull]
+    bare_s, ours_s = [], []
+    for _ in range(5):   # interleaved, the medians: the machine's load falls on both
+        bare_s.append(window(bare))
+        ours_s.append(window(ours))
+    assert float(np.median(ours_s)) < 1.25 * float(np.median(bare_s)) + 0.015, (ours_s, bare_s)
 
 
 def rerun_with_hook(tmp_path: Path, layout: Path, hook: str):
@@ -229,16 +273,22 @@ def test_hostile_files_are_refused_quickly_and_small(tmp_path, name, text, fragm
     assert int(r.stdout.split()[-1]) < 1 << 20  # KiB: under 1 GB
 
 
-def test_the_alias_bomb_is_refused_in_under_a_second(tmp_path):
+def test_the_alias_bomb_is_refused_as_fast_as_a_typo(tmp_path):
+    """Refused as it is composed, before anything is expanded: milliseconds, like any error."""
     from dwbopt.errors import InputError
     from dwbopt.io.yamlio import load_yaml
 
-    path = tmp_path / "bomb.yaml"
-    path.write_text(BOMB)
-    t0 = time.perf_counter()
-    with pytest.raises(InputError, match="alias bomb"):
-        load_yaml(path)
-    assert time.perf_counter() - t0 < 1.0
+    def refusal_seconds(text: str, fragment: str) -> float:
+        path = tmp_path / "f.yaml"
+        path.write_text(text)
+        t0 = time.perf_counter()
+        with pytest.raises(InputError, match=fragment):
+            load_yaml(path)
+        return time.perf_counter() - t0
+
+    typo = min(refusal_seconds(BOMB.replace("]\nc:", "\nc:"), "not valid YAML") for _ in range(3))
+    bomb = min(refusal_seconds(BOMB, "alias bomb") for _ in range(3))
+    assert bomb < typo + 0.02, (bomb, typo)
 
 
 def test_devices_and_pipes_are_not_read(tmp_path):
@@ -445,7 +495,7 @@ def test_a_key_with_a_newline_gives_a_one_line_error(tmp_path):
 
 @pytest.mark.slow
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(delay=st.floats(0.05, 2.5), how=st.sampled_from([signal.SIGTERM, signal.SIGINT, signal.SIGKILL]))
+@given(delay=st.floats(0.0, 2.5), how=st.sampled_from([signal.SIGTERM, signal.SIGINT, signal.SIGKILL]))
 def test_interrupted_at_random_the_folder_is_old_or_new(tmp_path_factory, delay, how):
     tmp = tmp_path_factory.mktemp("prop")
     layout = tmp / "layout.yaml"
@@ -457,6 +507,7 @@ def test_interrupted_at_random_the_folder_is_old_or_new(tmp_path_factory, delay,
     proc = subprocess.Popen([sys.executable, "-m", "dwbopt", "analyze", str(layout), "--stroke",
                              "-30:30:10", "--out", str(out)], stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, env=ENV)
+    assert guarded(proc) or how == signal.SIGKILL   # a kill needs no handler
     time.sleep(delay)
     proc.send_signal(how)
     proc.wait(timeout=120)

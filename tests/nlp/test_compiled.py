@@ -1,10 +1,12 @@
-"""The compile cache: compiled once per structure, loaded warm without compiling or any
-symbolic work, and the same optimum as the virtual machine's."""
+"""The compile cache: keyed by what it compiles, compiled in the background on a cold cache
+(the solve does not wait), loaded warm without deriving anything, and the same optimum as the
+virtual machine's."""
 
 from __future__ import annotations
 
 import time
 
+import casadi as ca
 import pytest
 
 from dwbopt.io.examples import example
@@ -16,27 +18,36 @@ from dwbopt.nlp.structured import transcribe
 pytestmark = pytest.mark.skipif(compiled.compiler() is None, reason="no C compiler installed")
 
 
-@pytest.mark.slow
-def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
-    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
+def _problem(tmp_path):
     text = (example("upper_arm_trail_rc.yaml").read_text()
             .replace("start: mori2014_offset.yaml", f"start: {example('mori2014_offset.yaml')}")
             .replace("mori2014_offset.yaml}", f"{example('mori2014_offset.yaml')}}}"))
     path = tmp_path / "p.yaml"
     path.write_text(text)
-    problem = read_problem(path).regrid(strokes=[-60, -30, 0, 30, 60])
+    return read_problem(path).regrid(strokes=[-60, -30, 0, 30, 60])
+
+
+@pytest.mark.slow
+def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
+    problem = _problem(tmp_path)
     plain = solve_transcription(transcribe(problem))
-    cold = solve_transcription(transcribe(problem, compile=True))
+    tr = transcribe(problem, compile=True, wait=True)
+    assert tr.compilation == "compiled now"
+    cold = solve_transcription(tr)
     libraries = sorted((tmp_path / "cache").glob("dwbopt_*.so"))
     assert libraries  # one per group of grid points
     stamps = [lib.stat().st_mtime_ns for lib in libraries]
 
-    def no_symbolic_work(*args):
-        raise AssertionError("a warm cache built the point functions")
+    def no_derivatives(*args):
+        raise AssertionError("a warm cache derived the point functions")
 
-    monkeypatch.setattr(structured, "_point_functions", no_symbolic_work)
+    # (Not _derived itself: the key holds the source of the module that derives.)
+    monkeypatch.setattr(structured.ca, "hessian", no_derivatives)
     t0 = time.perf_counter()
-    warm = solve_transcription(transcribe(problem.regrid(strokes=[-60, -20, 0, 20, 60]), compile=True))
+    tr = transcribe(problem.regrid(strokes=[-60, -20, 0, 20, 60]), compile=True)
+    warm = solve_transcription(tr)
+    assert tr.compilation == "compiled (from the cache)"
     assert time.perf_counter() - t0 < 5  # loaded, not compiled: another grid, the same structure
     assert [lib.stat().st_mtime_ns for lib in libraries] == stamps
     assert sorted((tmp_path / "cache").glob("dwbopt_*.so")) == libraries
@@ -44,12 +55,53 @@ def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
     assert cold.iterations == plain.iterations and cold.verified and warm.verified
 
 
-def test_a_failing_compiler_falls_back_to_the_virtual_machine(tmp_path, monkeypatch):
-    import casadi as ca
+def test_a_cold_cache_solves_uncompiled_and_compiles_in_the_background(tmp_path, monkeypatch):
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
+    problem = _problem(tmp_path).regrid(strokes=[-60, 0, 60])
+    tr = transcribe(problem, compile=True)
+    assert tr.compilation == "uncompiled this time: compiling in the background for the next solve"
+    first = solve_transcription(tr)            # the virtual machine's functions, not waited for
+    compiled.wait_for_background()
+    assert list((tmp_path / "cache").glob("dwbopt_*.so"))
+    assert not list((tmp_path / "cache").glob(".*"))   # no lock, no work folder left
+    tr = transcribe(problem, compile=True)
+    assert tr.compilation == "compiled (from the cache)"
+    second = solve_transcription(tr)
+    assert first.verified and second.verified
+    assert second.objective == pytest.approx(first.objective, rel=1e-10)
 
+
+def test_the_key_is_what_is_compiled_not_where_its_code_lives(tmp_path, monkeypatch):
+    """Any change to the functions is a new library, whichever module it was made in; the
+    same functions built again are the same library."""
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
+    problem = _problem(tmp_path)
+    key = (), ("toe_change",), False, False
+    model = structured._point_model(problem, *key)
+    again = structured._point_model(problem, *key)
+    library = compiled.library_for(model, structured._derived)
+    assert compiled.library_for(again, structured._derived) == library
+    # An edit of the characteristics (a module the old key's list of sources left out would
+    # be served stale): here, toe measured in other units.
+    exprs = structured.characteristic_exprs
+
+    def edited(*args, **kwargs):
+        out = exprs(*args, **kwargs)
+        return {**out, "toe_change": 2 * out["toe_change"]}
+
+    monkeypatch.setattr(structured, "characteristic_exprs", edited)
+    changed = structured._point_model(problem, *key)
+    assert compiled.library_for(changed, structured._derived) != library
+    other_targets = structured._point_model(problem, (), ("camber",), False, False)
+    assert compiled.library_for(other_targets, structured._derived) != library
+
+
+def test_a_failing_compiler_falls_back_to_the_virtual_machine(tmp_path, monkeypatch):
     monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
     monkeypatch.setattr(compiled, "compiler", lambda: "false")  # a "compiler" that always fails
     x = ca.SX.sym("x")
     f = ca.Function("twice", [x], [2 * x])
-    assert compiled.compiled(lambda: [f], ["twice"], "key") == [f]
+    said = []
+    assert compiled.compiled(f, lambda m: [m], ["twice"], wait=True, said=said.append) == [f]
+    assert said == [compiled.UNCOMPILED]
     assert not list((tmp_path / "cache").glob("*.so"))

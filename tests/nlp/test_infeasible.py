@@ -3,12 +3,18 @@ and the elastic mode reports the closest layout and its misses."""
 
 from __future__ import annotations
 
+import os
+from unittest import mock
+
 import pytest
 
 from dwbopt.analysis.analyze import analyze_points
 from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
+from dwbopt.io.problem_file import read_problem
 from dwbopt.io.tables import read_csv
+from dwbopt.nlp.compiled import compiler, wait_for_background
+from dwbopt.nlp.structured import transcribe
 
 from ..helpers import run_cli, write_file
 
@@ -32,11 +38,23 @@ def table_rows(report: str, section: str) -> list[list[str]]:
     return [[c.strip() for c in row.strip("|").split("|")] for row in rows]
 
 
-@pytest.fixture(scope="module")
-def infeasible(tmp_path_factory):
+@pytest.fixture(scope="module", params=["cold cache", "warm cache"])
+def infeasible(request, tmp_path_factory):
+    """The user's default path, compiling on: a cold compile cache (solved uncompiled while
+    it compiles in the background) and a warm one (the elastic re-solve on compiled point
+    functions, which cannot be expanded)."""
+    if compiler() is None:
+        pytest.skip("no C compiler installed")
     tmp = tmp_path_factory.mktemp("inf")
-    out = tmp / "out"
-    code, _, err = run_cli(["solve", str(write_file(tmp, PROBLEM, "p.yaml")), "--out", str(out)])
+    out, path = tmp / "out", write_file(tmp, PROBLEM, "p.yaml")
+    with mock.patch.dict(os.environ, {"DWBOPT_CACHE": str(tmp / "cache")}):
+        os.environ.pop("DWBOPT_NO_COMPILE", None)
+        if request.param == "warm cache":
+            transcribe(read_problem(path), compile=True, wait=True)
+        code, stdout, err = run_cli(["solve", str(path), "--out", str(out)])
+        wait_for_background()
+    said = {"cold cache": "compiling in the background", "warm cache": "compiled (from the cache)"}
+    assert said[request.param] in stdout, stdout
     return code, err, out
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from dwbopt.model.parameters import CORNER
-from dwbopt.nlp.limits import classify
+from dwbopt.nlp.limits import classify, objective_scale
 from dwbopt.nlp.solution import solve
 from dwbopt.problem.grid import Grid
 from dwbopt.problem.problem import Constraint, FreeCoordinate, LayoutReference, Problem, Selection, Target
@@ -84,9 +84,19 @@ def test_the_price_of_a_limit_is_the_objective_change_when_it_is_relaxed(solved)
 
 
 def test_the_classification_rule():
-    # Inside by more than the distance and unpriced: met; priced or within the distance: active.
-    assert classify(0.5, 0.0, 10.0, 1e-9, 3.0, 10.0) == ("met", "")
-    assert classify(8e-4, 0.0, 10.0, 1e-9, 3.0, 10.0) == ("active", "min")
-    assert classify(0.5, 0.0, 10.0, 1e-2, 3.0, 10.0) == ("active", "min")
+    # On the limit: active whatever the price; beyond it: violated; far: met whatever the price.
+    assert classify(1e-6, 0.0, 10.0, 0.0, 3.0, 10.0) == ("active", "min")
     assert classify(-1e-3, 0.0, 10.0, 0.0, 3.0, 10.0) == ("violated", "min")
-    assert classify(9.99999, None, 10.0, 0.0, 3.0, 10.0) == ("active", "max")
+    assert classify(0.5, 0.0, 10.0, 1e3, 3.0, 10.0) == ("met", "")
+    # Near it, the price against the distance decides, at any scale of the objective.
+    for f in (1e-9, 1e-3, 1.0, 1e6):
+        assert classify(0.01, 0.0, 10.0, 1e-2 * f, f, 10.0) == ("active", "min")    # b 0.1, d 1e-3
+        assert classify(0.01, 0.0, 10.0, 1e-6 * f, f, 10.0) == ("met", "")          # b 1e-5
+        assert classify(9.99, None, 10.0, 1e-2 * f, f, 10.0) == ("active", "max")
+
+
+def test_a_small_objective_does_not_make_a_distant_limit_active():
+    """The user's case: a toe limit 0.048 deg inside its bound, multiplier 1e-5 against an
+    objective of 1e-3, was called active by an absolute multiplier test."""
+    assert classify(0.302, -0.35, 0.35, 1e-5, 1e-3, 1.0) == ("met", "")
+    assert objective_scale(0.0, 0.5) == pytest.approx(5e-7)

@@ -123,3 +123,36 @@ def test_ctrl_c_cancels_everything_and_writes_nothing(tmp_path):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
     assert not out.exists() or not any(out.iterdir())
+
+
+def _outcome(index: int, objective: float, solution: list[float], active: set[str]):
+    from dwbopt.studies.explore import Outcome
+
+    return Outcome(index, np.zeros(len(solution)), "Solve_Succeeded", True, 10, objective,
+                   np.array(solution), active=frozenset(active))
+
+
+def test_optima_are_told_apart_by_active_set_and_objective_not_by_where_ipopt_stopped():
+    from dwbopt.studies.explore import cluster
+
+    at_box = {"upper_rear_pivot.z max"}
+    # The user's case: one basin, objectives 0.24 % apart, coordinates 0.024 mm apart inside
+    # an active bound: one optimum.
+    one = [_outcome(0, 1.0e-3, [10.0, 5.0], at_box), _outcome(1, 1.0024e-3, [10.024, 5.0], at_box),
+           _outcome(2, 1.0e-3 + 1e-7, [12.0, 3.0], at_box)]   # a flat valley: same objective
+    optima, which = cluster(one)
+    assert len(optima) == 1 and optima[0].members == [0, 1, 2]
+    # Another active set is another optimum, even at the same objective and nearly the same place.
+    two = one + [_outcome(3, 1.0e-3, [10.001, 5.0], set())]
+    optima, which = cluster(two)
+    assert len(optima) == 2 and which[3] != which[0]
+    # The same active set, objectives apart beyond the solver's reach and layouts apart: two.
+    three = one + [_outcome(4, 2.0e-3, [20.0, 5.0], at_box)]
+    assert len(cluster(three)[0]) == 2
+
+
+def test_a_one_basin_problem_reports_one_optimum():
+    problem = read_problem(example("mori2014_offset_redesign.yaml"))
+    e = explore(problem, n_starts=6, seed=2, workers=1, progress=False)
+    assert len(e.optima) == 1 and e.best is not None
+    assert len(e.optima[0].members) == 7 - sum(e.failures().values())
