@@ -18,6 +18,7 @@ Benchmarks are not tests: numbers vary with the machine and its load.  Median of
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import math
@@ -35,6 +36,7 @@ from ..io.examples import example
 from ..io.layout_file import read_layout
 from ..io.problem_file import read_problem
 from ..io.result_folder import OutputFolder
+from ..nlp.compiled import wait_for_background
 from ..nlp.compiled import wanted as compiler
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
@@ -211,8 +213,12 @@ def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
                    "objective": result.objective}
             if compiler():
                 compiled_transcribe = functools.partial(transcribe, compile=True)
-                if i == 0:
-                    row["cold_build_s"], _ = _timed_solve(compiled_transcribe, problem)
+                if i == 0:   # compiling it now, as a cache made empty must
+                    row["cold_build_s"], _ = _timed_solve(
+                        functools.partial(compiled_transcribe, wait=True), problem)
+                else:        # the user's first solve: uncompiled, compiled in the background
+                    _timed_solve(compiled_transcribe, problem)
+                    wait_for_background()
                 warm_build, warm = _timed_solve(compiled_transcribe, problem)
                 row.update({"compiled_build_s": warm_build, "compiled_seconds": warm.solver_seconds,
                             "compiled_objective": warm.objective})
@@ -288,7 +294,9 @@ def bench_process(repeats: int = 3) -> dict:
     runs = {"expanded construction": ([flagship, "--construction", "expanded", "--no-compile",
                                        "--quiet"], None),
             "structured, compiled, warm cache": ([flagship, "--quiet"], None),
-            "structured, compiled, warm cache, --no-plots": ([flagship, "--quiet", "--no-plots"], None)}
+            "structured, compiled, warm cache, --no-plots": ([flagship, "--quiet", "--no-plots"], None),
+            FIRST_SOLVE: ([flagship, "--quiet"], None),
+            "structured, --no-compile": ([flagship, "--quiet", "--no-compile"], None)}
     out = {}
     with tempfile.TemporaryDirectory(prefix="dwbopt-bench-") as work:
         old = os.path.join(work, "filed")
@@ -300,14 +308,39 @@ def bench_process(repeats: int = 3) -> dict:
             run_env = env if cwd is None else {**env, "PYTHONPATH": cwd}
             times = []
             for k in range(repeats + 1):
+                if label == FIRST_SOLVE:   # a cache of its own, empty each time
+                    run_env = {**env, "DWBOPT_CACHE": os.path.join(work, f"cold-{k}")}
                 t0 = time.perf_counter()
                 subprocess.run([sys.executable, "-m", "dwbopt", "solve", *args,
                                 "--out", os.path.join(work, "out"), "--force"],
                                check=True, capture_output=True, env=run_env, cwd=cwd)
                 if k:
                     times.append(time.perf_counter() - t0)
+                # The warm-up's background compile done before the runs that are timed (and
+                # the cold runs' before the next).
+                with _cache(run_env.get("DWBOPT_CACHE")):
+                    wait_for_background()
             out[label] = float(np.median(times))
     return out
+
+
+#: The first solve of a problem the compile cache has not seen (the default options).
+FIRST_SOLVE = "structured, a new problem's first solve (cold cache)"
+
+
+@contextlib.contextmanager
+def _cache(folder: str | None):
+    """``DWBOPT_CACHE`` set to ``folder`` (when given) in this process, for a while."""
+    previous = os.environ.get("DWBOPT_CACHE")
+    if folder:
+        os.environ["DWBOPT_CACHE"] = folder
+    try:
+        yield
+    finally:
+        if previous is None:
+            os.environ.pop("DWBOPT_CACHE", None)
+        else:
+            os.environ["DWBOPT_CACHE"] = previous
 
 
 MEMORY_SCRIPT = """
@@ -355,7 +388,7 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
 
     problem = read_problem(example(FLAGSHIP))
     t0 = time.perf_counter()
-    tr = transcribe(problem, compile=compiler() is not None)
+    tr = transcribe(problem, compile=compiler() is not None, wait=True)
     solver = make_solver(tr, monitor=False)   # as a study's worker builds it
     build = time.perf_counter() - t0
     lo, hi = tr.lbx[:tr.n_free], tr.ubx[:tr.n_free]
@@ -560,6 +593,12 @@ def bench_markdown(data: dict) -> str:
     lines += [f"| {label} | {sec:.2f} | {sec / pr[base]:.2f} |" for label, sec in pr.items()]
     if base != FILED_LABEL:
         lines += ["", f"(No git history beside the package: {FILED_LABEL} not measured.)"]
+    if FIRST_SOLVE in pr:
+        lines += ["", "A new problem's first solve (its own empty compile cache each time, the "
+                  "default options) against the same solve with `--no-compile`: "
+                  f"**{pr[FIRST_SOLVE] / pr['structured, --no-compile']:.2f}×**. It is solved "
+                  "uncompiled while the compiler builds the cache in the background for the next "
+                  "solve: no solve waits for a compiler."]
     mem = data["memory"]
     lines += ["", "## Peak memory of one solve (a process each, flagship problem × 3 rack strokes)", "",
               "| wheel strokes | grid points | structured [MB] | expanded baseline [MB] |",
@@ -589,8 +628,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
     """Every measurement, into the reserved ``output`` folder."""
     folder = output.given
     states = states or 10000
-    budget = budget if budget is not None else (5.0 if quick else 60.0)
-    sizes = sizes or ([13, 25, 49] if quick else [13, 25, 49, 97, 193, 385, 769])
+    budget = budget if budget is not None else (2.0 if quick else 60.0)
+    sizes = sizes or ([13, 25] if quick else [13, 25, 49, 97, 193, 385, 769])
     with output.writing() as tmp:
         print(f"dwbopt bench ({'quick' if quick else 'full'}): forward analysis ...", flush=True)
         forward = bench_forward(states, n_newton=min(states, 2000 if quick else 10000),
@@ -611,7 +650,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3)
         print("dwbopt bench: peak memory ...", flush=True)
-        memory = bench_memory([13, 49] if quick else [13, 193, 501, 769])
+        memory = bench_memory([13] if quick else [13, 193, 501, 769])
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,

@@ -10,9 +10,10 @@ are kept in the user's cache folder (``$DWBOPT_CACHE``, else ``$XDG_CACHE_HOME/d
 ``~/.cache/dwbopt``).
 
 A cold cache never makes a solve wait for the compiler unless asked to (``wait``): the derived
-functions are returned as they are, for CasADi's virtual machine, while their C code is
-compiled in the background by a detached, low-priority compiler process that puts the library
-in place in one rename when it is done; the next solve of the same structure loads it.  Without
+functions are returned as they are, for CasADi's virtual machine, while a detached,
+low-priority process (this module run as a program) derives them again from the model, writes
+their C code, compiles it and puts the library in place in one rename; the next solve of the
+same structure loads it.  Without
 a compiler the functions stay in the virtual machine.
 
 Large functions are compiled with ``-O0`` (the roll-centre group's Hessian takes tens of
@@ -22,11 +23,12 @@ seconds at ``-O1`` for little gain), the others with ``-O1``.
 from __future__ import annotations
 
 import hashlib
+import importlib
 import inspect
 import os
-import shlex
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 from collections.abc import Callable, Sequence
@@ -99,7 +101,7 @@ def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Functio
             loaded = [ca.external(name, str(library)) for name in names]
             said(COMPILED)
             return loaded
-        _build_in_background(functions, library, cc)   # or already under way elsewhere
+        _build_in_background(model, derive, library)   # or already under way elsewhere
         said(BACKGROUND)
     except (OSError, RuntimeError, subprocess.CalledProcessError):
         # A compiler that fails, a cache that cannot be written: the same functions, uncompiled.
@@ -132,9 +134,12 @@ def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
         os.replace(staged, library)
 
 
-def _build_in_background(functions: list[ca.Function], library: Path, cc: str) -> bool:
-    """Start a detached compile of ``functions`` into ``library``; False when another process
-    is compiling it already (its lock is fresh), and nothing was started."""
+def _build_in_background(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]],
+                         library: Path) -> bool:
+    """Start a detached, low-priority process that derives the functions from ``model``,
+    generates their C code and compiles it into ``library`` (this module run as a program: the
+    command's own process does none of that work); False when another process is compiling
+    it already (its lock is fresh), and nothing was started."""
     library.parent.mkdir(parents=True, exist_ok=True)
     lock = library.with_name(f".{library.name}.lock")
     try:
@@ -144,23 +149,44 @@ def _build_in_background(functions: list[ca.Function], library: Path, cc: str) -
             return False
         lock.unlink(missing_ok=True)    # a compile that died: this one takes over
         fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    os.close(fd)
-    work = Path(tempfile.mkdtemp(prefix=".dwbopt-cc-", dir=library.parent))
     try:
-        source, level = _generate(functions, work)
-    except BaseException:
-        shutil.rmtree(work, ignore_errors=True)
-        lock.unlink(missing_ok=True)
-        raise
-    staged = work / library.name
-    q = shlex.quote
-    # Compiled into the work folder, renamed into place whole; the lock and the work folder
-    # go whatever the compiler says.
-    script = (f"nice -n 19 {q(cc)} {level} -fPIC -shared {q(str(source))} -o {q(str(staged))} "
-              f"&& mv -f {q(str(staged))} {q(str(library))}; rm -rf {q(str(work))} {q(str(lock))}")
-    subprocess.Popen(["sh", "-c", script], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                     stderr=subprocess.DEVNULL, start_new_session=True, close_fds=True)
+        os.write(fd, model.serialize().encode())
+    finally:
+        os.close(fd)
+    where = f"{derive.__module__}:{derive.__qualname__}"
+    subprocess.Popen([sys.executable, "-c", _LAUNCH, str(lock), where, str(library)],
+                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                     close_fds=True, **_OWN_GROUP)
     return True
+
+
+#: The background job's start: the idle scheduling class (gcc inherits it) before anything is
+#: imported, then this module as a program.  It stays in the command's session, where Linux
+#: weighs priorities against the command's own (a session of its own would be scheduled as a
+#: group beside the command's, with an equal share whatever its priority).
+_LAUNCH = f"""
+import contextlib, os, runpy
+with contextlib.suppress(OSError, AttributeError):
+    os.nice(19)
+    os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+runpy.run_module({__name__!r}, run_name="__main__")
+"""
+
+#: A process group of its own: a Ctrl-C at the terminal stops the command, not the compile.
+_OWN_GROUP = ({"process_group": 0} if sys.version_info >= (3, 11)
+              else {"preexec_fn": os.setpgrp})
+
+
+def _compile_job(lock: Path, where: str, library: Path) -> None:
+    """The background process: the model from its lock file, the functions derived by the
+    function named ``module:name``, compiled into place; the lock goes whatever happens."""
+    try:
+        model = ca.Function.deserialize(lock.read_text())
+        module, name = where.split(":")
+        derive = getattr(importlib.import_module(module), name)
+        _build(derive(model), library, compiler() or "cc")
+    finally:
+        lock.unlink(missing_ok=True)
 
 
 def wait_for_background(seconds: float = 300.0) -> None:
@@ -169,3 +195,7 @@ def wait_for_background(seconds: float = 300.0) -> None:
     deadline = time.monotonic() + seconds
     while any(cache_folder().glob(".dwbopt_*.so.lock")) and time.monotonic() < deadline:
         time.sleep(0.05)
+
+
+if __name__ == "__main__":   # the background compile (see _build_in_background)
+    _compile_job(Path(sys.argv[1]), sys.argv[2], Path(sys.argv[3]))

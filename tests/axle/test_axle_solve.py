@@ -26,6 +26,7 @@ def axle_problem():
     return read_problem(example("fs_front_axle_design.yaml")).regrid(strokes=[-20, 0, 20])
 
 
+@pytest.mark.slow
 def test_axle_and_roll_derivatives_equal_ad_of_the_plain_construction(axle_problem):
     structured, plain = transcribe(axle_problem), transcribe_expanded(axle_problem)
     assert structured.rows == plain.rows and structured.blocks == plain.blocks

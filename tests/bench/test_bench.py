@@ -39,3 +39,6 @@ def test_quick_bench_on_a_tiny_size(tmp_path):
     for key in ("cpu", "cores", "python", "casadi"):
         assert data["machine"][key]
     assert "Forward analysis" in (out / "bench.md").read_text()
+    # The first solve of a new problem is timed beside the same solve uncompiled.
+    from dwbopt.bench.runner import FIRST_SOLVE
+    assert FIRST_SOLVE in data["process"] and "structured, --no-compile" in data["process"]

@@ -346,6 +346,7 @@ constraints:
 """
 
 
+@pytest.mark.slow
 def test_the_bar_twist_in_roll_is_a_target_with_the_opposite_wheel_at_the_opposite_roll(tmp_path):
     """At a roll point the NLP carries the opposite corner at the opposite roll; the twist it
     reaches is the one the axle's roll analysis (both wheels rolled, its own formula) finds

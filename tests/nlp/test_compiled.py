@@ -55,6 +55,7 @@ def test_compiled_once_then_loaded_with_the_same_optimum(tmp_path, monkeypatch):
     assert cold.iterations == plain.iterations and cold.verified and warm.verified
 
 
+@pytest.mark.slow
 def test_a_cold_cache_solves_uncompiled_and_compiles_in_the_background(tmp_path, monkeypatch):
     monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
     problem = _problem(tmp_path).regrid(strokes=[-60, 0, 60])

@@ -63,6 +63,7 @@ def test_the_stack_is_the_worst_corner_of_the_box_for_small_tolerances(robust):
     assert w == pytest.approx(sum(abs(s) * 0.001 for s in slopes), rel=1e-6)
 
 
+@pytest.mark.slow
 def test_robust_rows_and_derivatives_equal_the_plain_construction(robust):
     structured, plain = transcribe(robust), transcribe_expanded(robust)
     assert structured.rows == plain.rows and structured.blocks == plain.blocks

@@ -46,6 +46,7 @@ def assert_derivatives_match(structured, plain, seed: int, points: int,
                 assert np.abs(a - b).max() <= 1e-9 * scale
 
 
+@pytest.mark.slow
 def test_derivatives_equal_ad_of_the_plain_construction(flagship):
     structured, plain = transcribe(flagship), transcribe_expanded(flagship)
     assert structured.rows == plain.rows and structured.blocks == plain.blocks

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from PIL import Image
 
 from dwbopt.io.examples import example
@@ -24,6 +25,7 @@ def test_a_pose_is_the_analysis_state(offset):
     np.testing.assert_allclose(ISO @ ISO.T, [[1, 0], [0, 1]], atol=1e-12)   # a true projection
 
 
+@pytest.mark.slow
 def test_view_writes_four_pictures_and_an_animation(tmp_path):
     code, out, err = run_cli(["view", str(example("fs_front_axle.yaml")), "--stroke", "20",
                               "--animate", "--out", str(tmp_path / "v")])

@@ -151,6 +151,7 @@ def test_optima_are_told_apart_by_active_set_and_objective_not_by_where_ipopt_st
     assert len(cluster(three)[0]) == 2
 
 
+@pytest.mark.slow
 def test_a_one_basin_problem_reports_one_optimum():
     problem = read_problem(example("mori2014_offset_redesign.yaml"))
     e = explore(problem, n_starts=6, seed=2, workers=1, progress=False)

@@ -73,6 +73,7 @@ def test_a_bad_pareto_block_is_refused_naming_the_field(tmp_path, block, fragmen
     assert fragment in str(err.value) and "pareto" in str(err.value)
 
 
+@pytest.mark.slow
 def test_pareto_command_writes_the_front(tmp_path):
     code, out, err = run_cli(["pareto", str(example("mori2014_pareto.yaml")), "--points", "3",
                               "--workers", "1", "--no-plots", "--out", str(tmp_path / "f")])
