@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..characteristics.catalogue import BY_NAME
 from ..model.layout import Layout
 from ..problem.grid import Grid
 from .analyze import Analysis, analyze, design_values, require_assembled, steering_sweep
@@ -97,3 +98,42 @@ def moved_points(comparison: Comparison) -> list[tuple[str, list[float]]]:
         if any(d > 1e-9 for d in dist[1:]):
             out.append((name, dist))
     return out
+
+
+@dataclass(frozen=True)
+class Change:
+    """How far a quantity moved between two analyses of one grid: its largest change."""
+
+    quantity: str
+    point: int          # the grid point where it moved most
+    before: float
+    after: float
+
+    @property
+    def change(self) -> float:
+        return self.after - self.before
+
+    @property
+    def typicals(self) -> float:
+        """The change in units of the quantity's typical deviation (the catalogue's)."""
+        return abs(self.change) / BY_NAME[self.quantity].typical
+
+
+def changes(before: dict[str, np.ndarray], after: dict[str, np.ndarray]) -> list[Change]:
+    """Every catalogue quantity that moved by more than its typical deviation somewhere on the
+    grid, from ``before`` to ``after`` (the same grid's values), most moved first (in
+    typicals).  A quantity finite at a point in only one of them has moved without measure
+    there, and is left to the tables."""
+    out = []
+    for name in BY_NAME:
+        if name not in before or name not in after:
+            continue
+        a, b = np.asarray(before[name], float), np.asarray(after[name], float)
+        both = np.isfinite(a) & np.isfinite(b)
+        if not both.any():
+            continue
+        moved = np.where(both, np.abs(b - a), -1.0)
+        j = int(np.argmax(moved))
+        if moved[j] > BY_NAME[name].typical:
+            out.append(Change(name, j, float(a[j]), float(b[j])))
+    return sorted(out, key=lambda c: -c.typicals)

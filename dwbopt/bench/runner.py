@@ -398,7 +398,8 @@ def bench_multistart(n_starts: int, seed: int = 0) -> dict:
     for start in starts:
         x0 = tr.x0.copy()
         x0[:tr.n_free] = start
-        result = solve_transcription(dataclasses.replace(tr, x0=x0), solver)
+        # As a study's worker solves: no re-solves to confirm what binds.
+        result = solve_transcription(dataclasses.replace(tr, x0=x0), solver, confirm=False)
         objectives.append(result.objective)
         converged += result.success
     seconds = time.perf_counter() - t0

@@ -36,7 +36,8 @@ from .yamlio import Document, load_yaml
 
 TOP_REQUIRED = ("name", "design", "grid")
 TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description",
-                "normalise", "vehicle", "conventions", "pareto", "tolerances", "robust")
+                "normalise", "vehicle", "conventions", "pareto", "tolerances", "robust",
+                "minimise_movement")
 MAX_GRID = 5000
 
 
@@ -192,6 +193,17 @@ def _target(doc: Document, keypath: tuple, value: object):
     return schema.number(doc, keypath, value)
 
 
+#: ``minimise_movement: true``: a weight small enough to leave every target as good as it was.
+MOVEMENT_WEIGHT = 1e-4
+
+
+def _movement(doc: Document, value: object) -> float:
+    """``minimise_movement``: true (:data:`MOVEMENT_WEIGHT`), false, or a weight ≥ 0."""
+    if isinstance(value, bool):
+        return MOVEMENT_WEIGHT if value else 0.0
+    return schema.number(doc, ("minimise_movement",), value)
+
+
 def _pareto(doc: Document, block: object) -> Pareto:
     """``pareto: {between: [A, B], points: N, show: [{layout: FILE} | {solution_of: FILE}, ...]}``
     (each show item with an optional ``label``)."""
@@ -333,7 +345,8 @@ def _read_problem(path: Path) -> Problem:
         return Problem(name, start, tuple(free), Grid(strokes, racks, rolls=rolls), tuple(targets),
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
                        str(data.get("description", "")), str(path), normalise, pareto,
-                       tolerances, str(data.get("robust", "worst_case")))
+                       tolerances, str(data.get("robust", "worst_case")),
+                       _movement(doc, data.get("minimise_movement", False)))
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None

@@ -8,6 +8,7 @@ point, the NLP's last iterate — :attr:`Solution.values_source` names which.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -23,8 +24,8 @@ from ..model.kinematics import ROCKER_STATES
 from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
-from .ipopt import STATUS_TEXT, SUCCESS, make_solver
-from .limits import Limit, limit, objective_scale, ranked
+from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
+from .limits import Limit, limit, limit_size, objective_scale, ranked
 from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import ROD_ROW, ROW, Transcription
@@ -117,10 +118,11 @@ def solve(problem: Problem, compile: bool = False) -> Solution:
 
 def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                         progress: Callable[[int, float, float], None] | None = None,
-                        elastic: bool = True) -> Solution:
+                        elastic: bool = True, confirm: bool = True) -> Solution:
     """Solve an NLP already built (``solver`` may be reused across solves of ``tr``);
     ``progress`` is told every iteration when the solver is built here; ``elastic``: look for
-    the closest layout when no layout is feasible (a multistart does not)."""
+    the closest layout when no layout is feasible (a multistart does not); ``confirm``: check
+    each active limit by a re-solve with it relaxed (:func:`confirmed`)."""
     wall0 = time.perf_counter()
     solver = solver or make_solver(tr, progress=progress)
     t0 = time.perf_counter()
@@ -167,7 +169,7 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                       start_objective=tr.objective(tr.x0))
     states = reanalysis.q if not reanalysis.failures else tr.split(x)[1]
     result.constraint_rows = row_values(problem, params, states, result.values)
-    result.limits = limits(result)
+    result.limits = confirmed(result, solver, limits(result)) if confirm else limits(result)
     result.binding = binding(result, g)
     if elastic and not result.success and status in INFEASIBLE and problem.constraints:
         result.elastic = solve_elastic(tr)
@@ -189,6 +191,60 @@ def limits(solution: Solution) -> list[Limit]:
         unit = BY_NAME[r.side.quantity].unit_text
         out.append(limit(tr.rows[first + k].label, "constraint", r.value, r.side.lower,
                          r.side.upper, solution.lam_g[first + k], f, unit))
+    return out
+
+
+#: A limit the rule calls active is relaxed by this share of its size and the problem solved
+#: again from the solution, beside a solve from there with nothing relaxed (IPOPT may make a
+#: little more progress from its own answer): the limit binds only if the relaxed objective is
+#: lower by at least a quarter of what its price promises and by more than the solver's reach
+#: (:func:`confirm_noise`).
+RELAX = 1e-3
+
+
+def confirm_noise(solution: Solution) -> float:
+    """How far two re-solves of one problem may end apart in objective with nothing changed:
+    1e-8 of F, or ten times IPOPT's ``tol`` (an under-determined design's re-solves end at
+    different points of a nearly flat valley)."""
+    tol = float(solution.problem.solver.get("tol", DEFAULT_OPTIONS["tol"]))
+    return max(1e-8 * objective_scale(solution.objective, solution.start_objective), 10 * tol)
+
+
+def confirmed(solution: Solution, solver: ca.Function, found: list[Limit]) -> list[Limit]:
+    """The limits ``found`` by the rule, each active one checked by a re-solve with it relaxed
+    (see :data:`RELAX`): where several limits share one multiplier (a degenerate optimum), the
+    rule's multiplier test can call a limit active that, relaxed, buys nothing."""
+    tr, problem = solution.transcription, solution.problem
+    if not solution.success or not any(lim.state == "active" for lim in found):
+        return found
+    nf = len(problem.free)
+    first = tr.blocks["constraints.0"].start if problem.constraints else 0
+    noise = confirm_noise(solution)
+    bounds = {"lbx": tr.lbx, "ubx": tr.ubx, "lbg": tr.lbg, "ubg": tr.ubg}
+
+    def resolved(relaxed: dict[str, np.ndarray]) -> float | None:
+        with interrupts.deferred():
+            again = solver(x0=solution.x, **relaxed, **({"p": tr.p0} if tr.p0 is not None else {}))
+        return float(again["f"]) if solver.stats().get("return_status") in SUCCESS else None
+
+    unrelaxed = resolved(bounds)
+    if unrelaxed is None:
+        return found
+    out = []
+    for k, lim in enumerate(found):
+        if lim.state != "active":
+            out.append(lim)
+            continue
+        lower, upper = ((problem.free[k].lower, problem.free[k].upper) if k < nf
+                        else (tr.lbg[first + k - nf], tr.ubg[first + k - nf]))
+        delta = RELAX * limit_size(lim.kind, lower, upper)
+        key, i = ("x", k) if k < nf else ("g", first + k - nf)
+        side = f"lb{key}" if lim.side == "min" else f"ub{key}"
+        relaxed = {**bounds, side: bounds[side].copy()}
+        relaxed[side][i] += -delta if lim.side == "min" else delta
+        f = resolved(relaxed)
+        binds = f is not None and unrelaxed - f > max(0.25 * lim.price * delta, noise)
+        out.append(lim if binds else dataclasses.replace(lim, side="", state="met"))
     return out
 
 

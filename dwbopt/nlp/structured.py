@@ -38,6 +38,7 @@ from .transcription import (
     grid_values_function,
     loops,
     mirror_signs,
+    movement_term,
     n_variables,
     row_layout,
     start_and_bounds,
@@ -269,6 +270,13 @@ def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> T
         hqq_r.append(q_cols[iu].T.ravel())
         hqq_c.append(q_cols[ju].T.ravel())
 
+    x0, lbx, ubx = start_and_bounds(problem)
+    p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
+    if problem.minimise_movement:   # a term of the free coordinates alone
+        start = float(ca.Function("start_objective", [x, p], [f_total])(x0, p0))
+        term, gradient, hessian = movement_term(problem, pf, start)
+        f_total, grad_p, hpp = f_total + term, grad_p + gradient, hpp + lam_f * hessian
+
     order = np.argsort(np.concatenate(g_rows), kind="stable")
     g = ca.vertcat(*g_parts)[order.tolist()]
     grad_q_order = np.argsort(np.concatenate(grad_q_at) - nf, kind="stable")
@@ -296,8 +304,6 @@ def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> T
         "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [hess],
                                 ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
     }
-    x0, lbx, ubx = start_and_bounds(problem)
-    p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
     values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, {"x": x, "p": p, "f": f_total, "g": g}, x0, lbx, ubx, layout.lbg,
                          layout.ubg, layout.rows, layout.blocks,

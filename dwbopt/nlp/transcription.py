@@ -339,6 +339,18 @@ def row_layout(problem: Problem) -> RowLayout:
     return RowLayout(rows, blocks, np.array(lbg), np.array(ubg), constrained)
 
 
+def movement_term(problem: Problem, pf: ca.MX, start_objective: float) -> tuple[ca.MX, ca.MX, ca.DM]:
+    """``minimise_movement``'s share of the objective at free coordinates ``pf``, its gradient
+    and its (constant, diagonal) Hessian: w·F0/n · Σ ((pf − pf0)/width)², F0 the start's
+    objective (1 without one), so that among equally good layouts the one nearest the start,
+    each coordinate measured against its box, wins."""
+    width = np.array([max(f.upper - f.lower, 1e-9) for f in problem.free])
+    scale = start_objective if start_objective > 0 else 1.0
+    c = problem.minimise_movement * scale / len(problem.free)
+    move = (pf - ca.DM(problem.start_values())) / ca.DM(width)
+    return c * ca.sumsqr(move), 2 * c * move / ca.DM(width), ca.diag(ca.DM(2 * c / width**2))
+
+
 def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None) -> Transcription:
     """The NLP of ``problem`` built whole, for CasADi to expand and differentiate: the
     baseline of the structured construction (:func:`dwbopt.nlp.structured.transcribe`), kept
@@ -392,6 +404,9 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
         terms[side] += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
 
     x0, lbx, ubx = start_and_bounds(problem)
+    if problem.minimise_movement:
+        start = float(ca.Function("start_objective", [x], [terms["main"]])(x0))
+        terms["main"] += movement_term(problem, x[:n_free], start)[0]
     lbg, ubg, rows, blocks = layout.lbg, layout.ubg, layout.rows, layout.blocks
     if between is not None:
         g_parts.append(terms["epsilon"])

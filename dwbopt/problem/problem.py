@@ -251,6 +251,10 @@ class Problem:
     #: With tolerances, every hard constraint holds at its linear tolerance stack (``robust``).
     tolerances: Tolerances | None = None
     robust: str = "worst_case"
+    #: Among equally good layouts, the one nearest the start: the objective gains
+    #: ``minimise_movement × (the start's objective, or 1 without one) × the mean over the free
+    #: coordinates of (move / box width)²`` (:func:`dwbopt.nlp.transcription.movement_term`).
+    minimise_movement: float = 0.0
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
@@ -262,6 +266,9 @@ class Problem:
             object.__setattr__(self, "start", self.start.with_coordinates(starts))
         if self.normalise not in NORMALISE:
             raise ProblemError(("normalise",), f"'{self.normalise}' is not one of {', '.join(NORMALISE)}")
+        if not (np.isfinite(self.minimise_movement) and self.minimise_movement >= 0):
+            raise ProblemError(("minimise_movement",), f"{self.minimise_movement:g} is not a weight "
+                               "(a number ≥ 0, or true for 1e-4)")
         object.__setattr__(self, "solver", MappingProxyType(dict(self.solver)))
         object.__setattr__(self, "fixed", MappingProxyType(dict(self.fixed)))
         self._check_start()

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..analysis.analyze import Analysis, steering_racks, steering_sweep
 from ..analysis.axle import analyze_at, analyze_with_axle, steer_axle
+from ..analysis.compare import changes
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME, ROLL_AXLE_QUANTITIES
 from ..io import tables
 from ..io.layout_file import layout_yaml
@@ -103,6 +104,7 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
 
     if problem.constraints:
         doc.section("Hard constraints").blocks += _constraints(solution, start_values)
+    _changes_section(doc, solution, start_values)
     if robustness is not None:
         _robust_section(doc, solution, robustness)
 
@@ -123,6 +125,31 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
         binds.blocks.append(Paragraph("Nothing: no free coordinate at a bound, no hard constraint "
                                       "active."))
     return doc
+
+
+def _changes_section(doc: Document, solution: Solution, start_values: dict[str, np.ndarray]) -> None:
+    problem = solution.problem
+    asked = {t.quantity: "target" for t in problem.targets} | {
+        c.quantity: "constraint" for c in problem.constraints}
+    moved = changes(start_values, solution.values)
+    section = doc.section("What else changed")
+    section.blocks.append(Paragraph(
+        "Every quantity of the catalogue that moved by more than its typical deviation (0.1 deg "
+        "of toe or camber, 1 mm of trail, 5 mm of roll-centre height, ...) from the start to the "
+        "solution, targeted or not, at the grid point where it moved most, most moved first "
+        "(in typical deviations)."))
+    if not moved:
+        section.blocks.append(Paragraph("Nothing moved that far."))
+        return
+    table = Table([Column("quantity"), Column("asked for"), Column("grid point"),
+                   Column("start", numeric=True), Column("solution", numeric=True),
+                   Column("change", numeric=True), Column("× typical", numeric=True)])
+    for c in moved:
+        u = _unit(c.quantity)
+        table.add(c.quantity, asked.get(c.quantity, "—"), problem.grid.short_label(c.point),
+                  f"{c.before:.4g} {u}".strip(), f"{c.after:.4g} {u}".strip(),
+                  f"{c.change:+.4g} {u}".strip(), f"{c.typicals:.1f}")
+    section.blocks.append(table)
 
 
 def _constraints(solution: Solution, start_values: dict[str, np.ndarray]) -> list:

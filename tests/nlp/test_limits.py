@@ -100,3 +100,47 @@ def test_a_small_objective_does_not_make_a_distant_limit_active():
     objective of 1e-3, was called active by an absolute multiplier test."""
     assert classify(0.302, -0.35, 0.35, 1e-5, 1e-3, 1.0) == ("met", "")
     assert objective_scale(0.0, 0.5) == pytest.approx(5e-7)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["mori2014_offset_redesign.yaml", "upper_arm_trail_rc.yaml",
+                                  "mori2014_robust.yaml", "fs_front_axle_design.yaml",
+                                  "fs_pushrod_design.yaml"])
+def test_what_binds_agrees_with_a_re_solve_at_every_limit(name):
+    """Every limit of a shipped problem relaxed in turn (by another amount than the product's
+    own check): the objective falls, by about its price, for each one listed as active, and
+    stays for every other."""
+    from dwbopt.io.examples import example
+    from dwbopt.io.problem_file import read_problem
+    from dwbopt.nlp.ipopt import make_solver
+    from dwbopt.nlp.limits import limit_size
+    from dwbopt.nlp.solution import confirm_noise, solve_transcription
+    from dwbopt.nlp.structured import transcribe
+
+    problem = read_problem(example(name))
+    tr = transcribe(problem)
+    solver = make_solver(tr, monitor=False)
+    solved = solve_transcription(tr, solver, elastic=False)
+    assert solved.verified
+    nf, first = len(problem.free), tr.blocks["constraints.0"].start if problem.constraints else 0
+    noise = confirm_noise(solved)
+    listed = 0
+    bounds = {"lbx": tr.lbx, "ubx": tr.ubx, "lbg": tr.lbg, "ubg": tr.ubg}
+    unrelaxed = float(solver(x0=solved.x, p=tr.p0, **bounds)["f"])   # the same path, nothing relaxed
+    for k, lim in enumerate(solved.limits):
+        lo, hi = ((problem.free[k].lower, problem.free[k].upper) if k < nf
+                  else (tr.lbg[first + k - nf], tr.ubg[first + k - nf]))
+        delta = 2e-3 * limit_size(lim.kind, lo, hi)
+        relaxed = {k: v.copy() for k, v in bounds.items()}
+        key, i = ("x", k) if k < nf else ("g", first + k - nf)
+        relaxed[f"lb{key}"][i] -= delta     # both sides: whichever is near
+        relaxed[f"ub{key}"][i] += delta
+        again = solver(x0=solved.x, p=tr.p0, **relaxed)
+        assert solver.stats()["return_status"] == "Solve_Succeeded", lim.label
+        fall = unrelaxed - float(again["f"])
+        if lim.state == "active":
+            listed += 1
+            assert fall > noise and 0.25 * lim.price * delta < fall < 1.5 * lim.price * delta, lim
+        else:
+            assert abs(fall) <= noise, (lim, fall)
+    assert listed >= 1
