@@ -14,7 +14,7 @@ from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POIN
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..problem.grid import Grid
-from .functions import mapped, state_function, upright_function
+from .functions import mapped, part_outputs, state_function, upright_function
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -29,6 +29,7 @@ class Failure:
     rack: float
     reason: str
     roll: float | None = None
+    part: str | None = None     # an optional part alone (its columns blank), not the state
 
     def describe(self) -> str:
         if self.roll is not None:
@@ -37,7 +38,8 @@ class Failure:
             where = f"wheel stroke {self.wheel_stroke:g} mm"
         else:
             where = f"lower-arm angle {self.lower_arm_angle:g} deg"
-        return f"{where}, rack {self.rack:g} mm: {self.reason}"
+        blank = f" (its {self.part.replace('_', '-')} columns left blank)" if self.part else ""
+        return f"{where}, rack {self.rack:g} mm: {self.reason}{blank}"
 
 
 @dataclass
@@ -50,6 +52,8 @@ class Analysis:
     rack: np.ndarray
     failures: list[Failure] = field(default_factory=list)
     assembled: np.ndarray | None = None   # which requested states assembled (in request order)
+    #: States kept whose rocker or drop link alone cannot close: that part's columns are NaN.
+    part_failures: list[Failure] = field(default_factory=list)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.values[name]
@@ -190,23 +194,23 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
                                      None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                      float(rack[i]), reason)
     values = evaluate(params, q[:, ok], rack[ok], quantities)
-    # The rocker's and the drop link's loops, where the layout has them: closed form too.
-    open_link = np.zeros(int(ok.sum()), dtype=bool)
+    # The rocker's and the drop link's loops, where the layout has them (closed form too): a
+    # part that cannot close blanks its own columns at that state, and the state stays.
+    parts: list[Failure] = []
     for group, key in LOOP_REACHES.items():
         if layout.has(group):
-            reach = np.abs(values[key]) > 1
-            for k in np.flatnonzero(reach & ~open_link):
+            open_link = np.abs(values[key]) > 1
+            for k in np.flatnonzero(open_link):
                 i = int(np.flatnonzero(ok)[k])
-                failed[i] = Failure(None if strokes is None else float(strokes[i]),
-                                    None if arm_angles_deg is None else float(arm_angles_deg[i]),
-                                    float(rack[i]), LINK_FAILURES[group])
-            open_link |= reach
-    if open_link.any():
-        ok[np.flatnonzero(ok)[open_link]] = False
-        values = {k: v[~open_link] for k, v in values.items()}
+                parts.append(Failure(None if strokes is None else float(strokes[i]),
+                                     None if arm_angles_deg is None else float(arm_angles_deg[i]),
+                                     float(rack[i]), LINK_FAILURES[group], part=group))
+            if open_link.any():
+                for name in part_outputs(quantities, group):
+                    values[name] = np.where(open_link, np.nan, values[name])
     failures = [failed[i] for i in sorted(failed)]      # in state order, as ``ok``
     _drop_absent(layout, values)
-    return Analysis(layout, values, q[:, ok], rack[ok], failures, ok)
+    return Analysis(layout, values, q[:, ok], rack[ok], failures, ok, parts)
 
 
 def analyze(layout: Layout, grid: Grid, quantities: tuple[str, ...] | None = None) -> Analysis:
@@ -223,7 +227,8 @@ def analyze(layout: Layout, grid: Grid, quantities: tuple[str, ...] | None = Non
     values = {k: np.concatenate([v, rolls.values[k]]) for k, v in block.values.items()}
     return Analysis(layout, values, np.hstack([block.q, rolls.q]),
                     np.concatenate([block.rack, rolls.rack]), block.failures + rolls.failures,
-                    np.concatenate([block.assembled, rolls.assembled]))
+                    np.concatenate([block.assembled, rolls.assembled]),
+                    block.part_failures + rolls.part_failures)
 
 
 ROLL_TOL = 1e-10      # deg: the roll each wheel's stroke is solved to
@@ -322,6 +327,48 @@ def design_values(layout: Layout) -> dict[str, float]:
     a = analyze(layout, Grid([0.0], [0.0]))
     require_assembled(a)
     return {k: float(v[0]) for k, v in a.values.items()}
+
+
+#: A lever arm shorter than this (a point's distance from the axis it turns about) is a part
+#: near dead centre: it assembles, but its ratios run away with the smallest movement.
+MIN_LEVER_MM = 5.0
+#: The damper's motion ratio (its travel per wheel travel) a real corner keeps within.
+MOTION_RATIO_BOUNDS = (0.2, 3.0)
+
+
+def _arm(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """The distance of ``point`` from the line through ``a`` and ``b``."""
+    axis = (b - a) / np.linalg.norm(b - a)
+    offset = point - a
+    return float(np.linalg.norm(offset - np.dot(offset, axis) * axis))
+
+
+def design_warnings(layout: Layout, design: dict[str, float]) -> list[str]:
+    """Parts that assemble but are near singular at the design position (``design``: its
+    values, :func:`design_values`): a lever within :data:`MIN_LEVER_MM` of its axis, a motion
+    ratio outside :data:`MOTION_RATIO_BOUNDS`, or a part that cannot assemble there at all."""
+    hp, out = layout.hardpoints, []
+    levers = []
+    if layout.has("rocker"):
+        levers.append(("rod_inboard", "rocker_axis_a", "rocker_axis_b", "the rocker"))
+        if layout.has("anti_roll_bar") and layout.actuation.droplink_on == "rocker":
+            levers.append(("droplink_end", "rocker_axis_a", "rocker_axis_b", "the rocker"))
+    if layout.has("anti_roll_bar"):
+        levers.append(("arb_lever", "arb_axis_a", "arb_axis_b", "the anti-roll bar"))
+    for point, a, b, part in levers:
+        arm = _arm(hp[point], hp[a], hp[b])
+        if arm < MIN_LEVER_MM:
+            out.append(f"{point} is {arm:.3g} mm from the axis of {part} ({a}–{b}): a lever "
+                       f"shorter than {MIN_LEVER_MM:g} mm is near dead centre")
+    for group, key in LOOP_REACHES.items():
+        if layout.has(group) and not abs(design.get(key, 0.0)) <= 1:   # NaN: blanked, open
+            out.append(f"{LINK_FAILURES[group]}: at the design position")
+    ratio = design.get("motion_ratio")
+    lo, hi = MOTION_RATIO_BOUNDS
+    if ratio is not None and np.isfinite(ratio) and not lo <= abs(ratio) <= hi:
+        out.append(f"motion_ratio is {ratio:.4g} at the design position, outside {lo:g}–{hi:g}: "
+                   "a damper this far from the wheel's travel is a part near a singular position")
+    return out
 
 
 def steer_at_zero_arm_angle(layout: Layout, racks: list[float]) -> dict[float, float]:

@@ -19,7 +19,12 @@ import casadi as ca
 import numpy as np
 
 from ..characteristics.axle import AXLE_INPUTS, AXLE_PARAMETERS, axle_exprs
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIES, available_axle
+from ..characteristics.catalogue import (
+    AXLE_QUANTITY_NAMES,
+    EVERY_STATE_AXLE_QUANTITIES,
+    ROLL_AXLE_QUANTITIES,
+    available_axle,
+)
 from ..model.axle import Axle, axle_of
 from ..model.layout import Layout
 from ..problem.grid import Grid
@@ -30,10 +35,13 @@ from .analyze import Analysis, Failure, analyze, analyze_points, analyze_rolls
 def axle_function() -> ca.Function:
     """(inputs of :data:`AXLE_INPUTS`, the :data:`AXLE_PARAMETERS`) → the axle quantities in
     catalogue order."""
-    inputs = [ca.SX.sym(name) for name in AXLE_INPUTS]
-    params = [ca.SX.sym(name) for name in AXLE_PARAMETERS]
-    exprs = axle_exprs(*inputs, *params)
-    return ca.Function("axle", [ca.vertcat(*inputs), ca.vertcat(*params)],
+    left = {name: ca.SX.sym(f"{name}_left") for name in AXLE_INPUTS}
+    right = {name: ca.SX.sym(f"{name}_right") for name in AXLE_INPUTS}
+    rack = ca.SX.sym("rack")
+    params = {name: ca.SX.sym(name) for name in AXLE_PARAMETERS}
+    exprs = axle_exprs(left, right, rack, params)
+    inputs = ca.vertcat(*left.values(), *right.values(), rack)
+    return ca.Function("axle", [inputs, ca.vertcat(*params.values())],
                        [ca.vertcat(*[exprs[n] for n in AXLE_QUANTITY_NAMES])])
 
 
@@ -63,9 +71,8 @@ def axle_values(axle: Axle, left: dict[str, np.ndarray], right: dict[str, np.nda
                 rack: np.ndarray) -> dict[str, np.ndarray]:
     """The axle quantities from both wheels' values at the same states."""
     zero = np.zeros(len(rack))
-    inputs = np.vstack([left["heading_angle"], right["heading_angle"], left["heading_rate"],
-                        right["heading_rate"], rack, left.get("arb_lever_angle", zero),
-                        right.get("arb_lever_angle", zero)])
+    inputs = np.vstack([side.get(name, zero) for side in (left, right) for name in AXLE_INPUTS]
+                       + [rack])
     n = inputs.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in available_axle(axle.left)}
@@ -117,8 +124,9 @@ def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.nd
     axle, other = _axle_and_other(layout)
     theirs = analyze_points(other, racks, strokes=strokes)
     failures = mine.failures + [_opposite(f) for f in theirs.failures]
+    parts = mine.part_failures + [_opposite(f) for f in theirs.part_failures]
     if failures:
-        return Analysis(layout, mine.values, mine.q, mine.rack, failures, mine.assembled)
+        return Analysis(layout, mine.values, mine.q, mine.rack, failures, mine.assembled, parts)
     n = len(racks)
     side = {layout.side: {k: v[:n] for k, v in mine.values.items()}, other.side: theirs.values}
     values = {name: np.concatenate([v, np.full(size - n, np.nan)])
@@ -126,7 +134,7 @@ def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.nd
     for name in ROLL_AXLE_QUANTITIES:       # of body roll: not at stroke × rack points
         if name in values:
             values[name][:n] = np.nan
-    return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled)
+    return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled, parts)
 
 
 def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
@@ -138,7 +146,8 @@ def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
         return None, [_opposite(f) for f in theirs.failures]
     side = {layout.side: mine, other.side: theirs.values}
     values = axle_values(axle, side["left"], side["right"], np.zeros(len(rolls)))
-    return {name: values[name] for name in ROLL_AXLE_QUANTITIES if name in values}, []
+    return {name: values[name] for name in ROLL_AXLE_QUANTITIES + EVERY_STATE_AXLE_QUANTITIES
+            if name in values}, []
 
 
 def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
@@ -154,7 +163,8 @@ def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
         return result
     rolled, failures = _in_roll(layout, {k: v[n:] for k, v in result.values.items()}, grid.rolls)
     if failures:
-        return Analysis(layout, result.values, result.q, result.rack, failures, result.assembled)
+        return Analysis(layout, result.values, result.q, result.rack, failures, result.assembled,
+                        result.part_failures)
     for name, v in rolled.items():
         result.values[name][n:] = v
     return result
@@ -176,7 +186,7 @@ def analyze_at(layout: Layout, grid: Grid, indices: np.ndarray, axle: bool = Fal
             return mine
         rolled, failures = _in_roll(layout, mine.values, grid.point_rolls[rolls])
         return Analysis(layout, mine.values | (rolled or {}), mine.q, mine.rack, failures,
-                        mine.assembled)
+                        mine.assembled, mine.part_failures)
     racks, strokes = grid.point_racks[block], grid.point_strokes[block]
     mine = analyze_points(layout, racks, strokes=strokes, quantities=None if axle else quantities)
     return _with_axle(layout, mine, racks, strokes, len(block)) if axle else mine
@@ -220,24 +230,16 @@ def roll_axle(axle: Axle, roll_deg: np.ndarray) -> AxleRoll:
         failures = [f"body roll {-f.roll:g} deg, left wheel: {f.reason}" for f in left.failures]
         failures += [f"body roll {f.roll:g} deg, right wheel: {f.reason}" for f in right.failures]
         return AxleRoll(axle, {c: np.zeros(0) for c in ROLL_COLUMNS}, failures)
-    # The roll centre: solve n_L·P = n_L·R_L and n_R·P = n_R·R_R, n the path direction.
-    n_l = np.stack([left["contact_x_rate"], left["contact_z_rate"]], axis=1)
-    n_r = np.stack([right["contact_x_rate"], right["contact_z_rate"]], axis=1)
-    r_l = np.stack([left["contact_point_x"], left["contact_point_z"]], axis=1)
-    r_r = np.stack([right["contact_point_x"], right["contact_point_z"]], axis=1)
-    matrix = np.stack([n_l, n_r], axis=1)
-    rhs = np.stack([np.sum(n_l * r_l, 1), np.sum(n_r * r_r, 1)], axis=1)
-    centre = np.linalg.solve(matrix, rhs[..., None])[..., 0]
-    z_g = heights[0]
-    t = np.radians(phi)
-    height = centre[:, 0] * np.sin(t) + (centre[:, 1] - z_g) * np.cos(t)
+    # The roll centre: the axle quantities' (the same expressions a design targets).
+    axle_of_roll = axle_values(axle, left.values, right.values, np.zeros(len(phi)))
     outer = phi >= 0
     values = {
         "roll": phi, "stroke_left": left["wheel_stroke"], "stroke_right": right["wheel_stroke"],
         "ground_camber_left": left["roll_ground_camber"],
         "ground_camber_right": right["roll_ground_camber"],
         "steer_angle_left": left["heading_angle"], "steer_angle_right": right["heading_angle"],
-        "roll_centre_x": centre[:, 0], "roll_centre_height": height,
+        "roll_centre_x": axle_of_roll["axle_roll_centre_x"],
+        "roll_centre_height": axle_of_roll["axle_roll_centre_height"],
         "roll_camber": np.where(outer, right["roll_camber"], left["roll_camber"]),
         "roll_steer": np.where(outer, right["roll_steer"], left["roll_steer"]),
     }

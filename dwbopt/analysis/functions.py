@@ -12,6 +12,7 @@ import casadi as ca
 
 from ..characteristics import corner as ch
 from ..model import kinematics as km
+from ..model.parameters import CORNER, OPTIONAL_GROUPS
 
 
 @lru_cache(maxsize=1)
@@ -78,6 +79,18 @@ def state_function(quantities: tuple[str, ...] | None = None) -> tuple[tuple[str
     the groups they need) and the rocker's and drop link's loops and the rocker's angle, which
     every analysed state needs (an empty tuple: those alone)."""
     return _characteristics() if quantities is None else _some(tuple(quantities))
+
+
+@lru_cache(maxsize=64)
+def part_outputs(quantities: tuple[str, ...] | None, group: str) -> tuple[str, ...]:
+    """The outputs of :func:`state_function` of ``quantities`` that depend on the points of the
+    optional ``group`` (the rocker, the anti-roll bar; by the structure of their expressions):
+    what a state loses when that part alone cannot assemble."""
+    names, f = state_function(quantities)
+    columns = {CORNER.field(point).offset + i for point in OPTIONAL_GROUPS[group] for i in range(3)}
+    rows, cols = f.jac_sparsity(0, 0).get_triplet()
+    hit = {r for r, c in zip(rows, cols, strict=True) if c in columns}
+    return tuple(name for r, name in enumerate(names) if r in hit)
 
 
 @lru_cache(maxsize=64)

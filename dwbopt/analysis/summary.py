@@ -3,7 +3,7 @@ position, the steering sweep and the upright, and with vehicle data or rolls, th
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,6 +15,7 @@ from .analyze import (
     Analysis,
     analyze,
     design_values,
+    design_warnings,
     steer_at_zero_arm_angle,
     steering_sweep,
     upright_table,
@@ -35,6 +36,7 @@ class LayoutAnalysis:
     upright: dict[str, float]
     axle: AxleSteering | None = None    # over the sweep's racks, with a vehicle block
     roll: AxleRoll | None = None        # when rolls are asked for
+    warnings: list[str] = field(default_factory=list)   # parts near singular at design
 
 
 def analyze_layout(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) -> LayoutAnalysis:
@@ -45,7 +47,9 @@ def analyze_layout(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) 
     sweep = steering_sweep(layout, racks, grid.by == "lower_arm_angle")
     axle = axle_of(layout)
     has_vehicle = layout.vehicle != Vehicle()
-    return LayoutAnalysis(layout, grid, analyze(layout, grid), design_values(layout),
+    design = design_values(layout)
+    return LayoutAnalysis(layout, grid, analyze(layout, grid), design,
                           steer_at_zero_arm_angle(layout, racks), sweep, upright_table(layout),
                           steer_axle(axle, sweep.rack) if has_vehicle else None,
-                          roll_axle(axle, rolls) if rolls is not None else None)
+                          roll_axle(axle, rolls) if rolls is not None else None,
+                          design_warnings(layout, design))

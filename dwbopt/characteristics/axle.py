@@ -18,6 +18,14 @@ turn has both positive).
 * arb_twist = ψ_left − (a_left·a_right)·ψ_right (deg), the anti-roll bar levers' angles about
   their axes a: the bar's twist.  At equal strokes (heave) it is zero; it is asked for at roll
   points, where the opposite wheel is at the opposite roll.
+* axle_roll_centre_x, axle_roll_centre_height: the axle's kinematic roll centre P, where the two
+  wheels' front-view lines through their contact points R normal to their paths meet
+  (n_L·P = n_L·R_L, n_R·P = n_R·R_R, n = (dX_R/ds, dZ_R/ds)): its X in the body frame, and its
+  height above the ground line through both contact points (in body roll, the rolled ground).
+  In heave (equal strokes) it is the corner's kinematic roll centre on the centreline; in
+  roll it moves sideways.
+* wheel_stroke_left/right, ground_camber_left/right: each wheel's stroke and its camber to the
+  rolled ground (the columns of ``dwbopt analyze --roll``'s table).
 """
 
 from __future__ import annotations
@@ -29,21 +37,26 @@ DEG = 180.0 / ca.pi
 #: Below this mean steer angle (deg) Ackermann and the turning radius are undefined.
 STRAIGHT_AHEAD_DEG = 0.5
 
-AXLE_INPUTS = ("heading_left", "heading_right", "heading_rate_left", "heading_rate_right", "rack",
-               "lever_left", "lever_right")
+#: Each wheel's characteristics the axle quantities are made of (one state of both wheels).
+AXLE_INPUTS = ("heading_angle", "heading_rate", "arb_lever_angle", "contact_point_x",
+               "contact_point_z", "contact_x_rate", "contact_z_rate", "wheel_stroke",
+               "roll_ground_camber")
 AXLE_PARAMETERS = ("track", "wheelbase", "rack_travel_per_revolution", "ackermann_mean_steer",
                    "turning_radius_axle_centre", "bar_axes")
 
 
-def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate_right: ca.SX,
-               rack: ca.SX, lever_left: ca.SX, lever_right: ca.SX, track: ca.SX, wheelbase: ca.SX,
-               travel: ca.SX, mean_steer: ca.SX = 0, axle_centre: ca.SX = 0,
-               bar_axes: ca.SX = -1) -> dict[str, ca.SX]:
-    """The axle quantities (degrees, mm) from the two wheels' heading angles (deg) and their
-    rates per mm of rack (deg/mm), and their anti-roll bar levers' angles (deg); ``mean_steer``
-    and ``axle_centre`` (0/1) choose Lotus' definitions of Ackermann and the turning radius;
-    ``bar_axes`` is the dot product of the two corners' bar axes (−1 for one bar described
-    from each side as the mirror image of the other)."""
+def axle_exprs(left: dict, right: dict, rack: ca.SX, parameters: dict) -> dict[str, ca.SX]:
+    """The axle quantities (degrees, mm) from the two wheels' :data:`AXLE_INPUTS` (``left``,
+    ``right``: name → value, heading angles in deg and their rates per mm of rack, the levers'
+    angles in deg) and the :data:`AXLE_PARAMETERS`: ``ackermann_mean_steer`` and
+    ``turning_radius_axle_centre`` (0/1) choose Lotus' definitions of Ackermann and the turning
+    radius; ``bar_axes`` is the dot product of the two corners' bar axes (−1 for one bar
+    described from each side as the mirror image of the other)."""
+    heading_left, heading_right = left["heading_angle"], right["heading_angle"]
+    rate_left, rate_right = left["heading_rate"], right["heading_rate"]
+    wheelbase, track = parameters["wheelbase"], parameters["track"]
+    travel = parameters["rack_travel_per_revolution"]
+    mean_steer, axle_centre = parameters["ackermann_mean_steer"], parameters["turning_radius_axle_centre"]
     mean = (heading_left + heading_right) / 2
     left_turn = mean >= 0
     inner = ca.if_else(left_turn, heading_left, -heading_right) / DEG
@@ -64,4 +77,23 @@ def axle_exprs(heading_left: ca.SX, heading_right: ca.SX, rate_left: ca.SX, rate
             "turning_radius": ca.if_else(turning, radius, nan),
             "steering_wheel_angle": 360.0 * rack / travel, "steering_ratio": ratio,
             # The bar's twist: the left lever's turn less the right's, about the left's axis.
-            "arb_twist": lever_left - bar_axes * lever_right}
+            "arb_twist": left["arb_lever_angle"] - parameters["bar_axes"] * right["arb_lever_angle"],
+            **_roll_centre(left, right),
+            "wheel_stroke_left": left["wheel_stroke"], "wheel_stroke_right": right["wheel_stroke"],
+            "ground_camber_left": left["roll_ground_camber"],
+            "ground_camber_right": right["roll_ground_camber"]}
+
+
+def _roll_centre(left: dict, right: dict) -> dict[str, ca.SX]:
+    """The axle's kinematic roll centre (see the module's text): the two lines by Cramer's
+    rule, its height above the ground line through both contact points."""
+    a, b = left["contact_x_rate"], left["contact_z_rate"]
+    c, d = right["contact_x_rate"], right["contact_z_rate"]
+    xl, zl = left["contact_point_x"], left["contact_point_z"]
+    xr, zr = right["contact_point_x"], right["contact_point_z"]
+    e, f = a * xl + b * zl, c * xr + d * zr
+    det = a * d - b * c
+    x, z = (e * d - b * f) / det, (a * f - e * c) / det
+    span = ca.sqrt((xl - xr) ** 2 + (zl - zr) ** 2)       # the ground line, right to left
+    return {"axle_roll_centre_x": x,
+            "axle_roll_centre_height": ((xl - xr) * (z - zl) - (zl - zr) * (x - xl)) / span}

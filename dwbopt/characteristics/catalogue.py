@@ -154,12 +154,27 @@ AXLE_QUANTITIES: tuple[Quantity, ...] = (
     Quantity("arb_twist", "deg", "anti-roll bar twist in body roll: the left lever's turn less "
              "the right's about the bar's axis (at roll points only)", "axle", 0.1, "axle",
              needs=("anti_roll_bar",)),
+    Quantity("axle_roll_centre_x", "mm", "the axle's kinematic roll centre, X in the body frame "
+             "(left positive): where both wheels' front-view lines through their contact points "
+             "normal to their paths meet; 0 in heave, it moves sideways in roll", "axle", 5, "axle"),
+    Quantity("axle_roll_centre_height", "mm", "the axle's kinematic roll centre above the "
+             "rolled ground line", "axle", 5, "axle"),
+    Quantity("wheel_stroke_left", "mm", "the left wheel's stroke", "axle", 1, "axle"),
+    Quantity("wheel_stroke_right", "mm", "the right wheel's stroke", "axle", 1, "axle"),
+    Quantity("ground_camber_left", "deg", "the left wheel's camber to the rolled ground",
+             "axle", 0.1, "axle"),
+    Quantity("ground_camber_right", "deg", "the right wheel's camber to the rolled ground",
+             "axle", 0.1, "axle"),
 )
 #: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)
 AXLE_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in AXLE_QUANTITIES)
 #: The axle quantities of body roll, asked for at roll points (the others at stroke × rack).
 ROLL_AXLE_QUANTITIES: tuple[str, ...] = ("arb_twist",)
+#: The axle quantities of both kinds of state: in heave and steering, and in body roll.
+EVERY_STATE_AXLE_QUANTITIES: tuple[str, ...] = (
+    "axle_roll_centre_x", "axle_roll_centre_height", "wheel_stroke_left", "wheel_stroke_right",
+    "ground_camber_left", "ground_camber_right")
 BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
 
 #: Moving points reported with each state (CSV columns ``<point>_x_mm`` ...).
@@ -185,7 +200,8 @@ def wrong_states(quantity: str, at_rolls: bool) -> tuple[str, str] | None:
     one of roll away from roll points, one of steering at them; None when it is right."""
     if quantity in ROLL_AXLE_QUANTITIES and not at_rolls:
         return "quantity", f"{quantity} is a quantity of the axle in body roll: select roll points"
-    if quantity in AXLE_QUANTITY_NAMES and quantity not in ROLL_AXLE_QUANTITIES and at_rolls:
+    if (quantity in AXLE_QUANTITY_NAMES and at_rolls
+            and quantity not in ROLL_AXLE_QUANTITIES + EVERY_STATE_AXLE_QUANTITIES):
         return "roll", (f"{quantity} is a quantity of the axle in steering, at stroke and rack "
                         "points, not at roll points")
     return None

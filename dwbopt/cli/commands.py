@@ -81,10 +81,13 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
         print(f"  steer angle at θ_L=0, rack {r:g} mm {s:>8.3f} deg")
     failures = result.analysis.failures
     print(f"wrote {folder}/ ({result.analysis.n} states)")
+    for warning in result.warnings:
+        print(f"dwbopt: warning: {path}: {warning}", file=sys.stderr)
     for failure in result.roll.failures if result.roll is not None else []:
         print(f"dwbopt: error: {path}: {failure}", file=sys.stderr)
     if result.roll is not None and result.roll.failures:
         return 1
+    failures += result.analysis.part_failures
     if failures:
         for f in failures[:10]:
             print(f"dwbopt: error: {path}: cannot assemble at {f.describe()}", file=sys.stderr)

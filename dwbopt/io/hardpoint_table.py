@@ -23,12 +23,17 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..errors import InputError
+from ..errors import InputError, did_you_mean
 from ..model.layout import Layout, spindle_direction
-from ..model.parameters import POINT_NAMES
+from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
 from . import schema
-from .layout_file import check_corner, inside, parse_corner
+from .layout_file import check_corner, inside, layout_dict, parse_corner, with_car
 from .yamlio import Document, load_yaml
+
+#: A table's point that is not one of the model's: the rocker's pivot, with ``rocker_axis``.
+ROCKER_PIVOT = "rocker_pivot"
+#: How far along its axis the second rocker axis point is put (any length gives one axis).
+ROCKER_AXIS_MM = 100.0
 
 FRAMES: dict[str, np.ndarray] = {
     "dwbopt": np.eye(3),
@@ -65,13 +70,20 @@ ALIASES: dict[str, str] = {
     "strut_top": "damper_body", "strut_bottom": "damper_arm",
     "arb_u_bar_axis_a": "arb_axis_a", "arb_u_bar_axis_b": "arb_axis_b",
     "droplink_u_bar": "arb_lever", "droplink_rocker": "droplink_end",
+    # A rocker as teams give it: one pivot point, and the axis direction as the key
+    # ``rocker_axis`` (see read_table).
+    "rocker_pivot": ROCKER_PIVOT, "rocker pivot": ROCKER_PIVOT, "bellcrank pivot": ROCKER_PIVOT,
+    "bell crank pivot": ROCKER_PIVOT,
 }
 #: Rows other tools write that a dwbopt corner does not use (Lotus' spring pivots, which
 #: repeat the damper's here, and its parts' centres of gravity).
 IGNORED = {"16", "17", "20", "21", "22", "23", "upper spring pivot point", "lower spring pivot point",
            "part 1 c of g", "part 2 c of g", "part 3 c of g", "part 4 c of g", "axle_outboard"}
 WHEEL_KEYS = ("static_toe", "static_camber", "tire_radius", "tire_diameter", "spindle_length")
-META_KEYS = ("name", "side", "frame", "origin", "rack_axis")
+META_KEYS = ("name", "side", "frame", "origin", "rack_axis", "rocker_axis")
+#: A layout file's blocks of the whole car, kept through a table: ``vehicle.wheelbase`` rows
+#: in CSV and XLSX, ``vehicle:`` mappings in YAML.
+CAR_BLOCKS = ("vehicle", "conventions")
 #: The actuation's settings a table carries with its points (the ``actuation:`` and
 #: ``anti_roll_bar:`` blocks' keys).
 ACTUATION_KEYS = ("actuation", "damper_on", "rod_on", "spring_rate", "droplink_on")
@@ -83,6 +95,8 @@ def _key(name: object) -> str:
 
 _ALIAS = {_key(k): v for k, v in ALIASES.items()} | {_key(n): n for n in POINT_NAMES} | {
     "wheel centre": "wheel_centre"}
+#: Every name a table may give a point (for "did you mean").
+KNOWN_NAMES = tuple(dict.fromkeys([*POINT_NAMES, "wheel_centre", ROCKER_PIVOT, *ALIASES]))
 _IGNORED = {_key(k) for k in IGNORED}
 
 
@@ -133,7 +147,9 @@ def table(layout: Layout, frame: str = "dwbopt", origin: tuple[float, float, flo
         meta["spring_rate"] = act.spring_rate
     if layout.has("anti_roll_bar"):
         meta["droplink_on"] = act.droplink_on
-    return {"meta": meta, "points": points, "wheel": wheel}
+    out = {"meta": meta, "points": points, "wheel": wheel}
+    # The car's blocks as a layout file writes them, so that an import gives them back.
+    return out | {k: v for k, v in layout_dict(layout).items() if k in CAR_BLOCKS}
 
 
 def write_table(layout: Layout, path: Path, frame: str = "dwbopt",
@@ -145,8 +161,10 @@ def write_table(layout: Layout, path: Path, frame: str = "dwbopt",
         return
     # CSV and XLSX hold the same two tables: the points, then key-value rows.
     points = [["point", "x_mm", "y_mm", "z_mm"]] + [[n, *xyz] for n, xyz in data["points"].items()]
+    flat = {**data["meta"], **data["wheel"]} | {f"{block}.{k}": v for block in CAR_BLOCKS
+                                                for k, v in data.get(block, {}).items()}
     keys = [["key", "value"]] + [[k, ",".join(map(str, v)) if isinstance(v, list) else v]
-                                 for k, v in {**data["meta"], **data["wheel"]}.items()]
+                                 for k, v in flat.items()]
     if suffix == ".csv":
         with open(path, "w", newline="", encoding="utf-8") as fh:
             csv.writer(fh).writerows(points + [[]] + keys)
@@ -166,20 +184,23 @@ def write_table(layout: Layout, path: Path, frame: str = "dwbopt",
 
 # -- import ---------------------------------------------------------------------------------
 
-def _rows(path: Path) -> tuple[list[list], list[list]]:
-    """(point rows, key-value rows) of a CSV or XLSX table."""
+def _rows(path: Path) -> tuple[list[tuple[int, list]], list[tuple[int, list]]]:
+    """(point rows, key-value rows) of a CSV or XLSX table, each with its line (CSV) or row of
+    its sheet (XLSX)."""
     if path.suffix.lower() == ".csv":
         with open(path, newline="", encoding="utf-8-sig") as fh:
-            rows = [r for r in csv.reader(fh)]
+            reader = csv.reader(fh)
+            rows = [(reader.line_num, r) for r in reader]
     else:
         from openpyxl import load_workbook
 
         book = load_workbook(path, read_only=True, data_only=True)
-        rows = [list(r) for r in book[book.sheetnames[0]].iter_rows(values_only=True)]
+        rows = [(i, list(r)) for i, r in enumerate(book[book.sheetnames[0]].iter_rows(values_only=True), 1)]
         if len(book.sheetnames) > 1:
-            rows += [[]] + [list(r) for r in book[book.sheetnames[1]].iter_rows(values_only=True)]
+            rows += [(0, [])] + [(i, list(r)) for i, r in
+                                 enumerate(book[book.sheetnames[1]].iter_rows(values_only=True), 1)]
     points, keys, part = [], [], "points"
-    for r in rows:
+    for line, r in rows:
         cells = ["" if c is None else c for c in r]
         if not any(str(c).strip() for c in cells):
             continue
@@ -190,7 +211,8 @@ def _rows(path: Path) -> tuple[list[list], list[list]]:
         if head == "key":
             part = "keys"
             continue
-        (points if part == "points" and len(cells) >= 4 and str(cells[1]).strip() else keys).append(cells)
+        wanted = points if part == "points" and len(cells) >= 4 and str(cells[1]).strip() else keys
+        wanted.append((line, cells))
     return points, keys
 
 
@@ -208,29 +230,40 @@ def _vector(where: str, key: str, text: object, expected: str) -> np.ndarray:
 
 def read_table(path: str | Path, frame: str | None = None,
                origin: tuple[float, float, float] | None = None) -> Layout:
-    """A corner from a hardpoint table; ``frame`` and ``origin`` override the table's own."""
+    """A corner from a hardpoint table; ``frame`` and ``origin`` override the table's own.
+    Every item the table lacks is named in one message."""
     path = Path(path)
     where = str(path)
     suffix = path.suffix.lower()
+    blocks: dict[str, dict] = {}
     if suffix in (".yaml", ".yml"):
         doc = load_yaml(path)
-        data = schema.check_keys(doc, (), doc.data, ("points",), ("meta", "wheel"))
+        data = schema.check_keys(doc, (), doc.data, ("points",), ("meta", "wheel") + CAR_BLOCKS)
         raw_points = data["points"]
         if not isinstance(raw_points, dict):
             raise doc.error(("points",), f"expected a mapping name: [x, y, z], got "
                             f"{schema.describe(raw_points)}")
-        points = [[k, *schema.vector3(doc, ("points", k), v)] for k, v in raw_points.items()]
-        keys = [[k, v] for part in ("meta", "wheel") for k, v in (data.get(part) or {}).items()]
+        points = [(doc.line(("points", k)), [k, *schema.vector3(doc, ("points", k), v)])
+                  for k, v in raw_points.items()]
+        keys = [(doc.line((part, k)), [k, v]) for part in ("meta", "wheel")
+                for k, v in (data.get(part) or {}).items()]
+        blocks = {b: data[b] for b in CAR_BLOCKS if b in data}
     elif suffix in (".csv", ".xlsx"):
         points, keys = _rows(path)
     else:
         raise InputError(where, "file", f"unknown table format '{path.suffix}' (.csv, .xlsx or .yaml)")
     info: dict[str, object] = {}
-    for row in keys:
+    known = META_KEYS + ACTUATION_KEYS + WHEEL_KEYS
+    for line, row in keys:
         k = _key(row[0]).replace(" ", "_")
-        known = META_KEYS + ACTUATION_KEYS + WHEEL_KEYS
+        if len(row) > 2 and any(str(c).strip() for c in row[2:]):   # x, y, z in cells of their own
+            row = [row[0], ",".join(str(c).strip() for c in row[1:] if str(c).strip())]
+        block, _, field = k.partition(".")
+        if block in CAR_BLOCKS and field:     # vehicle.wheelbase: the car's blocks, flattened
+            blocks.setdefault(block, {})[field] = _cell(row[1] if len(row) > 1 else "")
+            continue
         if k not in known:
-            raise InputError(where, str(row[0]), f"unknown key (known: {', '.join(known)})")
+            raise InputError(where, str(row[0]), f"unknown key{did_you_mean(k, known, True)}", line)
         info[k] = row[1] if len(row) > 1 else ""
     frame = frame or str(info.get("frame") or "dwbopt")
     if frame not in FRAMES:
@@ -239,28 +272,29 @@ def read_table(path: str | Path, frame: str | None = None,
         origin = tuple(_vector(where, "origin", info.get("origin") or "0,0,0", "x,y,z in mm"))
     inverse, o = FRAMES[frame].T, np.asarray(origin, dtype=float)
     hardpoints: dict[str, list[float]] = {}
-    for row in points:
+    for line, row in points:
         try:
             name = point_name(row[0])
         except KeyError:
             raise InputError(where, str(row[0]), "is not a point dwbopt knows (its names, Lotus' "
-                             "names and numbers, open-kinematics' names)") from None
+                             "names and numbers, open-kinematics' names)"
+                             + did_you_mean(_key(row[0]).replace(" ", "_"), KNOWN_NAMES), line) from None
         if name is None:
             continue
         try:
             xyz = np.array([float(v) for v in row[1:4]])
         except (TypeError, ValueError):
-            raise InputError(where, str(row[0]), f"expected three numbers, got {row[1:4]}") from None
+            raise InputError(where, str(row[0]), f"expected three numbers, got {row[1:4]}", line) from None
         if name in hardpoints:
-            raise InputError(where, str(row[0]), f"gives {name} twice")
+            raise InputError(where, str(row[0]), f"gives {name} twice", line)
         hardpoints[name] = (inverse @ xyz + o).tolist()
-    side = str(info.get("side") or ("left" if hardpoints.get("lower_ball_joint", [1])[0] >= 0 else "right"))
+    if ROCKER_PIVOT in hardpoints:
+        _rocker_from_pivot(where, hardpoints, info, inverse)
+    _require_everything(where, hardpoints, info)
+    side = str(info.get("side") or ("left" if hardpoints["lower_ball_joint"][0] >= 0 else "right"))
     corner: dict = {"side": side, "hardpoints": {k: v for k, v in hardpoints.items()
                                                  if k not in ("wheel_centre", "spindle_point")}}
     if "wheel_centre" not in hardpoints:
-        if "spindle_point" not in hardpoints or "spindle_length" not in info:
-            raise InputError(where, "wheel_centre", "the table needs the wheel centre (or the "
-                             "spindle point and spindle_length)")
         corner["hardpoints"]["spindle_point"] = hardpoints["spindle_point"]
         corner["spindle_length"] = float(info["spindle_length"])
     else:
@@ -269,9 +303,6 @@ def read_table(path: str | Path, frame: str | None = None,
         if key in info:
             corner[key] = float(info[key])
     if "static_toe" not in corner or "static_camber" not in corner:
-        if "spindle_point" not in hardpoints or "wheel_centre" not in hardpoints:
-            raise InputError(where, "static_toe", "give static_toe and static_camber, or both the "
-                             "spindle point and the wheel centre (they set the spindle axis)")
         axis = np.subtract(hardpoints["wheel_centre"], hardpoints["spindle_point"])
         axis /= np.linalg.norm(axis)
         sign = 1.0 if side == "left" else -1.0
@@ -289,8 +320,6 @@ def read_table(path: str | Path, frame: str | None = None,
     for key in ("tire_radius", "tire_diameter"):
         if key in info and str(info[key]).strip():
             corner[key] = float(info[key])
-    if "tire_radius" not in corner:
-        raise InputError(where, "tire_radius", "the table needs the loaded tyre radius (tire_radius)")
     if "rack_axis" in info:
         corner["rack_axis"] = (inverse @ _vector(where, "rack_axis", info["rack_axis"], "x,y,z")).tolist()
     block = {("type" if k == "actuation" else k): info[k]
@@ -302,7 +331,56 @@ def read_table(path: str | Path, frame: str | None = None,
     if "droplink_on" in info:
         corner["anti_roll_bar"] = {"droplink_on": info["droplink_on"]}
     name = str(info.get("name") or path.stem)
-    doc = Document(path, {"corner": corner}, {})
+    data = {"corner": corner} | blocks
+    doc = Document(path, data, {})
     layout = parse_corner(doc, ("corner",), corner, name)
     check_corner(doc, ("corner",), layout)
-    return layout
+    return with_car(doc, data, layout)
+
+
+def _cell(value: object) -> object:
+    """A flattened block's value as its YAML would give it: a number where it reads as one."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value.strip()
+    return value
+
+
+def _rocker_from_pivot(where: str, hardpoints: dict, info: dict, inverse: np.ndarray) -> None:
+    """The model's rocker axis (two body points) from a pivot point and ``rocker_axis``, the
+    axis direction in the table's frame (the rocker turns right-handed about it)."""
+    if "rocker_axis_a" in hardpoints or "rocker_axis_b" in hardpoints:
+        raise InputError(where, ROCKER_PIVOT, "give the rocker's axis either as rocker_pivot with "
+                         "the key rocker_axis or as the points rocker_axis_a and rocker_axis_b")
+    if "rocker_axis" not in info:
+        return          # named among the missing items
+    direction = inverse @ _vector(where, "rocker_axis", info["rocker_axis"], "a direction x,y,z")
+    norm = float(np.linalg.norm(direction))
+    if not norm > 0:
+        raise InputError(where, "rocker_axis", "is a zero vector; expected the axis direction")
+    pivot = np.asarray(hardpoints.pop(ROCKER_PIVOT))
+    hardpoints["rocker_axis_a"] = pivot.tolist()
+    hardpoints["rocker_axis_b"] = (pivot + ROCKER_AXIS_MM * direction / norm).tolist()
+
+
+def _require_everything(where: str, hardpoints: dict, info: dict) -> None:
+    """Every item a corner needs and the table lacks, in one message."""
+    missing = []
+    if ROCKER_PIVOT in hardpoints:
+        missing.append("the key rocker_axis (the direction of the rocker's axis through "
+                       "rocker_pivot)")
+    by_centre = "wheel_centre" in hardpoints
+    if not by_centre and ("spindle_point" not in hardpoints or "spindle_length" not in info):
+        missing.append("the wheel centre (or the spindle point and spindle_length)")
+    required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS and n != "spindle_point"]
+    missing += [f"the point {n}" for n in required if n not in hardpoints]
+    if ("static_toe" not in info or "static_camber" not in info) and not (
+            "spindle_point" in hardpoints and by_centre):
+        missing.append("static_toe and static_camber (or both the spindle point and the wheel "
+                       "centre, which set the spindle axis)")
+    if not str(info.get("tire_radius", "")).strip():
+        missing.append("the loaded tyre radius (tire_radius)")
+    if missing:
+        raise InputError(where, None, "the table lacks " + "; ".join(missing))

@@ -63,9 +63,10 @@ def check_keys(doc: Document, keypath: tuple, mapping: Any, required: tuple[str,
     for key in mapping:
         if key not in allowed:
             raise doc.error(keypath + (key,), f"unknown key{did_you_mean(key, allowed, True)}")
-    for key in required:
-        if key not in mapping:
-            raise doc.error(keypath, f"missing key '{key}'")
+    missing = [key for key in required if key not in mapping]
+    if missing:   # every one at once: a user fixes a file in one pass, not one per run
+        names = ", ".join(f"'{key}'" for key in missing)
+        raise doc.error(keypath, f"missing key{'s' if len(missing) > 1 else ''} {names}")
     return mapping
 
 

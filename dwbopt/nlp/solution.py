@@ -97,7 +97,7 @@ class Solution:
     @property
     def recheck_failures(self) -> list[str]:
         """Grid states at which the solved layout does not assemble in the re-analysis."""
-        return [f.describe() for f in self.reanalysis.failures]
+        return [f.describe() for f in self.reanalysis.failures + self.reanalysis.part_failures]
 
     @property
     def verified(self) -> bool:

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..characteristics.axle import AXLE_INPUTS
 from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.parameters import CORNER
@@ -118,7 +119,7 @@ def _point_model(problem: Problem, constrained: tuple[str, ...], targets: tuple[
     p = base * ca.DM(keep) + ca.DM(select) @ pf
     # Only what this point's rows and targets need (a robust row's key names its quantity).
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {"roll_angle" if roll else "wheel_stroke"}
-    axle_inputs = {"heading_angle", "heading_rate", "arb_lever_angle"} if mirror else set()
+    axle_inputs = set(AXLE_INPUTS) if mirror else set()
     mine = q[:ns]
     exprs = characteristic_exprs(p, mine, rack, needed | axle_inputs)
     at = exprs["roll_angle"] if roll else exprs["wheel_stroke"]

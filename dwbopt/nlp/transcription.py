@@ -38,7 +38,7 @@ import numpy as np
 from ..analysis.analyze import analyze, analyze_points, analyze_rolls
 from ..analysis.axle import analyze_at
 from ..analysis.functions import characteristics_function, output_names
-from ..characteristics.axle import axle_exprs
+from ..characteristics.axle import AXLE_INPUTS, axle_exprs
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
 from ..errors import GeometryError
@@ -73,10 +73,12 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
              + km.side(p_mirror) * km.design_contact_point(p_mirror)[0])
     bar = km.hardpoint(p, "arb_axis_b") - km.hardpoint(p, "arb_axis_a")
     bar_axes = (ca.dot(bar, bar) - 2 * bar[0] ** 2) / ca.dot(bar, bar)   # u · (mirror of u)
-    return axle_exprs(left["heading_angle"], right["heading_angle"], left["heading_rate"],
-                      right["heading_rate"], rack, left["arb_lever_angle"],
-                      right["arb_lever_angle"], track, km.setting(p, "wheelbase"),
-                      km.setting(p, "rack_travel_per_revolution"), *conventions, bar_axes)
+    mean_steer, axle_centre = conventions
+    return axle_exprs(left, right, rack, {
+        "track": track, "wheelbase": km.setting(p, "wheelbase"),
+        "rack_travel_per_revolution": km.setting(p, "rack_travel_per_revolution"),
+        "ackermann_mean_steer": mean_steer, "turning_radius_axle_centre": axle_centre,
+        "bar_axes": bar_axes})
 
 
 def state_size(problem: Problem) -> int:
@@ -92,7 +94,7 @@ def point_function(n_states: int = km.ARM_STATES) -> ca.Function:
     if n_states == km.ARM_STATES:
         names = output_names()
         rows = [names.index(n) for n in ("upper_closure", "tie_rod_closure", "wheel_stroke",
-                                         *QUANTITY_NAMES)]
+                                         *QUANTITY_NAMES, *POINT_EXTRAS)]
         p, q, rack = ca.MX.sym("p", CORNER.size), ca.MX.sym("q", n_states), ca.MX.sym("rack")
         out = characteristics_function()(p, q, rack)[rows]
     else:
@@ -100,13 +102,16 @@ def point_function(n_states: int = km.ARM_STATES) -> ca.Function:
         exprs = characteristic_exprs(p, q, rack)
         closures = km.loop_closures(p, q, rack)
         out = ca.vertcat(closures[:2], exprs["wheel_stroke"],
-                         *[exprs[name] for name in QUANTITY_NAMES], closures[2:])
+                         *[exprs[name] for name in QUANTITY_NAMES + POINT_EXTRAS], closures[2:])
     return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
 
 
-#: Row of :func:`point_function`'s output for each characteristic, and the rod's closure.
-ROW = {name: 3 + i for i, name in enumerate(QUANTITY_NAMES)}
-ROD_ROW = 3 + len(QUANTITY_NAMES)
+#: What the axle quantities need of each wheel beyond the catalogue's quantities.
+POINT_EXTRAS = ("contact_x_rate", "contact_z_rate")
+#: Row of :func:`point_function`'s output for each characteristic (and the axle's extras, and
+#: the stroke), and the rod's closure.
+ROW = {name: 3 + i for i, name in enumerate(QUANTITY_NAMES + POINT_EXTRAS)} | {"wheel_stroke": 2}
+ROD_ROW = 3 + len(QUANTITY_NAMES) + len(POINT_EXTRAS)
 
 
 @dataclass
@@ -167,11 +172,11 @@ def _where(problem: Problem) -> str:
 
 
 def _require(problem: Problem, result) -> None:
-    if result.failures:
+    failures = result.failures + result.part_failures   # the NLP starts every part's state
+    if failures:
         raise GeometryError(f"{_where(problem)}: the start layout cannot assemble at "
-                            f"{result.failures[0].describe()}"
-                            + (f" (and {len(result.failures) - 1} more states)"
-                               if len(result.failures) > 1 else ""))
+                            f"{failures[0].describe()}"
+                            + (f" (and {len(failures) - 1} more states)" if len(failures) > 1 else ""))
 
 
 def _states(problem: Problem, result) -> np.ndarray:
@@ -262,8 +267,7 @@ def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | Non
                                                  ca.DM(racks[axle]).T)
 
     def rows(outputs: ca.MX, columns: list[int] | slice) -> dict[str, ca.MX]:
-        return {name: outputs[ROW[name], columns]
-                for name in ("heading_angle", "heading_rate", "arb_lever_angle")}
+        return {name: outputs[ROW[name], columns] for name in AXLE_INPUTS}
 
     exprs = axle_quantity_exprs(p, rows(out, axle.tolist()), rows(mirrored, slice(None)),
                                 ca.DM(racks[axle]).T, problem.start.side,

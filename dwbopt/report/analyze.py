@@ -58,6 +58,15 @@ def summary_document(result: LayoutAnalysis) -> Document:
         failures += result.roll.failures
     if failures:
         doc.section("States that cannot be assembled").blocks.append(Bullets(failures))
+    parts = result.analysis.part_failures
+    if parts:
+        doc.section("Parts that cannot be assembled").blocks += [
+            Paragraph("At these states only the named part fails; its own columns (those that "
+                      "depend on its points) are left blank, every other column is the state's."),
+            Bullets([f.describe() for f in parts])]
+    warned = result.warnings
+    if warned:
+        doc.section("Warnings").blocks.append(Bullets(warned))
     return doc
 
 

@@ -3,6 +3,7 @@ free coordinates rounded into their packaging box."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import pytest
 import yaml
 
 from dwbopt.analysis.analyze import analyze
+from dwbopt.errors import InputError
 from dwbopt.io.examples import example
 from dwbopt.io.hardpoint_table import read_table, table, write_table
 from dwbopt.io.layout_file import inside, layout_yaml, read_layout
@@ -120,3 +122,77 @@ def test_a_solution_is_written_rounded_into_its_box(tmp_path):
     code, _, err = run_cli(["import", str(bad), "--to", str(tmp_path / "x.yaml")])
     assert code == 2 and "knuckle_top" in err and not (tmp_path / "x.yaml").exists()
     assert "packaging" in layout_yaml(solved)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".xlsx", ".yaml"])
+def test_the_vehicle_and_conventions_survive_export_and_import(tmp_path, suffix):
+    from dwbopt.analysis.axle import analyze_with_axle
+
+    layout = read_layout(example("fs_front_axle.yaml"))
+    layout = layout.replace(conventions=dataclasses.replace(layout.conventions, ackermann="mean_steer"))
+    assert layout.vehicle.wheelbase is not None and not layout.conventions.is_default
+    path = tmp_path / f"t{suffix}"
+    write_table(layout, path, "iso8855", decimals=12)
+    back = read_table(path)
+    assert back.vehicle == layout.vehicle and back.conventions == layout.conventions
+    # So the quantities that need the car come back too: Ackermann and anti-dive.
+    grid = Grid([0.0], [10.0])
+    a, b = analyze_with_axle(layout, grid, True), analyze_with_axle(back, grid, True)
+    for name in ("ackermann", "anti_dive", "caster_trail"):
+        assert np.isfinite(a[name][0]) and b[name][0] == pytest.approx(a[name][0], abs=1e-9), name
+
+
+def test_a_rocker_given_as_a_pivot_and_an_axis_direction(tmp_path):
+    """As teams give it: one pivot point and the axis direction (in the table's frame)."""
+    layout = read_layout(example("fs_pushrod_corner.yaml"))
+    path = tmp_path / "t.csv"
+    write_table(layout, path, "iso8855", decimals=12)
+    hp = layout.hardpoints
+    axis = (hp["rocker_axis_b"] - hp["rocker_axis_a"]) * 3.7       # any length, its direction
+    iso = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    pivot = hp["rocker_axis_a"] + 0.25 * (hp["rocker_axis_b"] - hp["rocker_axis_a"])  # on the axis
+    lines = [line for line in path.read_text().splitlines()
+             if not line.startswith(("rocker_axis_a", "rocker_axis_b"))]
+    at = lines.index("")
+    lines.insert(at, "bellcrank pivot," + ",".join(f"{v:.12f}" for v in iso @ pivot))
+    lines.append("rocker_axis," + ",".join(f"{v:.12f}" for v in iso @ axis))
+    path.write_text("\n".join(lines) + "\n")
+    back = read_table(path)
+    grid = Grid(np.arange(-30.0, 31.0, 10.0), [0.0])
+    a, b = analyze(layout, grid), analyze(back, grid)
+    for name in ("rocker_angle", "motion_ratio", "damper_length", "camber"):
+        np.testing.assert_allclose(b[name], a[name], atol=1e-9, err_msg=name)
+
+
+def test_every_missing_item_is_named_in_one_message(tmp_path):
+    layout = read_layout(example("mori2014_offset.yaml"))
+    path = tmp_path / "t.csv"
+    write_table(layout, path)
+    text = "\n".join(line for line in path.read_text().splitlines()
+                     if not line.startswith(("wheel_centre", "spindle_point", "tire_radius",
+                                             "upper_ball_joint", "tie_rod_inner")))
+    path.write_text(text + "\n")
+    with pytest.raises(InputError) as err:
+        read_table(path)
+    message = str(err.value)
+    for item in ("the wheel centre", "upper_ball_joint", "tie_rod_inner", "tire_radius"):
+        assert item in message, message
+    assert len(message.splitlines()) == 1
+
+
+def test_an_unknown_name_gets_its_line_and_a_guess(tmp_path):
+    layout = read_layout(example("mori2014_offset.yaml"))
+    path = tmp_path / "t.csv"
+    write_table(layout, path)
+    lines = path.read_text().splitlines()
+    row = next(i for i, line in enumerate(lines) if line.startswith("upper_ball_joint,"))
+    lines[row] = lines[row].replace("upper_ball_joint", "uper_ball_joint")
+    key = next(i for i, line in enumerate(lines) if line.startswith("tire_radius,"))
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError, match=rf":{row + 1}: uper_ball_joint: .*did you mean 'upper_ball_joint'"):
+        read_table(path)
+    lines[row] = lines[row].replace("uper_ball_joint", "upper_ball_joint")
+    lines[key] = lines[key].replace("tire_radius", "tyre_radius")
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError, match=rf":{key + 1}: tyre_radius: unknown key; did you mean 'tire_"):
+        read_table(path)

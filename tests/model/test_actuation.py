@@ -245,9 +245,11 @@ def test_a_rod_that_cannot_reach_its_rocker_is_named_like_the_other_loops(pushro
     hp["rod_outboard"] = hp["rod_inboard"] + np.array([250.0, 0.0, -280.0])
     short = dataclasses.replace(pushrod, hardpoints=hp)
     a = analyze_points(short, np.zeros(3), strokes=np.array([0.0, 25.0, 30.0]))
-    assert a.assembled[0] and not a.assembled[2]
-    text = a.failures[-1].describe()
+    # The rocker alone fails: the state stays, with the rocker's columns blank.
+    assert a.assembled.all() and not a.failures
+    text = a.part_failures[-1].describe()
     assert text.startswith("wheel stroke 30 mm, rack 0 mm") and "rocker loop" in text
+    assert np.isnan(a["motion_ratio"][2]) and np.isfinite(a["camber"][2])
 
 
 def test_motion_ratio_targets_have_exact_derivatives_in_both_constructions():
