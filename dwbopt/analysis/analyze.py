@@ -307,8 +307,13 @@ def steering_travel(layout: Layout) -> tuple[float, float]:
 
 
 def steering_racks(racks: list[float], layout: Layout | None = None) -> np.ndarray:
-    """Rack strokes in 1 mm steps over ±max|rack| of the grid; with every rack 0, over the
-    layout's own travel (:func:`steering_travel`, ±50 mm when no layout is given)."""
+    """Rack strokes in 1 mm steps over the car's rack travel (``vehicle.rack_travel``, ± from
+    centre) when the layout gives it; else over ±max|rack| of the grid; with every rack 0, over
+    the layout's own travel (:func:`steering_travel`, ±50 mm when no layout is given)."""
+    travel = layout.vehicle.rack_travel if layout is not None else None
+    if travel:
+        return np.unique(np.concatenate([np.arange(-np.floor(travel), np.floor(travel) + 0.5, 1.0),
+                                         [-travel, travel]]))
     reach = max(abs(r) for r in racks)
     if reach:
         return np.arange(-reach, reach + 0.5, 1.0)

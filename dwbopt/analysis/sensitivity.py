@@ -115,7 +115,9 @@ class Sensitivity:
     def ranked(self, k: int, i: int, top: int = 5) -> list[tuple[str, float]]:
         """The ``top`` largest influences on quantity k at state i (finite ones only)."""
         row = self.d[k, i]
-        order = [j for j in np.argsort(-np.abs(row)) if np.isfinite(row[j])][:top]
+        # Only real influences: a list padded with zeros says nothing.
+        floor = 1e-12 * max(1.0, float(np.nanmax(np.abs(row), initial=0.0)))
+        order = [j for j in np.argsort(-np.abs(row)) if np.isfinite(row[j]) and abs(row[j]) > floor][:top]
         return [(self.parameters[j], float(row[j])) for j in order]
 
 

@@ -64,7 +64,9 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     layout = read_layout(path)
     grid = _grid(strokes, arm_angles, racks)
     # The steering sweep: the grid's rack range, or at most the travel search's 2 × 301 states.
-    steering = len(steering_racks(racks)) if any(racks) else 2 * (2 * int(TRAVEL_SEARCH_MM) + 1)
+    travel = layout.vehicle.rack_travel
+    steering = (len(steering_racks(racks, layout)) if travel or any(racks)
+                else 2 * (2 * int(TRAVEL_SEARCH_MM) + 1))
     states = grid.size + steering + len(racks) + 1
     if states > max_states:
         raise InputError("command line", "--stroke/--rack", f"{states:,} states to compute (grid and "
@@ -370,7 +372,7 @@ def run_import(path: Path, to: Path, frame: str | None, origin: tuple[float, flo
 
 
 def run_view(path: Path, stroke: float, rack: float, animate: bool, out: str | None,
-             force: bool = False) -> int:
+             force: bool = False, travel: list[float] | None = None) -> int:
     import numpy as np
 
     from ..analysis.analyze import steering_travel
@@ -385,10 +387,10 @@ def run_view(path: Path, stroke: float, rack: float, animate: bool, out: str | N
         with output.writing() as tmp:
             names = view_figures([state], tmp)
             if animate:
-                lo, hi = steering_travel(layout)
-                frames = animation(layout, np.linspace(-60.0, 60.0, 13),
-                                   np.linspace(0.8 * lo, 0.8 * hi, 13),
-                                   tmp / "animation.gif")
+                car = layout.vehicle.rack_travel
+                lo, hi = (-car, car) if car else tuple(0.8 * v for v in steering_travel(layout))
+                strokes = np.arange(-60.0, 60.5, 10.0) if travel is None else np.asarray(travel)
+                frames = animation(layout, strokes, np.linspace(lo, hi, 13), tmp / "animation.gif")
     print(f"wrote {folder}/ ({', '.join(names)}"
           + (f", animation.gif with {frames} frames" if animate else "") + ")")
     return 0

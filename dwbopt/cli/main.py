@@ -121,8 +121,9 @@ def _view(args: argparse.Namespace) -> int:
     if len(strokes) != 1 or len(racks) != 1:
         raise InputError("command line", "--stroke/--rack", "the views are of one state: give one "
                          "stroke and one rack stroke (--animate sweeps the ranges)")
+    travel = parse_range(args.travel, "--travel") if args.travel is not None else None
     return commands.run_view(Path(args.file), strokes[0], racks[0], args.animate, args.out,
-                             args.force)
+                             args.force, travel)
 
 
 def _sensitivity(args: argparse.Namespace) -> int:
@@ -227,7 +228,11 @@ def build_parser() -> argparse.ArgumentParser:
     vw.add_argument("--stroke", default="0", help="the wheel stroke in mm (default 0)")
     vw.add_argument("--rack", default="0", help="the rack stroke in mm (default 0)")
     vw.add_argument("--animate", action="store_true",
-                    help="also animation.gif: the views over ±60 mm of stroke, then the rack's travel")
+                    help="also animation.gif: the views over the wheel's travel, then the rack's "
+                    "(the car's vehicle.rack_travel, else 80 %% of the linkage's own)")
+    vw.add_argument("--travel", default=None,
+                    help="the animation's wheel strokes in mm, START:STOP:STEP or a list "
+                    "(default -60:60:10)")
     vw.set_defaults(func=_view)
 
     frames = ("dwbopt", "iso8855", "sae", "lotus")
@@ -287,7 +292,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack")  # values that may start with '-'
+VALUE_OPTIONS = ("--stroke", "--arm-angle", "--rack", "--travel")  # values that may start with '-'
 
 
 def _join_negative_values(argv: list[str]) -> list[str]:

@@ -24,6 +24,7 @@ from ..model.vehicle import (
     AXLES,
     BRAKES,
     CONVENTION_CHOICES,
+    REPORT_KEYS,
     VEHICLE_KEYS,
     Conventions,
     Vehicle,
@@ -50,10 +51,10 @@ def _choice(doc: Document, keypath: tuple, value: object, choices: tuple[str, ..
 
 def parse_vehicle(doc: Document, keypath: tuple, block: object) -> Vehicle:
     """A ``vehicle:`` block: every key optional; lengths positive, fractions in [0, 1]."""
-    keys = tuple(k for k, _, _ in VEHICLE_KEYS) + ("brakes", "axle")
+    keys = tuple(k for k, _, _ in VEHICLE_KEYS + REPORT_KEYS) + ("brakes", "axle")
     block = schema.check_keys(doc, keypath, block, (), keys)
     values: dict = {}
-    for key, _, rule in VEHICLE_KEYS:
+    for key, _, rule in VEHICLE_KEYS + REPORT_KEYS:
         if key in block:
             v = schema.number(doc, keypath + (key,), block[key])
             why = value_error(rule, v)          # the vehicle's own rule, said at the file's line
@@ -331,7 +332,7 @@ def layout_dict(layout: Layout) -> dict:
         out["corners"] = {"left": left, "right": right}
     vehicle = layout.vehicle
     if vehicle != Vehicle():
-        block = {k: _clean(getattr(vehicle, k)) for k, _, _ in VEHICLE_KEYS
+        block = {k: _clean(getattr(vehicle, k)) for k, _, _ in VEHICLE_KEYS + REPORT_KEYS
                  if getattr(vehicle, k) is not None}
         block.update({k: getattr(vehicle, k) for k in ("brakes", "axle")
                       if getattr(vehicle, k) != getattr(Vehicle(), k)})

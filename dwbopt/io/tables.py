@@ -48,13 +48,25 @@ def write_table(path: Path, values: dict[str, np.ndarray], cols) -> None:
     with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
         writer.writerow([c for c, _ in cols])
+        floors = {key: _round_off(values[key]) for _, key in cols}
         for i in range(n):
-            writer.writerow([_fmt(values[key][i]) for _, key in cols])
+            writer.writerow([_fmt(values[key][i], floors[key]) for _, key in cols])
 
 
-def _fmt(v: float) -> str:
+#: Values within this share of a column's size (at least 1) are round-off of zero: a wheel
+#: stroke of 2.8e-14 mm at θ_L = 0 is a stroke of 0.
+ROUND_OFF = 1e-12
+
+
+def _round_off(column: np.ndarray) -> float:
+    finite = np.abs(np.asarray(column, dtype=float))
+    finite = finite[np.isfinite(finite)]
+    return ROUND_OFF * max(1.0, float(finite.max(initial=0.0)))
+
+
+def _fmt(v: float, floor: float = 0.0) -> str:
     v = float(v)
-    if v == 0:
+    if v == 0 or abs(v) < floor:
         return "0"
     if np.isnan(v):       # undefined at this state (e.g. Ackermann when driving straight)
         return ""

@@ -22,6 +22,12 @@ VEHICLE_KEYS: tuple[tuple[str, str, str], ...] = (
 )
 
 
+#: Vehicle data that the reports use and the model does not (no entry in the parameters).
+REPORT_KEYS: tuple[tuple[str, str, str], ...] = (
+    ("rack_travel", "mm", "positive"),     # the rack's travel each way from centre
+)
+
+
 BRAKES = ("outboard", "inboard")
 AXLES = ("front", "rear")
 
@@ -53,9 +59,10 @@ class Vehicle:
     brakes: str = "outboard"                  # "outboard" | "inboard"
     axle: str = "front"                       # "front" | "rear"
     rack_travel_per_revolution: float | None = None
+    rack_travel: float | None = None          # ± from centre: the steering tables' span
 
     def __post_init__(self) -> None:
-        for key, _, rule in VEHICLE_KEYS:
+        for key, _, rule in VEHICLE_KEYS + REPORT_KEYS:
             value = getattr(self, key)
             if value is None:
                 continue

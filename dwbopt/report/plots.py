@@ -202,8 +202,9 @@ def standard_figures(datasets: list[Dataset], steering: list[Dataset], folder: P
 def roll_figure(datasets: list[Dataset], path: Path, title: str) -> Figure:
     """Body roll: both ground cambers (left) and the roll centre's height and lateral position
     (right) against the roll angle; ``values`` as :func:`dwbopt.analysis.axle.roll_axle` gives."""
-    fig = render.figure(figsize=(10.0, 4.6), dpi=110)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.26, top=0.88, wspace=0.32)
+    fig = render.figure(figsize=(10.6, 4.6), dpi=110)
+    # Fixed margins wide enough for both outer labels and the right axis' ticks and label.
+    fig.subplots_adjust(left=0.085, right=0.91, bottom=0.26, top=0.88, wspace=0.42)
     fig.suptitle(title)
     camber, centre = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
     lateral = centre.twinx()
@@ -290,23 +291,35 @@ def objective_per_start(exploration, path: Path) -> Figure:
 
 def front_figure(front, path: Path) -> Figure:
     """Goal A against goal B: the front's points joined, the dropped ones hollow, and the
-    start and shown layouts as markers (log scales where a goal spans decades)."""
+    start and shown layouts as markers (log scales where a goal spans decades).  A goal whose
+    targets share a unit is drawn as their RMS deviation in that unit; one that mixes units as
+    its share of the objective."""
+    from ..studies.pareto import goal_unit
+
     a, b = front.between
+    units = {g: goal_unit(front.problem, g) for g in (a, b)}
+
+    def at(item, g: str) -> float:
+        first = g == a
+        if units[g] is not None:
+            return item.rms_a if first else item.rms_b
+        return item.goal_a if first else item.goal_b
+
     fig, ax = _new(f"{front.problem.name}: Pareto front")
     kept = front.kept
-    ax.plot([p.goal_b for p in kept], [p.goal_a for p in kept], color=COLOURS[0], marker="o",
+    ax.plot([at(p, b) for p in kept], [at(p, a) for p in kept], color=COLOURS[0], marker="o",
             markersize=4, linewidth=1.2, label="front")
     dominated = [p for p in front.points if p.verified and p.dominated]
     if dominated:
-        ax.plot([p.goal_b for p in dominated], [p.goal_a for p in dominated], linestyle="none",
+        ax.plot([at(p, b) for p in dominated], [at(p, a) for p in dominated], linestyle="none",
                 marker="o", markerfacecolor="none", color=COLOURS[0], label="dominated points")
     symbols = ("s", "D", "^", "v", "P", "*")
-    for i, m in enumerate(front.marks):
-        if np.isfinite(m.goal_a) and np.isfinite(m.goal_b):
-            ax.plot([m.goal_b], [m.goal_a], linestyle="none", marker=symbols[i % len(symbols)],
-                    markersize=7, color=COLOURS[(i + 1) % len(COLOURS)], label=m.label)
-    xs = [p.goal_b for p in kept] + [m.goal_b for m in front.marks if np.isfinite(m.goal_b)]
-    ys = [p.goal_a for p in kept] + [m.goal_a for m in front.marks if np.isfinite(m.goal_a)]
+    shown = [m for m in front.marks if np.isfinite(at(m, a)) and np.isfinite(at(m, b))]
+    for i, m in enumerate(shown):
+        ax.plot([at(m, b)], [at(m, a)], linestyle="none", marker=symbols[i % len(symbols)],
+                markersize=7, color=COLOURS[(i + 1) % len(COLOURS)], label=m.label)
+    xs = [at(p, b) for p in kept] + [at(m, b) for m in shown]
+    ys = [at(p, a) for p in kept] + [at(m, a) for m in shown]
     for values, setter in ((xs, ax.set_xscale), (ys, ax.set_yscale)):
         positive = [v for v in values if v > 0]
         if positive and max(positive) / min(positive) > 100:
@@ -315,34 +328,51 @@ def front_figure(front, path: Path) -> Figure:
                 setter("log")
             else:
                 setter("symlog", linthresh=min(positive))
-    ax.set_xlabel(f"{b} (its targets' share of the objective)")
-    ax.set_ylabel(f"{a} (its targets' share of the objective)")
+
+    def label(g: str) -> str:
+        if units[g] is None:
+            return f"{g} (its targets' share of the objective)"
+        return f"{g}: RMS deviation from its targets [{units[g]}]"
+
+    ax.set_xlabel(label(b))
+    ax.set_ylabel(label(a))
     _save(fig, ax, path)
     return fig
 
 
 def band_figure(study, quantity: str, path: Path) -> Figure:
     """``quantity`` against wheel stroke (vertical, as the paper draws it): the nominal curve,
-    the Monte Carlo 0.135–99.865 % band and the linear ±3σ, one colour per rack stroke."""
+    the Monte Carlo 0.135–99.865 % band and the linear ±3σ, one panel per rack stroke, each
+    scaled to its own curve (side by side on one axis, a steered curve 17° away would leave
+    every band a hairline)."""
     k = study.quantities.index(quantity)
-    fig, ax = _new(f"{quantity.replace('_', ' ').capitalize()} with its tolerance band")
     grid = study.grid
-    for j, rack in enumerate(grid.racks):
+    racks = list(grid.racks)
+    fig = render.figure(figsize=(max(6.0, 3.6 * len(racks) + 1.4), 5.2), dpi=110)
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.22, top=0.86, wspace=0.3)
+    fig.suptitle(f"{quantity.replace('_', ' ').capitalize()} with its tolerance band")
+    axes = [fig.add_subplot(1, len(racks), j + 1) for j in range(len(racks))]
+    for j, (rack, ax) in enumerate(zip(racks, axes, strict=True)):
         idx = np.flatnonzero(np.isclose(grid.point_racks, rack))
         order = idx[np.argsort(grid.point_strokes[idx])]
         s = grid.point_strokes[order]
         colour = COLOURS[j % len(COLOURS)]
-        label = f"rack {rack:g} mm"
-        ax.plot(study.nominal[k, order], s, color=colour, linewidth=1.4, label=f"nominal, {label}")
+        ax.plot(study.nominal[k, order], s, color=colour, linewidth=1.4, label="nominal")
         ax.fill_betweenx(s, study.quantiles[k, order, 0], study.quantiles[k, order, 2], color=colour,
-                         alpha=0.2, label=f"Monte Carlo 0.135–99.865 %, {label}")
+                         alpha=0.2, label="Monte Carlo 0.135–99.865 %")
         for sign in (-1, 1):
             ax.plot(study.nominal[k, order] + sign * 3 * study.rss[k, order], s, color=colour,
-                    linestyle="--", linewidth=0.9, label=f"linear ±3σ, {label}" if sign > 0 else None)
-    ax.axhline(0, color="#888888", linewidth=0.6)
-    ax.set_xlabel(axis_label(quantity))
-    ax.set_ylabel("wheel stroke [mm] (bump +)")
-    _save(fig, ax, path)
+                    linestyle="--", linewidth=0.9, label="linear ±3σ" if sign > 0 else None)
+        ax.set_title(f"rack {rack:g} mm", fontsize=10)
+        ax.grid(True, color="#dddddd", linewidth=0.6)
+        ax.axhline(0, color="#888888", linewidth=0.6)
+        ax.set_xlabel(axis_label(quantity))
+        if j == 0:
+            ax.set_ylabel("wheel stroke [mm] (bump +)")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, frameon=False, loc="lower center", ncol=3,
+               bbox_to_anchor=(0.5, 0.0))
+    render.save(fig, path, pil_kwargs={"compress_level": 3})
     return fig
 
 

@@ -33,7 +33,8 @@ def sensitivity_document(s: Sensitivity) -> Document:
             if not np.isfinite(s.values[k, i]):
                 skipped.append(name)
                 continue
-            cells = [f"{param} {value:+.4g}" for param, value in s.ranked(k, i, TOP)]
+            cells = [f"{param} {value:+.4g}" for param, value in s.ranked(k, i, TOP)] or [
+                "none: no hardpoint moves it here"]
             table.add(name, f"{s.values[k, i]:.4f}", BY_NAME[name].unit_text,
                       *(cells + [""] * (TOP - len(cells))))
         section.blocks.append(table)

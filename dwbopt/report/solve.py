@@ -340,7 +340,7 @@ def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
     axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES
                           and m.quantity not in ROLL_AXLE_QUANTITIES})
     if axle_marked:
-        sweep = steering_racks(racks)
+        sweep = steering_racks(racks, problem.start if problem.start.vehicle.rack_travel else None)
         axles = [(label, steer_axle(axle_of(layout), sweep).values) for label, layout in layouts]
         for quantity in axle_marked:
             render.job(plots.versus, axles, "rack_stroke", quantity, folder / f"{quantity}.png",

@@ -2,11 +2,14 @@
 the stroke and rack range (``dwbopt view``, and the views in the reports).
 
 Each view draws the arms (body pivots to ball joints), the upright (ball joints, steering arm,
-spindle to the wheel centre), the tie rod, the damper, the wheel's outline, the ground under
-the contact point, and the kingpin axis extended to the ground.  The front and side views add
-the instant-centre construction (the paper's: lines through the ball joints along the arms'
-view lines, and the contact point to their intersection).  Several layouts are overlaid, one
-colour each (a solve's start and solution).
+spindle to the wheel centre), the tie rod, the damper, the wheel, the ground under the contact
+point, and the kingpin axis extended to the ground, each part in a colour of its own (named in
+a legend) and the ball joints and the wheel centre labelled.  The wheel is the tyre's two
+sidewalls and the rim, drawn to typical proportions (the layout gives the loaded radius only):
+a section :data:`TYRE_WIDTH` of the tyre's diameter wide, the rim :data:`RIM` of it across.
+The front and side views add the instant-centre construction (the paper's: lines through the
+ball joints along the arms' view lines, and the contact point to their intersection).  Several
+layouts are overlaid, one line style each (a solve's start and solution).
 """
 
 from __future__ import annotations
@@ -24,6 +27,17 @@ from ..problem.grid import Grid
 from . import render
 
 COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400")
+#: The wheel drawn to typical proportions of the tyre's diameter: section width and rim.
+TYRE_WIDTH, RIM = 0.36, 0.62
+#: Each part's colour, in the legend's order; a layout overlaid on another gets its own line
+#: style (solid, dashed, dotted).
+PART_COLOURS = {"lower arm": "#1f4e99", "upper arm": "#2e8b57", "upright": "#444444",
+                "tie rod": "#d35400", "damper and spring": "#8e44ad", "pushrod and rocker": "#a0522d",
+                "anti-roll bar": "#008b8b", "wheel": "#777777"}
+LINE_STYLES = ("-", "--", ":", "-.")
+#: Points labelled in the views (of the first layout).
+LABELS = {"lower_ball_joint": "LBJ", "upper_ball_joint": "UBJ", "tie_rod_outer": "TRo",
+          "tie_rod_inner": "TRi", "wheel_centre": "W"}
 VIEWS = {"front": (0, 2), "side": (1, 2), "top": (0, 1), "iso": None}
 AXIS_NAMES = "XYZ"
 #: Isometric projection: seen from the front-left, above (azimuth 35°, elevation 25°).
@@ -63,7 +77,14 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(s, e1)
     t = np.linspace(0, 2 * np.pi, 73)
-    wheel = w[:, None] + layout.tire_radius * (np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t)))
+    ring = np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t))
+    diameter = layout.tire_diameter or 2 * layout.tire_radius
+    half = 0.5 * TYRE_WIDTH * diameter * s[:, None]
+    rim = 0.5 * RIM * diameter
+    # Outer and inner sidewalls, then the rim's two flanges: 4 rings of 73 points.
+    wheel = np.hstack([w[:, None] + layout.tire_radius * ring + half,
+                       w[:, None] + layout.tire_radius * ring - half,
+                       w[:, None] + rim * ring + 0.8 * half, w[:, None] + rim * ring - 0.8 * half])
     b_l, b_u = points["lower_ball_joint"], points["upper_ball_joint"]
     k = (b_u - b_l) / np.linalg.norm(b_u - b_l)
     ground = contact[2]
@@ -72,17 +93,26 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
                 stroke, rack)
 
 
-MEMBERS = (("lower_front_pivot", "lower_ball_joint"), ("lower_rear_pivot", "lower_ball_joint"),
-           ("upper_front_pivot", "upper_ball_joint"), ("upper_rear_pivot", "upper_ball_joint"),
-           ("lower_ball_joint", "upper_ball_joint"), ("upper_ball_joint", "tie_rod_outer"),
-           ("tie_rod_outer", "lower_ball_joint"), ("spindle_point", "wheel_centre"),
-           ("tie_rod_inner", "tie_rod_outer"), ("damper_body", "damper_arm"),
-           ("spring_body", "spring_arm"), ("rod_outboard", "rod_inboard"),
+#: The members drawn, each with its part.
+MEMBERS = (("lower_front_pivot", "lower_ball_joint", "lower arm"),
+           ("lower_rear_pivot", "lower_ball_joint", "lower arm"),
+           ("upper_front_pivot", "upper_ball_joint", "upper arm"),
+           ("upper_rear_pivot", "upper_ball_joint", "upper arm"),
+           ("lower_ball_joint", "upper_ball_joint", "upright"),
+           ("upper_ball_joint", "tie_rod_outer", "upright"),
+           ("tie_rod_outer", "lower_ball_joint", "upright"),
+           ("spindle_point", "wheel_centre", "upright"),
+           ("tie_rod_inner", "tie_rod_outer", "tie rod"),
+           ("damper_body", "damper_arm", "damper and spring"),
+           ("spring_body", "spring_arm", "damper and spring"),
+           ("rod_outboard", "rod_inboard", "pushrod and rocker"),
            # The rocker as a triangle on its axis, the bar's lever and its drop link.
-           ("rocker_axis_a", "rocker_axis_b"), ("rocker_axis_a", "rod_inboard"),
-           ("rod_inboard", "damper_arm"), ("damper_arm", "rocker_axis_a"),
-           ("arb_axis_a", "arb_axis_b"), ("arb_axis_b", "arb_lever"),
-           ("arb_lever", "droplink_end"))
+           ("rocker_axis_a", "rocker_axis_b", "pushrod and rocker"),
+           ("rocker_axis_a", "rod_inboard", "pushrod and rocker"),
+           ("rod_inboard", "damper_arm", "pushrod and rocker"),
+           ("damper_arm", "rocker_axis_a", "pushrod and rocker"),
+           ("arb_axis_a", "arb_axis_b", "anti-roll bar"), ("arb_axis_b", "arb_lever", "anti-roll bar"),
+           ("arb_lever", "droplink_end", "anti-roll bar"))
 
 
 def _project(view: str, xyz: np.ndarray) -> np.ndarray:
@@ -122,23 +152,35 @@ def _construction(ax, view: str, p: Pose, colour: str) -> None:
 
 
 def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> None:
-    """One view of every pose (overlaid), with its axes' names."""
+    """One view of every pose (overlaid), with its axes' names: each part in its colour
+    (:data:`PART_COLOURS`), each pose in its line style."""
     extent = []
     for n, p in enumerate(poses):
         colour = COLOURS[n % len(COLOURS)]
+        style = LINE_STYLES[n % len(LINE_STYLES)]
         pts = p.points
-        for a, b in MEMBERS:
+        for a, b, part in MEMBERS:
             if a in pts and b in pts:
                 seg = _project(view, np.stack([pts[a], pts[b]], axis=1))
-                ax.plot(seg[0], seg[1], color=colour, linewidth=1.6 if "pivot" in a else 1.2,
-                        solid_capstyle="round", label=p.label if (a, b) == MEMBERS[0] else None)
+                ax.plot(seg[0], seg[1], color=PART_COLOURS[part], linestyle=style,
+                        linewidth=1.8 if "pivot" in a else 1.3, solid_capstyle="round")
         wheel = _project(view, p.wheel)
-        ax.plot(wheel[0], wheel[1], color=colour, linewidth=0.8, alpha=0.7)
+        for k in range(4):          # the sidewalls, then the rim's flanges
+            ring = wheel[:, 73 * k:73 * (k + 1)]
+            ax.plot(ring[0], ring[1], color=PART_COLOURS["wheel"], linestyle=style,
+                    linewidth=0.9 if k < 2 else 0.6, alpha=0.8)
         kp = _project(view, p.kingpin)
-        ax.plot(kp[0], kp[1], color=colour, linewidth=0.7, linestyle="--")
+        ax.plot(kp[0], kp[1], color=PART_COLOURS["upright"], linewidth=0.7, linestyle="--")
         joints = np.stack([v for k, v in pts.items() if k != "contact_point"], axis=1)
         j2 = _project(view, joints)
-        ax.plot(j2[0], j2[1], linestyle="none", marker="o", markersize=2.5, color=colour)
+        ax.plot(j2[0], j2[1], linestyle="none", marker="o", markersize=2.5, color=colour,
+                label=p.label)
+        if n == 0:
+            for name, tag in LABELS.items():
+                if name in pts:
+                    x, y = _project(view, pts[name])
+                    ax.annotate(tag, (x, y), xytext=(3, 3), textcoords="offset points",
+                                fontsize=6, color="#222222")
         extent.append(np.hstack([j2, wheel]))
         if construction and view in ("front", "side"):
             _construction(ax, view, p, colour)
@@ -164,7 +206,7 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
     ax.grid(True, color="#eeeeee", linewidth=0.5)
 
 
-VIEW_BOX = {"left": 0.13, "right": 0.97, "bottom": 0.1, "top": 0.88}
+VIEW_BOX = {"left": 0.13, "right": 0.97, "bottom": 0.2, "top": 0.9}
 
 
 def view_figure(poses: list[Pose], view: str, path: Path) -> None:
@@ -172,13 +214,26 @@ def view_figure(poses: list[Pose], view: str, path: Path) -> None:
     fig = render.figure(figsize=(6.4, 5.2), dpi=100)
     ax = fig.add_subplot(1, 1, 1)
     draw_view(ax, view, poses)
-    if len(poses) > 1:
-        ax.legend(fontsize=7, frameon=False, loc="best")
+    parts_legend(fig, poses)
     state = poses[0]
-    fig.suptitle(f"stroke {state.stroke:g} mm, rack {state.rack:g} mm", fontsize=9)
+    fig.suptitle(f"stroke {state.stroke:.1f} mm, rack {state.rack:.1f} mm", fontsize=9)
     # Fixed margins that hold the labels: a layout engine would draw the figure twice.
     fig.subplots_adjust(**VIEW_BOX)
     render.save(fig, path, pil_kwargs={"compress_level": 3})
+
+
+def parts_legend(fig, poses: list[Pose]) -> None:
+    """The parts' colours that these poses draw, and each pose's line style, below the axes."""
+    from matplotlib.lines import Line2D
+
+    drawn = {part for p in poses for a, b, part in MEMBERS if a in p.points and b in p.points}
+    handles = [Line2D([], [], color=c, linewidth=1.6, label=part)
+               for part, c in PART_COLOURS.items() if part in drawn or part == "wheel"]
+    if len(poses) > 1:
+        handles += [Line2D([], [], color="#222222", linestyle=LINE_STYLES[n % len(LINE_STYLES)],
+                           label=p.label) for n, p in enumerate(poses)]
+    fig.legend(handles=handles, fontsize=6.5, frameon=False, loc="lower center",
+               ncol=min(len(handles), 5), bbox_to_anchor=(0.5, 0.0))
 
 
 def view_figures(poses: list[Pose], folder: Path, prefix: str = "view") -> list[str]:
@@ -205,8 +260,9 @@ def animation(layout: Layout, strokes: np.ndarray, racks: np.ndarray, path: Path
         fig = render.figure(figsize=(8.0, 6.4), dpi=70)
         for k, view in enumerate(VIEWS):
             draw_view(fig.add_subplot(2, 2, k + 1), view, [p], construction=False)
-        fig.suptitle(f"{layout.name}: stroke {stroke:g} mm, rack {rack:g} mm", fontsize=10)
-        fig.tight_layout()
+        fig.suptitle(f"{layout.name}: stroke {stroke:.1f} mm, rack {rack:.1f} mm", fontsize=10)
+        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.92, hspace=0.35, wspace=0.3)
+        parts_legend(fig, [p])
         buffer = io.BytesIO()
         fig.savefig(buffer, format="png")
         frames.append(Image.open(buffer).convert("P", palette=Image.Palette.ADAPTIVE))

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.axle import analyze_with_axle
+from ..characteristics.catalogue import BY_NAME
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..nlp.ipopt import make_solver
@@ -46,6 +47,23 @@ def goal(problem: Problem, values: dict[str, np.ndarray], target_values: list[np
         dev = np.asarray(values[t.quantity])[idx] - np.asarray(wanted)
         total += t.factor(len(idx), problem.normalise) * float(np.sum(dev**2))
     return total
+
+
+def goal_unit(problem: Problem, group: str) -> str | None:
+    """The one unit of the targets of ``group``, or None when they mix units."""
+    units = {BY_NAME[t.quantity].unit for t in problem.targets if t.group == group}
+    return units.pop() if len(units) == 1 else None
+
+
+def goal_rms(problem: Problem, values: dict[str, np.ndarray], target_values: list[np.ndarray],
+             group: str) -> float:
+    """The RMS deviation from their targets over every selected point of the targets of
+    ``group``, in their unit (NaN when they mix units): a goal as an engineer reads it."""
+    if goal_unit(problem, group) is None:
+        return float("nan")
+    devs = [np.asarray(values[t.quantity])[t.selection.indices(problem.grid)] - np.asarray(wanted)
+            for t, wanted in zip(problem.targets, target_values, strict=True) if t.group == group]
+    return float(np.sqrt(np.mean(np.concatenate(devs) ** 2)))
 
 
 def _built(problem: Problem, between: tuple[str, str]):
@@ -90,6 +108,8 @@ class FrontPoint:
     dominated: bool = False
     price: float = float("nan")     # −d goal_a / d ε: what one more unit of goal B buys in A
     binding: tuple[str, ...] = ()   # the point's active limits, ranked by price
+    rms_a: float = float("nan")     # each goal as its targets' RMS deviation (goal_rms)
+    rms_b: float = float("nan")
 
     @property
     def kept(self) -> bool:
@@ -111,7 +131,9 @@ def _point(problem: Problem, between: tuple[str, str], index: int, epsilon: floa
                     if not b.label.startswith("targets of group"))[:3]
     return FrontPoint(index, epsilon, solution.status, solution.verified, solution.iterations,
                       goal(problem, values, tv, between[0]), goal(problem, values, tv, between[1]),
-                      solution.x[:nf].copy(), solution.message, price=price, binding=binding)
+                      solution.x[:nf].copy(), solution.message, price=price, binding=binding,
+                      rms_a=goal_rms(problem, values, tv, between[0]),
+                      rms_b=goal_rms(problem, values, tv, between[1]))
 
 
 def chain_task(shared: tuple, task: tuple) -> list[FrontPoint]:
@@ -137,6 +159,8 @@ class Mark:
     goal_b: float
     dominated_by: int | None     # a front point that beats it in both goals, if any
     note: str = ""
+    rms_a: float = float("nan")
+    rms_b: float = float("nan")
 
 
 @dataclass
@@ -173,7 +197,8 @@ def _mark_layout(problem: Problem, layout: Layout, label: str, target_values, be
     a = goal(problem, analysis.values, target_values, between[0])
     b = goal(problem, analysis.values, target_values, between[1])
     beaten = next((p.index for p in front if _beats((p.goal_a, p.goal_b), (a, b))), None)
-    return Mark(label, a, b, beaten)
+    return Mark(label, a, b, beaten, rms_a=goal_rms(problem, analysis.values, target_values, between[0]),
+                rms_b=goal_rms(problem, analysis.values, target_values, between[1]))
 
 
 def epsilon_values(low: float, high: float, n: int) -> np.ndarray:
