@@ -47,3 +47,31 @@ def test_targets_and_limits_are_drawn_and_signs_named(offset, tmp_path):
     assert list(by_label["upper limit"].get_xdata()) == [15.0, 15.0]
     assert "toe-in +" in axis_label("toe_change") and "top outward +" in axis_label("camber")
     assert "bump +" in fig.axes[0].get_ylabel()
+
+
+def test_each_rack_gets_a_tolerance_band_panel_scaled_to_its_own_curve(offset, tmp_path):
+    from dwbopt.io.examples import example
+    from dwbopt.io.tolerance_file import read_tolerances
+    from dwbopt.report.plots import band_figure
+    from dwbopt.studies.tolerance import tolerance_study
+
+    tol = read_tolerances(example("mori2014_tolerances.yaml"), tuple(offset.hardpoints))
+    study = tolerance_study(offset, Grid(np.arange(-60.0, 61.0, 20.0), [0.0, 25.0]), tol,
+                            samples=200, linearity=(), compile=False)
+    fig = band_figure(study, "toe", tmp_path / "band.png")
+    assert [ax.get_title() for ax in fig.axes] == ["rack 0 mm", "rack 25 mm"]
+    for ax in fig.axes:   # each panel no wider than a few bands: the band stays visible
+        lo, hi = ax.get_xlim()
+        assert hi - lo < 3.0
+
+
+def test_round_off_of_zero_is_written_as_zero(tmp_path):
+    from dwbopt.io.tables import read_csv, write_table
+
+    write_table(tmp_path / "t.csv", {"s": np.array([2.842170943e-14, 30.0, -1.5e-9]),
+                                     "g": np.array([1e-13, 2e-13, 3e-13])},
+                [("s", "s"), ("g", "g")])
+    text = (tmp_path / "t.csv").read_text().splitlines()
+    assert text[1].split(",")[0] == "0" and text[3].split(",")[0] == "-1.5e-09"
+    # A column whose every value is tiny keeps them only above round-off of 1.
+    np.testing.assert_array_equal(read_csv(tmp_path / "t.csv")["g"], [0, 0, 0])

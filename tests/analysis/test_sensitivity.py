@@ -74,3 +74,14 @@ def test_the_command_writes_the_table_report_and_heat_map(tmp_path, offset):
     code, _, err = run_cli(["sensitivity", offset.source, "--quantities", "toe_chnage",
                             "--out", str(tmp_path / "x")])
     assert code == 2 and "did you mean 'toe_change'" in err
+
+
+def test_the_ranking_names_only_real_influences(offset):
+    from dwbopt.analysis.sensitivity import sensitivity
+
+    s = sensitivity(offset, quantities=["toe", "camber", "track"])
+    for k in range(len(s.quantities)):
+        ranked = s.ranked(k, 0, 5)
+        assert all(abs(v) > 0 for _, v in ranked)
+        row = s.d[k, 0]
+        assert len(ranked) == min(5, int(np.sum(np.abs(row) > 1e-12 * max(1.0, np.abs(row).max()))))

@@ -82,3 +82,22 @@ def test_previous_results_survive_a_failed_run(tmp_path):
     assert main(["analyze", str(layout), "--out", str(out)]) == 2
     assert (out / "characteristics.csv").read_bytes() == before
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".tmp")] == []
+
+
+def test_the_steering_table_spans_the_cars_rack_travel(tmp_path):
+    from dwbopt.io.examples import example
+    from dwbopt.io.tables import read_csv
+    from tests.helpers import run_cli
+
+    text = example("fs_front_axle.yaml").read_text().replace(
+        "vehicle:\n", "vehicle:\n  rack_travel: 22.5\n")
+    layout = tmp_path / "car.yaml"
+    layout.write_text(text)
+    code, _, err = run_cli(["analyze", str(layout), "--stroke", "0", "--out", str(tmp_path / "o")])
+    assert code == 0, err
+    racks = read_csv(tmp_path / "o" / "steering.csv")["rack_stroke_mm"]
+    assert racks.min() == -22.5 and racks.max() == 22.5 and 0.0 in racks
+    # And it is kept when the layout is written again (a solution's file).
+    from dwbopt.io.layout_file import layout_yaml, read_layout
+
+    assert "rack_travel: 22.5" in layout_yaml(read_layout(layout))

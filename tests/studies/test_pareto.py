@@ -84,3 +84,28 @@ def test_pareto_command_writes_the_front(tmp_path):
     code, _, err = run_cli(["pareto", str(example("mori2014_offset_redesign.yaml")),
                             "--out", str(tmp_path / "g")])
     assert code == 2 and "no 'pareto:' block" in err
+
+
+def test_each_goal_is_drawn_as_its_targets_rms_deviation_in_their_unit(front, tmp_path):
+    """A single-unit goal as an engineer reads it: the RMS deviation (deg here) of its targets
+    over their points, from an analysis of the point's own layout; so the figure's axes."""
+    from dwbopt.analysis.analyze import analyze
+    from dwbopt.report.plots import front_figure
+
+    problem = front.problem
+    point = front.kept[2]
+    values = analyze(front.layout(point, "p"), problem.grid).values
+    from dwbopt.io.layout_file import read_layout
+
+    zero = analyze(read_layout(example("mori2014_zero_offset.yaml")), problem.grid).values
+    at0 = np.isclose(problem.grid.point_racks, 0.0)
+    toe = values["toe_change"][at0]
+    camber = values["camber"][at0] - zero["camber"][at0]
+    assert point.rms_a == pytest.approx(np.sqrt(np.mean(toe**2)), rel=1e-9)
+    assert point.rms_b == pytest.approx(np.sqrt(np.mean(camber**2)), rel=1e-9)
+    fig = front_figure(front, tmp_path / "front.png")
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "camber: RMS deviation from its targets [deg]"
+    assert ax.get_ylabel() == "bump_steer: RMS deviation from its targets [deg]"
+    line = ax.get_lines()[0]
+    np.testing.assert_allclose(line.get_xdata(), [p.rms_b for p in front.kept])
