@@ -16,7 +16,7 @@ from ..io import tables
 from ..io.layout_file import layout_yaml
 from ..model.axle import axle_of
 from ..nlp.limits import AT_LIMIT, NEAR
-from ..nlp.solution import RECHECK_TOL, Solution
+from ..nlp.solution import RECHECK_TOL, RELAX, Solution
 from ..problem.grid import Grid
 from ..studies.tolerance import Robustness
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
@@ -118,7 +118,9 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
         "is active when its value lies within "
         f"{AT_LIMIT:g} of its size (the box width, or the limit's magnitude above 1), or within "
         f"{NEAR:g} of it when its price × size, as a share of the objective, is larger than that "
-        "relative distance: a rule that holds at every objective scale."))
+        "relative distance: a rule that holds at every objective scale. Each limit it finds is "
+        f"confirmed by solving again with that limit relaxed by {RELAX:g} of its size: it binds "
+        "only if the objective then falls."))
     if solution.binding:
         binds.blocks.append(Bullets([f"{b.label}: {b.detail}" for b in solution.binding]))
     else:

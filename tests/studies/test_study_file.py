@@ -103,6 +103,7 @@ def test_a_study_of_another_car_exits_0_with_no_word_of_the_paper(tmp_path, caps
     texts = [printed.out, printed.err] + [p.read_text(encoding="utf-8") for p in out.rglob("*")
                                           if p.suffix in (".md", ".html", ".csv", ".json", ".yaml")]
     for text in texts:
+        text = re.sub(r"data:image/[a-z]+;base64,[A-Za-z0-9+/=]+", "", text)   # pictures' bytes
         assert not re.search(r"paper|mori|offset caster|offset-caster", text, re.IGNORECASE)
     assert (out / "design" / "solution.yaml").is_file()
     assert (out / "toe_change.png").stat().st_size > 0 and (out / "report.html").is_file()
