@@ -74,11 +74,14 @@ def library_for(model: ca.Function, derive: Callable[[ca.Function], list[ca.Func
 
 def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]],
              names: Sequence[str], wait: bool = False,
-             said: Callable[[str], None] | None = None) -> list[ca.Function]:
+             said: Callable[[str], None] | None = None,
+             later: Background | None = None) -> list[ca.Function]:
     """The functions ``names`` of ``derive(model)``, from the compile cache (see the module's
     text): loaded from a warm cache; from a cold one compiled now with ``wait``, else returned
-    uncompiled while a background process compiles them for the next call.  ``said`` is told
-    which of :data:`LOADED`, :data:`COMPILED`, :data:`BACKGROUND`, :data:`UNCOMPILED` it did."""
+    uncompiled while a background process compiles them for the next call (the process of
+    ``later``, when given, started by its owner with the other cold libraries).  ``said`` is
+    told which of :data:`LOADED`, :data:`COMPILED`, :data:`BACKGROUND`, :data:`UNCOMPILED` it
+    did."""
     said = said or (lambda _: None)
     cc = compiler()
     if cc is None:
@@ -101,7 +104,12 @@ def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Functio
             loaded = [ca.external(name, str(library)) for name in names]
             said(COMPILED)
             return loaded
-        _build_in_background(model, derive, library)   # or already under way elsewhere
+        if later is None:
+            later = Background(derive)
+            later.add(model, library)
+            later.start()
+        else:
+            later.add(model, library)   # or already under way elsewhere
         said(BACKGROUND)
     except (OSError, RuntimeError, subprocess.CalledProcessError):
         # A compiler that fails, a cache that cannot be written: the same functions, uncompiled.
@@ -134,30 +142,47 @@ def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
         os.replace(staged, library)
 
 
-def _build_in_background(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]],
-                         library: Path) -> bool:
-    """Start a detached, low-priority process that derives the functions from ``model``,
-    generates their C code and compiles it into ``library`` (this module run as a program: the
-    command's own process does none of that work); False when another process is compiling
-    it already (its lock is fresh), and nothing was started."""
-    library.parent.mkdir(parents=True, exist_ok=True)
-    lock = library.with_name(f".{library.name}.lock")
-    try:
-        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    except FileExistsError:
-        if time.time() - lock.stat().st_mtime < STALE_LOCK_SECONDS:
-            return False
-        lock.unlink(missing_ok=True)    # a compile that died: this one takes over
-        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
-    try:
-        os.write(fd, model.serialize().encode())
-    finally:
-        os.close(fd)
-    where = f"{derive.__module__}:{derive.__qualname__}"
-    subprocess.Popen([sys.executable, "-c", _LAUNCH, str(lock), where, str(library)],
-                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                     close_fds=True, **_OWN_GROUP)
-    return True
+class Background:
+    """Cold libraries to compile in one detached, idle-priority process (:meth:`start`) that
+    derives the functions from each model, generates their C code and compiles it (this module
+    run as a program: the command's own process does none of that work)."""
+
+    def __init__(self, derive: Callable[[ca.Function], list[ca.Function]]):
+        self.where = f"{derive.__module__}:{derive.__qualname__}"
+        self.jobs: list[tuple[Path, Path]] = []     # (lock, library)
+
+    def add(self, model: ca.Function, library: Path) -> None:
+        """Take ``library`` on, unless another process is compiling it already (its lock is
+        fresh); the lock holds the model."""
+        library.parent.mkdir(parents=True, exist_ok=True)
+        lock = library.with_name(f".{library.name}.lock")
+        try:
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            if time.time() - lock.stat().st_mtime < STALE_LOCK_SECONDS:
+                return
+            lock.unlink(missing_ok=True)    # a compile that died: this one takes over
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        try:
+            os.write(fd, model.serialize().encode())
+        finally:
+            os.close(fd)
+        self.jobs.append((lock, library))
+
+    def start(self) -> None:
+        """One process for every library taken on (none when there is none)."""
+        if not self.jobs:
+            return
+        args = [str(path) for job in self.jobs for path in job]
+        try:
+            subprocess.Popen([sys.executable, "-c", _LAUNCH, self.where, *args],
+                             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL, close_fds=True, **_OWN_GROUP)
+        except OSError:
+            for lock, _ in self.jobs:     # nothing will compile them: free them for another
+                lock.unlink(missing_ok=True)
+            raise
+        self.jobs = []
 
 
 #: The background job's start: the idle scheduling class (gcc inherits it) before anything is
@@ -177,16 +202,19 @@ _OWN_GROUP = ({"process_group": 0} if sys.version_info >= (3, 11)
               else {"preexec_fn": os.setpgrp})
 
 
-def _compile_job(lock: Path, where: str, library: Path) -> None:
-    """The background process: the model from its lock file, the functions derived by the
-    function named ``module:name``, compiled into place; the lock goes whatever happens."""
-    try:
-        model = ca.Function.deserialize(lock.read_text())
-        module, name = where.split(":")
-        derive = getattr(importlib.import_module(module), name)
-        _build(derive(model), library, compiler() or "cc")
-    finally:
-        lock.unlink(missing_ok=True)
+def _compile_jobs(where: str, jobs: list[tuple[Path, Path]]) -> None:
+    """The background process: for each (lock, library), the model from its lock file, the
+    functions derived by the function named ``module:name``, compiled into place; each lock
+    goes whatever happens to its library."""
+    module, name = where.split(":")
+    derive = getattr(importlib.import_module(module), name)
+    for lock, library in jobs:
+        try:
+            _build(derive(ca.Function.deserialize(lock.read_text())), library, compiler() or "cc")
+        except (OSError, RuntimeError, subprocess.CalledProcessError):
+            pass              # that library stays cold: the next solve runs uncompiled again
+        finally:
+            lock.unlink(missing_ok=True)
 
 
 def wait_for_background(seconds: float = 300.0) -> None:
@@ -197,5 +225,6 @@ def wait_for_background(seconds: float = 300.0) -> None:
         time.sleep(0.05)
 
 
-if __name__ == "__main__":   # the background compile (see _build_in_background)
-    _compile_job(Path(sys.argv[1]), sys.argv[2], Path(sys.argv[3]))
+if __name__ == "__main__":   # the background compile (see Background)
+    _paths = [Path(a) for a in sys.argv[2:]]
+    _compile_jobs(sys.argv[1], list(zip(_paths[::2], _paths[1::2], strict=True)))

@@ -29,7 +29,7 @@ from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
-from .compiled import COMPILED, LOADED, UNCOMPILED, compiled
+from .compiled import COMPILED, LOADED, UNCOMPILED, Background, compiled
 from .robust import robust_exprs
 from .transcription import (
     RowLayout,
@@ -195,15 +195,17 @@ def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> T
         key = (tuple(pt.constrained), tuple(t[0] for t in pt.targets), pt.roll, pt.mirror >= 0)
         keys.setdefault(key, []).append(j)
     groups, done = [], []
+    later = Background(_derived)    # every cold group's library, compiled by one process
     for (constrained, aims, roll, mirror), members in keys.items():
         model = _point_model(problem, constrained, aims, roll, mirror)
         # Compiled: keyed by the model itself, so that any change to what it is made of is a
         # new library; a warm cache differentiates nothing.
-        point = (compiled(model, _derived, POINT_FUNCTIONS, wait, done.append) if compile
+        point = (compiled(model, _derived, POINT_FUNCTIONS, wait, done.append, later) if compile
                  else _derived(model))
         fns = _mapped(point, len(members))
         groups.append(_Group(np.array(members), constrained, aims, mirror, *fns))
 
+    later.start()
     # Parameters: the base layout, then each group's point data, column by column.
     positions, racks = np.where(grid.is_roll, grid.point_rolls, grid.point_strokes), grid.point_racks
     data_values = []
