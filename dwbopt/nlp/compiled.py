@@ -11,9 +11,9 @@ are kept in the user's cache folder (``$DWBOPT_CACHE``, else ``$XDG_CACHE_HOME/d
 
 A cold cache never makes a solve wait for the compiler unless asked to (``wait``): the derived
 functions are returned as they are, for CasADi's virtual machine, while a detached,
-low-priority process (this module run as a program) derives them again from the model, writes
-their C code, compiles it and puts the library in place in one rename; the next solve of the
-same structure loads it.  Without
+idle-priority process (this module run as a program) waits for the command to end (at most
+:data:`DEFER_SECONDS`), derives them again from the model, writes their C code, compiles it and
+puts the library in place in one rename; the next solve of the same structure loads it.  Without
 a compiler the functions stay in the virtual machine.
 
 Large functions are compiled with ``-O0`` (the roll-centre group's Hessian takes tens of
@@ -185,15 +185,24 @@ class Background:
         self.jobs = []
 
 
+#: The background job waits this long for the command that started it to end (a command-line
+#: solve usually does), so that it never shares the machine with it; a longer-lived process (a
+#: script, a study's worker) gets its libraries this much later.
+DEFER_SECONDS = 3.0
+
 #: The background job's start: the idle scheduling class (gcc inherits it) before anything is
-#: imported, then this module as a program.  It stays in the command's session, where Linux
-#: weighs priorities against the command's own (a session of its own would be scheduled as a
-#: group beside the command's, with an equal share whatever its priority).
+#: imported, a wait for its parent (:data:`DEFER_SECONDS`), then this module as a program.  It
+#: stays in the command's session, where Linux weighs priorities against the command's own (a
+#: session of its own would be scheduled as a group beside the command's, with an equal share
+#: whatever its priority).
 _LAUNCH = f"""
-import contextlib, os, runpy
+import contextlib, os, runpy, time
 with contextlib.suppress(OSError, AttributeError):
     os.nice(19)
     os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+parent, deadline = os.getppid(), time.monotonic() + {DEFER_SECONDS!r}
+while os.getppid() == parent and time.monotonic() < deadline:
+    time.sleep(0.05)
 runpy.run_module({__name__!r}, run_name="__main__")
 """
 
