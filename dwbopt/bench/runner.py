@@ -193,10 +193,11 @@ def _timed_solve(construct, problem: Problem) -> tuple[float, object]:
     return build, solve_transcription(tr, solver)
 
 
-def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
+def bench_scaling(sizes: list[int], expanded_up_to: int = 800, compiled: bool = True) -> dict:
     """Build and solve time per grid size of the structured construction, compiled (from a
     cold and then a warm cache) and in CasADi's virtual machine, and of the expanded baseline
-    (up to ``expanded_up_to`` wheel strokes, beyond which it takes minutes)."""
+    (up to ``expanded_up_to`` wheel strokes, beyond which it takes minutes); without
+    ``compiled`` (the quick mode), no compiled columns and no cold compile."""
     import tempfile
 
     flagship = read_problem(example(FLAGSHIP))
@@ -211,7 +212,7 @@ def bench_scaling(sizes: list[int], expanded_up_to: int = 800) -> dict:
             row = {"points": n, "grid_points": problem.n_points, "seconds": result.solver_seconds,
                    "iterations": result.iterations, "build_s": build, "status": result.status,
                    "objective": result.objective}
-            if compiler():
+            if compiled and compiler():
                 compiled_transcribe = functools.partial(transcribe, compile=True)
                 if i == 0:   # compiling it now, as a cache made empty must
                     row["cold_build_s"], _ = _timed_solve(
@@ -280,12 +281,13 @@ def _code_at(commit: str, into: str) -> bool:
     return False
 
 
-def bench_process(repeats: int = 3) -> dict:
+def bench_process(repeats: int = 3, quick: bool = False) -> dict:
     """``dwbopt solve`` of the flagship as whole processes, side by side: the code when the goal
     was set (:data:`FILED_AT`, where the git history is at hand), the expanded construction
     in CasADi's VM with today's reports, the structured one compiled from a warm cache, and the
     same without figures.  Median seconds of ``repeats``, after a run that warms the cache and
-    the disk (and writes the old code's bytecode, as an installation would)."""
+    the disk (and writes the old code's bytecode, as an installation would).  ``quick``: without
+    the old code's and the figure-less rows."""
     import subprocess
     import sys
     import tempfile
@@ -295,20 +297,25 @@ def bench_process(repeats: int = 3) -> dict:
                                        "--quiet"], None),
             "structured, compiled, warm cache": ([flagship, "--quiet"], None),
             "structured, compiled, warm cache, --no-plots": ([flagship, "--quiet", "--no-plots"], None),
-            FIRST_SOLVE: ([flagship, "--quiet"], None),
-            "structured, --no-compile": ([flagship, "--quiet", "--no-compile"], None)}
+            "structured, --no-compile": ([flagship, "--quiet", "--no-compile"], None),
+            FIRST_SOLVE: ([flagship, "--quiet"], None)}
+    if quick:
+        del runs["structured, compiled, warm cache, --no-plots"]
     out = {}
     with tempfile.TemporaryDirectory(prefix="dwbopt-bench-") as work:
         old = os.path.join(work, "filed")
-        if _code_at(FILED_AT, old):
+        if not quick and _code_at(FILED_AT, old):
             runs = {FILED_LABEL: ([os.path.join("problems", os.path.basename(flagship))], old)} | runs
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
         env["MPLBACKEND"] = "Agg"
         for label, (args, cwd) in runs.items():
             run_env = env if cwd is None else {**env, "PYTHONPATH": cwd}
             times = []
-            for k in range(repeats + 1):
-                if label == FIRST_SOLVE:   # a cache of its own, empty each time
+            cold = label == FIRST_SOLVE
+            # A cold run needs no warm-up (its cache is its own, empty each time); it comes last,
+            # so that its last background compile may run on after the runs that are timed.
+            for k in range(1 if cold else 0, repeats + 1):
+                if cold:
                     run_env = {**env, "DWBOPT_CACHE": os.path.join(work, f"cold-{k}")}
                 t0 = time.perf_counter()
                 subprocess.run([sys.executable, "-m", "dwbopt", "solve", *args,
@@ -316,10 +323,11 @@ def bench_process(repeats: int = 3) -> dict:
                                check=True, capture_output=True, env=run_env, cwd=cwd)
                 if k:
                     times.append(time.perf_counter() - t0)
-                # The warm-up's background compile done before the runs that are timed (and
-                # the cold runs' before the next).
-                with _cache(run_env.get("DWBOPT_CACHE")):
-                    wait_for_background()
+                if not cold or k < repeats:
+                    # The warm-up's background compile done before the runs that are timed
+                    # (and a cold run's before the next).
+                    with _cache(run_env.get("DWBOPT_CACHE")):
+                        wait_for_background()
             out[label] = float(np.median(times))
     return out
 
@@ -640,7 +648,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
         design = bench_design(budget)
         print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
-        scaling = bench_scaling(sizes)
+        scaling = bench_scaling(sizes, compiled=not quick)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
         multistart = bench_multistart(16 if quick else 128)
         # Before the Dask cluster: its shutdown lingers on the two cores for a while.
@@ -649,7 +657,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: explore on a local Dask cluster ...", flush=True)
         explored = bench_explore(31 if quick else 255)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
-        process = bench_process(1 if quick else 3)
+        process = bench_process(1 if quick else 3, quick)
         print("dwbopt bench: peak memory ...", flush=True)
         memory = bench_memory([13] if quick else [13, 193, 501, 769])
         print("dwbopt bench: CasADi options ...", flush=True)
