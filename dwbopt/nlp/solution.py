@@ -166,7 +166,7 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
                       int(stats.get("iter_count", -1)), solver_seconds,
                       time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
                       nlp_values, closure, diff, reanalysis, lam_x, lam_g,
-                      start_objective=tr.objective(tr.x0))
+                      start_objective=tr.start_objective)
     states = reanalysis.q if not reanalysis.failures else tr.split(x)[1]
     result.constraint_rows = row_values(problem, params, states, result.values)
     result.limits = confirmed(result, solver, limits(result)) if confirm else limits(result)

@@ -275,8 +275,8 @@ def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> T
 
     x0, lbx, ubx = start_and_bounds(problem)
     p0 = np.concatenate([problem.start.params()] + [d.T.ravel() for d in data_values])
+    start = float(ca.Function("start_objective", [x, p], [f_total])(x0, p0))
     if problem.minimise_movement:   # a term of the free coordinates alone
-        start = float(ca.Function("start_objective", [x, p], [f_total])(x0, p0))
         term, gradient, hessian = movement_term(problem, pf, start)
         f_total, grad_p, hpp = f_total + term, grad_p + gradient, hpp + lam_f * hessian
 
@@ -312,7 +312,7 @@ def transcribe(problem: Problem, compile: bool = False, wait: bool = False) -> T
                          layout.ubg, layout.rows, layout.blocks,
                          [np.array(v) for v in targets], nf, values, params, p0=p0,
                          derivatives=derivatives, axle_values=axle_values, n_states=ns,
-                         compilation=compilation(done))
+                         compilation=compilation(done), start_objective=start)
 
 
 def compilation(done: list[str]) -> str:

@@ -142,6 +142,9 @@ class Transcription:
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
     n_states: int = km.ARM_STATES          # state angles per corner state (:func:`state_size`)
     compilation: str = "uncompiled"        # what the compile cache did (:mod:`.compiled`)
+    #: The objective at the problem's own start, evaluated once when built (the scale of
+    #: "what binds"; kept by every copy with another start).
+    start_objective: float = float("nan")
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as n_states × N) — the design corner's states."""
@@ -408,8 +411,8 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
         terms[side] += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
 
     x0, lbx, ubx = start_and_bounds(problem)
+    start = float(ca.Function("start_objective", [x], [terms["main"]])(x0))
     if problem.minimise_movement:
-        start = float(ca.Function("start_objective", [x], [terms["main"]])(x0))
         terms["main"] += movement_term(problem, x[:n_free], start)[0]
     lbg, ubg, rows, blocks = layout.lbg, layout.ubg, layout.rows, layout.blocks
     if between is not None:
@@ -420,4 +423,5 @@ def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None
     nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
     values, params, axle_values = grid_values_function(problem, x)
     return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
-                         values, params, axle_values=axle_values, n_states=ns)
+                         values, params, axle_values=axle_values, n_states=ns,
+                         start_objective=start)

@@ -133,7 +133,7 @@ def start_task(problem: Problem, task: tuple[int, np.ndarray]) -> Outcome:
     x = np.asarray(sol["x"]).ravel()
     f = float(sol["f"])
     active = active_set(tr, x, np.asarray(sol["g"]).ravel(), np.asarray(sol["lam_x"]).ravel(),
-                        np.asarray(sol["lam_g"]).ravel(), f, tr.objective(tr.x0))
+                        np.asarray(sol["lam_g"]).ravel(), f, tr.start_objective)
     return Outcome(index, values, status, status in SUCCESS, int(stats.get("iter_count", -1)),
                    f, x[:nf].copy(), STATUS_TEXT.get(status, status),
                    time.perf_counter() - t0, active)
