@@ -119,3 +119,63 @@ def test_the_checker_sees_a_cycle_and_an_upward_import(tmp_path, monkeypatch):
         test_no_import_cycles()
     with pytest.raises(AssertionError, match="dwbopt.model.a imports dwbopt.cli"):
         test_layers_import_only_downwards()
+
+
+#: What a mechanism's results are called where they are used: their rows and columns are the
+#: mechanism's own business (closures and reaches by name, states by name or the driving index).
+STATE_ARRAYS = ("q", "q0", "qs", "nominal_q", "q_mirror", "q4")
+ROW_ARRAYS = ("reach", "reach_design", "closures", "out", "outputs", "mirrored", "state", "off",
+              "closed")
+#: The names of positional knowledge that the mechanism interface replaced.
+RETIRED = ("ROW", "ROD_ROW", "LOOPS", "loop_rows", "ROCKER_STATES", "ARM_STATES")
+
+
+def _constant_index(index: ast.expr) -> bool:
+    """Whether a subscript's first index is a fixed position: an integer, or a slice with
+    integer bounds."""
+    first = index.elts[0] if isinstance(index, ast.Tuple) and index.elts else index
+    if isinstance(first, ast.Constant) and isinstance(first.value, int):
+        return True
+    if isinstance(first, ast.UnaryOp) and isinstance(first.operand, ast.Constant):
+        return True
+    if isinstance(first, ast.Slice):
+        return any(isinstance(b, ast.Constant) and isinstance(b.value, int)
+                   for b in (first.lower, first.upper))
+    return False
+
+
+def positional_uses(source: str) -> list[str]:
+    """Every place ``source`` reads a mechanism's state, closure or reach by position, or names
+    a retired positional constant."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Subscript) and _constant_index(node.slice):
+            target = node.value
+            name = (target.id if isinstance(target, ast.Name)
+                    else target.attr if isinstance(target, ast.Attribute) else None)
+            if name in STATE_ARRAYS + ROW_ARRAYS:
+                found.append(f"line {node.lineno}: {ast.unparse(node)}")
+        elif isinstance(node, (ast.Name, ast.alias)):
+            name = node.id if isinstance(node, ast.Name) else node.name
+            if name in RETIRED:
+                found.append(f"line {node.lineno}: {name}")
+    return sorted(found, key=lambda use: int(use.split(":")[0][5:]))
+
+
+def test_no_module_outside_the_mechanisms_reads_a_closure_or_a_state_by_position():
+    wrong = []
+    for path in PACKAGE.rglob("*.py"):
+        if (PACKAGE / "model") in path.parents:
+            continue      # the model: the mechanisms and the wheel geometry they share
+        wrong += [f"{path.relative_to(PACKAGE)} {use}"
+                  for use in positional_uses(path.read_text(encoding="utf-8"))]
+    assert not wrong, wrong
+
+
+def test_the_positional_check_sees_what_the_interface_replaced():
+    # The check itself must be able to fail, on the very uses the interface removed.
+    uses = positional_uses("if abs(reach[0]) > 1: pass\nrows = [0, 1] + [ROD_ROW]\n"
+                           "x = out[1, j]\nt = nominal_q[0]\nq3 = q[3]\nc = closures[:2]\n"
+                           "fine = q[:, i] + q[mech.driving_index] + out[row['toe'], j]\n")
+    assert [u.split(":")[0] for u in uses] == ["line 1", "line 2", "line 3", "line 4", "line 5",
+                                               "line 6"]

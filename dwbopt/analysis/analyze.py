@@ -12,9 +12,13 @@ import numpy as np
 
 from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POINT_GROUPS, available
 from ..errors import GeometryError
+from ..model.kinematics import PART_FAILURES as LINK_FAILURES
 from ..model.layout import Layout
+from ..model.mechanisms import Mechanism
 from ..problem.grid import Grid
-from .functions import mapped, part_outputs, state_function, upright_function
+from .functions import closed_form_function, mapped, part_outputs, state_function, upright_function
+from .newton import failure as newton_failure
+from .newton import solve_states
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -83,22 +87,25 @@ class Analysis:
         return {k: v[sel] for k, v in self.values.items()}
 
 
-def _closed_form(params: np.ndarray, theta_l: np.ndarray, rack: np.ndarray):
+def _closed_form(mechanism: Mechanism, params: np.ndarray, theta_l: np.ndarray, rack: np.ndarray):
     n = len(theta_l)
-    q, reach, stroke, dstroke = mapped("closed_form", n)(params, theta_l[None, :], rack[None, :])
+    q, reach, stroke, dstroke = mapped(mechanism, "closed_form", n)(params, theta_l[None, :],
+                                                                     rack[None, :])
     return (np.asarray(q), np.asarray(reach), np.asarray(stroke).ravel(),
             np.asarray(dstroke).ravel())
 
 
-def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.ndarray):
-    """θ_L that puts the wheel centre at each stroke, by vectorised Newton.
+def arm_angles_for_strokes(mechanism: Mechanism, params: np.ndarray, strokes: np.ndarray,
+                           rack: np.ndarray):
+    """The driving coordinate (θ_L) that puts the wheel centre at each stroke, by vectorised
+    Newton.
 
     Returns ``(theta, converged)``; where not converged ``theta`` is the last finite iterate.
     """
     # The first step from the design angle, θ_L = 0, is the same for every state of a rack:
     # taken once per rack, not once per state.
     racks, which = np.unique(rack, return_inverse=True)
-    _, _, stroke0, dstroke0 = _closed_form(params, np.zeros(len(racks)), racks)
+    _, _, stroke0, dstroke0 = _closed_form(mechanism, params, np.zeros(len(racks)), racks)
     with np.errstate(divide="ignore", invalid="ignore"):
         first = (stroke0[which] - strokes) / dstroke0[which]
     theta = np.where(np.isfinite(first), -np.clip(first, -0.5, 0.5), 0.0)
@@ -108,7 +115,7 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
-        _, _, stroke, dstroke = _closed_form(params, theta[idx], rack[idx])
+        _, _, stroke, dstroke = _closed_form(mechanism, params, theta[idx], rack[idx])
         err = stroke - strokes[idx]
         done = np.abs(err) < STROKE_TOL
         converged[idx[done]] = True
@@ -125,20 +132,13 @@ def arm_angles_for_strokes(params: np.ndarray, strokes: np.ndarray, rack: np.nda
     return theta, converged
 
 
-#: Why a state fails when the rocker's or the drop link's loop cannot close.
-LINK_FAILURES = {
-    "rocker": "the pushrod cannot reach the rocker (rocker loop |rod_outboard − rod_inboard| = "
-              "rod length)",
-    "anti_roll_bar": "the drop link cannot reach the anti-roll bar lever (drop-link loop "
-                     "|droplink_end − arb_lever| = drop-link length)",
-}
-
-
-def _loop_failure(reach: np.ndarray) -> str | None:
-    if abs(reach[0]) > 1:
-        return "the upper arm cannot reach the lower ball joint (kingpin loop |B_U − B_L| = L)"
-    if abs(reach[1]) > 1:
-        return "the tie rod cannot reach the rack end (tie-rod loop |K − S_B| = l_T)"
+def _loop_failure(mechanism: Mechanism, reach: np.ndarray) -> str | None:
+    """Why a state fails: the first of the mechanism's closures (in its order) whose reach
+    (the rows of :func:`closed_form_function`, named) is beyond 1."""
+    names = closed_form_function(mechanism)[0]
+    for name, value in zip(names, reach, strict=True):
+        if abs(value) > 1:
+            return mechanism.closure(name).failure
     return None
 
 
@@ -153,6 +153,51 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
                 values.pop(f"{point}_{axis}", None)
 
 
+def _closed_form_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None,
+                        arm_angles_deg: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(states, which assembled, why each other failed) by the mechanism's closed form, the
+    stroke reached by Newton on the driving coordinate."""
+    params, mechanism = layout.params(), layout.mechanism
+    if strokes is not None:
+        theta, converged = arm_angles_for_strokes(mechanism, params, strokes, rack)
+    else:
+        theta = np.radians(np.asarray(arm_angles_deg, dtype=float))
+        converged = np.ones(len(rack), dtype=bool)
+    q, reach, _, _ = _closed_form(mechanism, params, theta, rack)
+    open_loop = np.any(np.abs(reach) > 1, axis=0)
+    ok = converged & ~open_loop
+    reasons: dict[int, str] = {}
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise
+        # the stroke is beyond the arm's travel (or a loop opens on the way there).
+        _, reach_design, _, _ = _closed_form(mechanism, params, np.zeros(bad.size), rack[bad])
+        for j, i in enumerate(bad):
+            if converged[i]:
+                reason = _loop_failure(mechanism, reach[:, i])
+            else:
+                reason = _loop_failure(mechanism, reach_design[:, j])
+                if reason is None:
+                    on_the_way = _loop_failure(mechanism, reach[:, i])
+                    reason = "the wheel cannot reach this stroke " + (
+                        f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
+            reasons[int(i)] = reason
+    return q, ok, reasons
+
+
+def _newton_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None,
+                   arm_angles_deg: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(states, which assembled, why each other failed) by Newton on the mechanism's named
+    closures, along the stroke from the design position (:mod:`.newton`)."""
+    mechanism = layout.mechanism
+    by_drive = strokes is None
+    held = np.radians(np.asarray(arm_angles_deg, dtype=float)) if by_drive else strokes
+    roots = solve_states(mechanism, layout.params(), held, rack, by_drive)
+    reasons = {int(i): newton_failure(mechanism, roots.worst[i])
+               for i in np.flatnonzero(~roots.converged)}
+    return roots.q, roots.converged, reasons
+
+
 def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None = None,
                    arm_angles_deg: np.ndarray | None = None,
                    quantities: tuple[str, ...] | None = None) -> Analysis:
@@ -160,40 +205,23 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
     lower-arm angles θ_L (deg).  With ``quantities``, only those characteristics (a target's
     reference layout); an empty tuple: only the states, the failures and the rocker's angle
     (the start of a design NLP)."""
-    params = layout.params()
+    params, mechanism = layout.params(), layout.mechanism
     rack = np.asarray(rack, dtype=float)
     if rack.size == 0:
-        values = evaluate(params, np.zeros((3, 0)), rack, quantities)
+        none = np.zeros((mechanism.n_states, 0))
+        values = evaluate(mechanism, params, none, rack, quantities)
         _drop_absent(layout, values)
-        return Analysis(layout, values, np.zeros((3, 0)), rack, [], np.zeros(0, dtype=bool))
+        return Analysis(layout, values, none, rack, [], np.zeros(0, dtype=bool))
     if strokes is not None:
         strokes = np.asarray(strokes, dtype=float)
-        theta, converged = arm_angles_for_strokes(params, strokes, rack)
+    if mechanism.has_closed_form:
+        q, ok, reasons = _closed_form_states(layout, rack, strokes, arm_angles_deg)
     else:
-        theta = np.radians(np.asarray(arm_angles_deg, dtype=float))
-        converged = np.ones(len(rack), dtype=bool)
-    q, reach, _, _ = _closed_form(params, theta, rack)
-    open_loop = np.any(np.abs(reach) > 1, axis=0)
-    ok = converged & ~open_loop
-    failed: dict[int, Failure] = {}
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        # Where Newton failed, a loop that cannot close even at θ_L = 0 is the cause; otherwise
-        # the stroke is beyond the arm's travel (or a loop opens on the way there).
-        _, reach_design, _, _ = _closed_form(params, np.zeros(bad.size), rack[bad])
-        for j, i in enumerate(bad):
-            if converged[i]:
-                reason = _loop_failure(reach[:, i])
-            else:
-                reason = _loop_failure(reach_design[:, j])
-                if reason is None:
-                    on_the_way = _loop_failure(reach[:, i])
-                    reason = "the wheel cannot reach this stroke " + (
-                        f"(on the way {on_the_way})" if on_the_way else "(beyond the lower arm's travel)")
-            failed[int(i)] = Failure(None if strokes is None else float(strokes[i]),
-                                     None if arm_angles_deg is None else float(arm_angles_deg[i]),
-                                     float(rack[i]), reason)
-    values = evaluate(params, q[:, ok], rack[ok], quantities)
+        q, ok, reasons = _newton_states(layout, rack, strokes, arm_angles_deg)
+    failed = {i: Failure(None if strokes is None else float(strokes[i]),
+                         None if arm_angles_deg is None else float(arm_angles_deg[i]),
+                         float(rack[i]), reason) for i, reason in reasons.items()}
+    values = evaluate(mechanism, params, q[:, ok], rack[ok], quantities)
     # The rocker's and the drop link's loops, where the layout has them (closed form too): a
     # part that cannot close blanks its own columns at that state, and the state stays.
     parts: list[Failure] = []
@@ -206,7 +234,7 @@ def analyze_points(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None 
                                      None if arm_angles_deg is None else float(arm_angles_deg[i]),
                                      float(rack[i]), LINK_FAILURES[group], part=group))
             if open_link.any():
-                for name in part_outputs(quantities, group):
+                for name in part_outputs(mechanism, quantities, group):
                     values[name] = np.where(open_link, np.nan, values[name])
     failures = [failed[i] for i in sorted(failed)]      # in state order, as ``ok``
     _drop_absent(layout, values)
@@ -268,18 +296,19 @@ def analyze_rolls(layout: Layout, roll_deg: np.ndarray, rack: float = 0.0) -> An
     return result
 
 
-def evaluate(params: np.ndarray, q: np.ndarray, rack: np.ndarray,
+def evaluate(mechanism: Mechanism, params: np.ndarray, q: np.ndarray, rack: np.ndarray,
              quantities: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
     """Every output of :func:`dwbopt.analysis.functions.state_function` of ``quantities``
-    (None: every characteristic) for solved states ``q`` (3 × n)."""
+    (None: every characteristic) for solved states ``q`` (the mechanism's states × n)."""
     quantities = None if quantities is None else tuple(quantities)
-    names = state_function(quantities)[0]
+    names = state_function(mechanism, quantities)[0]
     n = q.shape[1]
     if n == 0:
         return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}
-    raw = np.asarray(mapped(quantities, n)(params, q, rack[None, :]))
+    raw = np.asarray(mapped(mechanism, quantities, n)(params, q, rack[None, :]))
     values = {name: raw[i] for i, name in enumerate(names)}
-    values["lower_arm_angle"] = np.degrees(q[0])
+    # The driving coordinate, reported in degrees (the double wishbone's θ_L).
+    values["lower_arm_angle"] = np.degrees(q[mechanism.driving_index])
     values["rack_stroke"] = np.asarray(rack, dtype=float)
     return values
 

@@ -6,7 +6,6 @@ import shutil
 
 import casadi as ca
 
-from ..model import kinematics as km
 from ..model.layout import Layout
 
 FORWARD_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "spindle_point",
@@ -25,10 +24,11 @@ def forward_function(layout: Layout, n: int, jit: bool = True, threads: int = 2)
     and mapped over ``n`` states on ``threads`` threads.  Output: 15 × n, the points of
     ``FORWARD_POINTS`` stacked.
     """
-    p, _, rack = km.symbols()
-    theta_l = ca.SX.sym("theta_l")
-    q, _ = km.closed_form_angles(p, theta_l, rack)
-    st = km.corner_state(p, q, rack)
+    mech = layout.mechanism
+    p, _, rack = mech.symbols()
+    theta_l = ca.SX.sym(mech.driving)
+    q, _ = mech.closed_form(p, theta_l, rack)
+    st = mech.state(p, q, rack)
     points = ca.vertcat(*[getattr(st, name) for name in FORWARD_POINTS])
     folded = ca.substitute(points, p, ca.DM(layout.params()))
     opts = {}

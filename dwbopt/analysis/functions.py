@@ -1,7 +1,9 @@
 """The symbolic model as ``casadi.Function`` objects, built once per process and cached.
 
 The same expressions serve the design NLP (:mod:`dwbopt.nlp.transcription`); here they are
-evaluated numerically, mapped over many states.
+evaluated numerically, mapped over many states.  Every function is of one mechanism
+(:mod:`dwbopt.model.mechanisms`, a layout's :attr:`~dwbopt.model.layout.Layout.mechanism`),
+and cached by it.
 """
 
 from __future__ import annotations
@@ -12,45 +14,49 @@ import casadi as ca
 
 from ..characteristics import corner as ch
 from ..model import kinematics as km
+from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER, OPTIONAL_GROUPS
 
 
-@lru_cache(maxsize=1)
-def closed_form_function() -> ca.Function:
-    """(p, θ_L, x_rs) → (q, reach, s, ds/dθ_L) on the closed-form branch."""
-    p, _, rack = km.symbols()
-    theta_l = ca.SX.sym("theta_l")
-    q, reach = km.closed_form_angles(p, theta_l, rack)
-    stroke = km.wheel_stroke(p, q, rack)
-    dstroke = ca.jacobian(stroke, theta_l)
-    return ca.Function("closed_form", [p, theta_l, rack], [q, reach, stroke, dstroke],
-                       ["p", "theta_l", "rack"], ["q", "reach", "stroke", "dstroke"])
+@lru_cache(maxsize=4)
+def closed_form_function(mechanism: Mechanism) -> tuple[tuple[str, ...], ca.Function]:
+    """(the names of the reach rows, (p, θ, x_rs) → (q, reach, s, ds/dθ)) on the closed-form
+    branch, θ the mechanism's driving coordinate; each reach row is the named closure's
+    (a magnitude above 1: it cannot close)."""
+    p, _, rack = mechanism.symbols()
+    drive = ca.SX.sym(mechanism.driving)
+    q, reach = mechanism.closed_form(p, drive, rack)
+    stroke = km.stroke_of(p, mechanism.state(p, q, rack))
+    dstroke = ca.jacobian(stroke, drive)
+    return tuple(reach), ca.Function("closed_form", [p, drive, rack],
+                                     [q, ca.vertcat(*reach.values()), stroke, dstroke],
+                                     ["p", "drive", "rack"], ["q", "reach", "stroke", "dstroke"])
 
 
-@lru_cache(maxsize=1)
-def _characteristics() -> tuple[tuple[str, ...], ca.Function]:
-    p, q, rack = km.symbols()
-    exprs = ch.characteristic_exprs(p, q, rack)
+@lru_cache(maxsize=4)
+def _characteristics(mechanism: Mechanism) -> tuple[tuple[str, ...], ca.Function]:
+    p, q, rack = mechanism.symbols()
+    exprs = ch.characteristic_exprs(mechanism, p, q, rack)
     return tuple(exprs), ca.Function("characteristics", [p, q, rack], [ca.vertcat(*exprs.values())],
                                      ["p", "q", "rack"], ["values"])
 
 
-def output_names() -> tuple[str, ...]:
+def output_names(mechanism: Mechanism) -> tuple[str, ...]:
     """Names of :func:`characteristics_function`'s rows."""
-    return _characteristics()[0]
+    return _characteristics(mechanism)[0]
 
 
-def characteristics_function() -> ca.Function:
+def characteristics_function(mechanism: Mechanism) -> ca.Function:
     """(p, q, x_rs) → every characteristic, state point and closure, in ``output_names()`` order."""
-    return _characteristics()[1]
+    return _characteristics(mechanism)[1]
 
 
-@lru_cache(maxsize=1)
-def _links() -> tuple[tuple[str, ...], ca.Function]:
+@lru_cache(maxsize=4)
+def _links(mechanism: Mechanism) -> tuple[tuple[str, ...], ca.Function]:
     """The rocker's and the drop link's loop arguments and the rocker's angle: what a state
-    needs beyond the arms' closed form."""
-    p, q, rack = km.symbols()
-    st = km.corner_state(p, q, rack)
+    needs beyond the mechanism's closed form."""
+    p, q, rack = mechanism.symbols()
+    st = mechanism.state(p, q, rack)
     exprs = {"rocker_reach": st.rocker_reach, "droplink_reach": st.droplink_reach,
              "rocker_angle": st.rocker_angle * ch.DEG}
     return tuple(exprs), ca.Function("links", [p, q, rack], [ca.vertcat(*exprs.values())])
@@ -59,34 +65,37 @@ def _links() -> tuple[tuple[str, ...], ca.Function]:
 @lru_cache(maxsize=1)
 def upright_function() -> tuple[tuple[str, ...], ca.Function]:
     """(names, p → the upright dimensions of ch. 3.4.3)."""
-    p, _, _ = km.symbols()
+    p = ca.SX.sym("p", CORNER.size)
     exprs = ch.upright_dimensions(p)
     return tuple(exprs), ca.Function("upright", [p], [ca.vertcat(*exprs.values())])
 
 
 @lru_cache(maxsize=16)
-def _some(quantities: tuple[str, ...]) -> tuple[tuple[str, ...], ca.Function]:
-    p, q, rack = km.symbols()
-    built = ch.characteristic_exprs(p, q, rack, quantities)
-    names, links = _links()
+def _some(mechanism: Mechanism, quantities: tuple[str, ...]) -> tuple[tuple[str, ...], ca.Function]:
+    p, q, rack = mechanism.symbols()
+    built = ch.characteristic_exprs(mechanism, p, q, rack, quantities)
+    names, links = _links(mechanism)
     return (*quantities, *names), ca.Function(
         "quantities", [p, q, rack], [ca.vertcat(*[built[n] for n in quantities], links(p, q, rack))])
 
 
-def state_function(quantities: tuple[str, ...] | None = None) -> tuple[tuple[str, ...], ca.Function]:
+def state_function(mechanism: Mechanism, quantities: tuple[str, ...] | None = None
+                   ) -> tuple[tuple[str, ...], ca.Function]:
     """(names, (p, q, x_rs) → their values): every characteristic, state point and closure
     (``quantities`` None, :func:`characteristics_function`); or only ``quantities`` (built from
     the groups they need) and the rocker's and drop link's loops and the rocker's angle, which
     every analysed state needs (an empty tuple: those alone)."""
-    return _characteristics() if quantities is None else _some(tuple(quantities))
+    return (_characteristics(mechanism) if quantities is None
+            else _some(mechanism, tuple(quantities)))
 
 
 @lru_cache(maxsize=64)
-def part_outputs(quantities: tuple[str, ...] | None, group: str) -> tuple[str, ...]:
+def part_outputs(mechanism: Mechanism, quantities: tuple[str, ...] | None,
+                 group: str) -> tuple[str, ...]:
     """The outputs of :func:`state_function` of ``quantities`` that depend on the points of the
     optional ``group`` (the rocker, the anti-roll bar; by the structure of their expressions):
     what a state loses when that part alone cannot assemble."""
-    names, f = state_function(quantities)
+    names, f = state_function(mechanism, quantities)
     columns = {CORNER.field(point).offset + i for point in OPTIONAL_GROUPS[group] for i in range(3)}
     rows, cols = f.jac_sparsity(0, 0).get_triplet()
     hit = {r for r, c in zip(rows, cols, strict=True) if c in columns}
@@ -94,7 +103,8 @@ def part_outputs(quantities: tuple[str, ...] | None, group: str) -> tuple[str, .
 
 
 @lru_cache(maxsize=64)
-def mapped(which: str | tuple[str, ...] | None, n: int) -> ca.Function:
+def mapped(mechanism: Mechanism, which: str | tuple[str, ...] | None, n: int) -> ca.Function:
     """``"closed_form"``, or :func:`state_function` of ``which``, mapped over ``n`` states."""
-    base = closed_form_function() if which == "closed_form" else state_function(which)[1]
+    base = (closed_form_function(mechanism)[1] if which == "closed_form"
+            else state_function(mechanism, which)[1])
     return base.map(n)

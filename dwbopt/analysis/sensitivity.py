@@ -26,6 +26,7 @@ from ..characteristics.catalogue import BY_NAME, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.layout import Layout
+from ..model.mechanisms import Mechanism
 from ..model.parameters import AXES, CORNER
 from ..problem.grid import Grid
 from ..problem.tolerances import STACKS
@@ -54,40 +55,43 @@ def _design_entries(layout: Layout | None = None) -> list[int]:
     return [f.offset + i for f in _design_fields(layout) for i in range(f.size)]
 
 
-def total_derivatives(p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX, roll: bool = False) -> ca.SX:
+def total_derivatives(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX,
+                      roll: bool = False) -> ca.SX:
     """d values / dp at the state q(p) that keeps the wheel stroke (or, with ``roll``, the roll
-    angle) and the rack: ∂v/∂p + ∂v/∂q·dq/dp, dq/dp = −(∂h/∂q)⁻¹ ∂h/∂p."""
-    held = (characteristic_exprs(p, q, rack, ("roll_angle",))["roll_angle"] if roll
-            else km.wheel_stroke(p, q, rack))
-    state = ca.vertcat(km.loop_closures(p, q, rack), held)
+    angle) and the rack: ∂v/∂p + ∂v/∂q·dq/dp, dq/dp = −(∂h/∂q)⁻¹ ∂h/∂p, h the mechanism's
+    closures and the held position."""
+    held = (characteristic_exprs(mechanism, p, q, rack, ("roll_angle",))["roll_angle"] if roll
+            else km.stroke_of(p, mechanism.state(p, q, rack)))
+    state = ca.vertcat(mechanism.residual_vector(p, q, rack), held)
     dq_dp = -ca.solve(ca.jacobian(state, q), ca.jacobian(state, p))
     return ca.jacobian(values, p) + ca.jacobian(values, q) @ dq_dp
 
 
-@lru_cache(maxsize=1)
-def sensitivity_function() -> ca.Function:
+@lru_cache(maxsize=4)
+def sensitivity_function(mechanism: Mechanism) -> ca.Function:
     """(p, q, x_rs) → (the characteristics, their total derivatives d/dp with the wheel stroke
     and rack held), in ``QUANTITY_NAMES`` order."""
-    p, q, rack = km.symbols()
-    exprs = characteristic_exprs(p, q, rack)
+    p, q, rack = mechanism.symbols()
+    exprs = characteristic_exprs(mechanism, p, q, rack)
     values = ca.vertcat(*[exprs[name] for name in QUANTITY_NAMES])
-    return ca.Function("sensitivity", [p, q, rack], [values, total_derivatives(p, q, rack, values)],
+    return ca.Function("sensitivity", [p, q, rack],
+                       [values, total_derivatives(mechanism, p, q, rack, values)],
                        ["p", "q", "rack"], ["values", "dvalues_dp"])
 
 
-def stack_function(quantities: tuple[str, ...], indices: tuple[int, ...],
+def stack_function(mechanism: Mechanism, quantities: tuple[str, ...], indices: tuple[int, ...],
                    plus_minus: tuple[float, ...], sigma: tuple[float, ...], stack: str,
-                   roll: bool = False, n_states: int = km.ARM_STATES) -> ca.Function:
+                   roll: bool = False) -> ca.Function:
     """(p, q, x_rs) → each quantity's linear tolerance stack at the state (the ± half-width):
     Σ_i |∂c/∂p_i|·t_i (``worst_case``) or 3·√Σ_i (∂c/∂p_i·σ_i)² (``rss``) over the toleranced
-    parameter entries ``indices`` (t_i: ``plus_minus``, σ_i: ``sigma``); ``q`` of ``n_states``
-    angles (:func:`dwbopt.model.kinematics.state_size`)."""
+    parameter entries ``indices`` (t_i: ``plus_minus``, σ_i: ``sigma``); ``q`` the
+    mechanism's states."""
     if stack not in STACKS:
         raise ValueError(f"stack must be one of {', '.join(STACKS)}, got {stack!r}")
-    p, q, rack = km.symbols(n_states)
-    exprs = characteristic_exprs(p, q, rack, quantities)
+    p, q, rack = mechanism.symbols()
+    exprs = characteristic_exprs(mechanism, p, q, rack, quantities)
     values = ca.vertcat(*[exprs[name] for name in quantities])
-    d = total_derivatives(p, q, rack, values, roll)[:, list(indices)]
+    d = total_derivatives(mechanism, p, q, rack, values, roll)[:, list(indices)]
     if stack == "worst_case":
         out = ca.mtimes(ca.fabs(d), ca.DM(plus_minus))
     else:
@@ -129,7 +133,7 @@ def sensitivity(layout: Layout, grid: Grid | None = None,
     require_assembled(analysis)
     names = list(quantities or analysis.quantities)
     rows = [QUANTITY_NAMES.index(n) for n in names]
-    f = sensitivity_function()
+    f = sensitivity_function(layout.mechanism)
     values = np.empty((len(names), grid.size))
     entries = _design_entries(layout)
     d = np.empty((len(names), grid.size, len(entries)))

@@ -38,10 +38,10 @@ from ..io.problem_file import read_problem
 from ..io.result_folder import OutputFolder
 from ..nlp.compiled import wait_for_background
 from ..nlp.compiled import wanted as compiler
+from ..nlp.expanded import transcribe_expanded
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
 from ..nlp.structured import transcribe
-from ..nlp.transcription import transcribe_expanded
 from ..problem.problem import Problem
 from .baselines import PaperNewton, root_solve_state
 from .blackbox import BlackBoxObjective
@@ -86,7 +86,7 @@ def bench_forward(n_states: int, n_newton: int, n_root: int, repeats: int = 5) -
     t_dwbopt = _median_time(lambda: fwd(theta[None, :], rack[None, :]), repeats)
 
     # The same model through the plain CasADi VM, no folding, no JIT: what analyze uses.
-    vm = mapped("closed_form", n_states)
+    vm = mapped(layout.mechanism, "closed_form", n_states)
     params = layout.params()
     t_vm = _median_time(lambda: vm(params, theta[None, :], rack[None, :]), repeats)
 
@@ -357,7 +357,7 @@ from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
 from dwbopt.nlp.solution import solve_transcription
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import transcribe_expanded
+from dwbopt.nlp.expanded import transcribe_expanded
 problem = read_problem(example(sys.argv[1])).regrid(strokes=np.linspace(-60, 60, int(sys.argv[2])))
 construct = transcribe_expanded if sys.argv[3] == "expanded" else transcribe
 result = solve_transcription(construct(problem, **({"compile": True} if sys.argv[3] == "compiled" else {})))

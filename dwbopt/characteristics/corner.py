@@ -1,15 +1,18 @@
 """Every kinematic characteristic of one corner state (paper, ch. 3.5-3.6), in CasADi.
 
-A characteristic is an expression in the hardpoint parameters ``p``, the state angles
-``q = [θ_L, θ_U, θ_P]`` (with the rocker's φ_R as a fourth in the design NLP of a rocker
-layout) and the rack stroke.  Those that are derivatives along the wheel
-stroke (camber gain, bump steer, kinematic roll centre, lever ratio) are exact: the state's
-tangent dq/dθ_L comes from implicit differentiation of the loop closures g(p, q, x_rs) = 0,
+A characteristic is an expression in the hardpoint parameters ``p``, the mechanism's states
+``q`` (:mod:`dwbopt.model.mechanisms`; for the double wishbone ``[θ_L, θ_U, θ_P]``, with the
+rocker's φ_R as a fourth in the design NLP of a rocker layout) and the rack stroke.  Those that
+are derivatives along the wheel stroke (camber gain, bump steer, kinematic roll centre, lever
+ratio) are exact: the state's tangent dq/dθ along the driving coordinate θ (θ_L) comes from
+implicit differentiation of the mechanism's closures g(p, q, x_rs) = 0,
 
-    ∂g/∂θ_L + ∂g/∂(θ_U, θ_P) · d(θ_U, θ_P)/dθ_L = 0,
+    ∂g/∂θ + ∂g/∂q_rest · dq_rest/dθ = 0,
 
 so the same expressions serve the closed-form analysis (where ``q`` is solved) and the design
-NLP (where ``q`` are decision variables bound by the closures).  d/ds = (d/dθ_L)/(dZ_W/dθ_L).
+NLP (where ``q`` are decision variables bound by the closures).  d/ds = (d/dθ)/(dZ_W/dθ).
+Where geometry differs between mechanisms (the steering axis, the front- and side-view lines)
+the characteristics ask the mechanism's hooks.
 
 The expressions shared by several quantities live in one :class:`StateContext`; each group
 function (named in the catalogue's ``group``) computes a few quantities from it.
@@ -26,6 +29,7 @@ from functools import cached_property
 import casadi as ca
 
 from ..model import kinematics as km
+from ..model.mechanisms import Mechanism
 from .catalogue import BY_NAME, QUANTITY_NAMES, STATE_POINTS
 
 DEG = 180.0 / ca.pi
@@ -48,17 +52,23 @@ def front_view_camber(spindle: ca.SX, sign: ca.SX = 1) -> ca.SX:
     return ca.atan2(-spindle[2], sign * spindle[0])
 
 
-def state_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
-    """dq/dθ_L on the closure manifold, by implicit differentiation of the loop closures (with
-    the rocker's state, dφ_R/dθ_L through the rod's closure too)."""
-    jac = ca.jacobian(km.loop_closures(p, q, rack), q)
-    rest = -ca.solve(jac[:, 1:], jac[:, 0])
-    return ca.vertcat(1, rest)
+def state_tangent(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
+    """dq/dθ on the closure manifold along the driving coordinate θ, by implicit
+    differentiation of the mechanism's closures (those of its parts too)."""
+    jac = ca.jacobian(mechanism.residual_vector(p, q, rack), q)
+    drive = mechanism.driving_index
+    rest = [i for i in range(mechanism.n_states) if i != drive]
+    solved = -ca.solve(jac[:, rest], jac[:, drive])
+    tangent = [ca.SX(1)] * mechanism.n_states
+    for k, i in enumerate(rest):
+        tangent[i] = solved[k]
+    return ca.vertcat(*tangent)
 
 
-def rack_tangent(p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
+def rack_tangent(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX) -> ca.SX:
     """dq/dx_rs with the wheel stroke held: implicit differentiation of closures and stroke."""
-    state = ca.vertcat(km.loop_closures(p, q, rack), km.wheel_stroke(p, q, rack))
+    state = ca.vertcat(mechanism.residual_vector(p, q, rack),
+                       km.stroke_of(p, mechanism.state(p, q, rack)))
     return -ca.solve(ca.jacobian(state, q), ca.jacobian(state, rack))
 
 
@@ -78,6 +88,7 @@ def _finite_or_infinite(num: ca.SX, den: ca.SX) -> ca.SX:
 class StateContext:
     """The expressions of one state that several characteristics share, built once."""
 
+    mechanism: Mechanism
     p: ca.SX
     q: ca.SX
     rack: ca.SX
@@ -87,8 +98,9 @@ class StateContext:
         return km.side(self.p)
 
     @cached_property
-    def state(self) -> km.CornerState:
-        return km.corner_state(self.p, self.q, self.rack)
+    def state(self):
+        """The moving points (the mechanism's :class:`CornerState`)."""
+        return self.mechanism.state(self.p, self.q, self.rack)
 
     @cached_property
     def angles(self) -> tuple[ca.SX, ca.SX]:
@@ -103,8 +115,13 @@ class StateContext:
         return self.state.contact_point
 
     @cached_property
+    def steering_axis(self) -> tuple[ca.SX, ca.SX]:
+        """(a point on the steering axis, its direction upwards): the mechanism's hook."""
+        return self.mechanism.steering_axis(self.state)
+
+    @cached_property
     def kingpin(self) -> ca.SX:
-        return self.state.upper_ball_joint - self.state.lower_ball_joint
+        return self.steering_axis[1]
 
     @cached_property
     def stroke(self) -> ca.SX:
@@ -129,7 +146,7 @@ class StateContext:
 
     @cached_property
     def tangent(self) -> ca.SX:
-        return state_tangent(self.p, self.q, self.rack)
+        return state_tangent(self.mechanism, self.p, self.q, self.rack)
 
     @cached_property
     def rates(self) -> dict[str, ca.SX]:
@@ -186,15 +203,16 @@ def alignment(c: StateContext) -> dict[str, ca.SX]:
 def steering(c: StateContext) -> dict[str, ca.SX]:
     """The heading's rate per mm of rack, wheel stroke held (by implicit differentiation)."""
     toe, _ = wheel_angles(c.state.spindle, c.sign)
-    rate = ca.jtimes(toe, c.q, rack_tangent(c.p, c.q, c.rack)) + ca.jacobian(toe, c.rack)
+    rate = ca.jtimes(toe, c.q, rack_tangent(c.mechanism, c.p, c.q, c.rack)) + ca.jacobian(toe, c.rack)
     return {"heading_rate": -c.sign * rate * DEG}
 
 
 def kingpin(c: StateContext) -> dict[str, ca.SX]:
-    """Caster, KPI (eqs. 61-62), caster trail and scrub radius where the kingpin line meets
-    the ground plane Z = Z_R (eqs. 63-64); the kingpin offset at wheel-centre height and the
-    trail normal to the kingpin in the side view (Lotus' mechanical trail)."""
-    kp, b_u, w = c.kingpin, c.state.upper_ball_joint, c.state.wheel_centre
+    """Caster, KPI (eqs. 61-62), caster trail and scrub radius where the steering axis (the
+    kingpin line) meets the ground plane Z = Z_R (eqs. 63-64); the kingpin offset at
+    wheel-centre height and the trail normal to the kingpin in the side view (Lotus' mechanical
+    trail).  ``b_u`` is the axis' point from the mechanism (the double wishbone's B_U)."""
+    (b_u, kp), w = c.steering_axis, c.state.wheel_centre
     x_r, y_r, z_r = c.contact[0], c.contact[1], c.contact[2]
     caster, kpi = c.caster_kpi
     trail = y_r - b_u[1] - kp[1] * (z_r - b_u[2]) / kp[2]
@@ -216,8 +234,9 @@ def roll_centre(c: StateContext) -> dict[str, ca.SX]:
     def front(pt: ca.SX) -> ca.SX:
         return ca.vertcat(pt[0], pt[2], 1)
 
-    line_l = _homogeneous_line(front(c.state.lower_ball_joint), front(km.lower_arm_circle(c.p)[0]))
-    line_u = _homogeneous_line(front(c.state.upper_ball_joint), front(km.upper_arm_circle(c.p)[0]))
+    (lower_a, lower_b), (upper_a, upper_b) = c.mechanism.front_view_lines(c.state)
+    line_l = _homogeneous_line(front(lower_a), front(lower_b))
+    line_u = _homogeneous_line(front(upper_a), front(upper_b))
     instant = ca.cross(line_l, line_u)
     line_w = _homogeneous_line(front(c.contact), instant)
     rc = ca.cross(line_w, ca.vertcat(1, 0, 0))
@@ -241,15 +260,15 @@ def contact(c: StateContext) -> dict[str, ca.SX]:
 
 
 def side_view(c: StateContext) -> dict[str, ca.SX]:
-    """Side-view instant centre (ch. 3.5.5): lines through B_L and B_U with the side-view
-    slopes of the arm axes; and the swing-arm angle from the contact point to it."""
+    """Side-view instant centre (ch. 3.5.5): the mechanism's side-view lines (the double
+    wishbone's through B_L and B_U with the side-view slopes of the arm axes); and the
+    swing-arm angle from the contact point to it."""
     def side(pt: ca.SX, w) -> ca.SX:
         return ca.vertcat(pt[1], pt[2], w)
 
-    axis_l = km.hardpoint(c.p, "lower_rear_pivot") - km.hardpoint(c.p, "lower_front_pivot")
-    axis_u = km.hardpoint(c.p, "upper_rear_pivot") - km.hardpoint(c.p, "upper_front_pivot")
-    side_l = _homogeneous_line(side(c.state.lower_ball_joint, 1), side(axis_l, 0))
-    side_u = _homogeneous_line(side(c.state.upper_ball_joint, 1), side(axis_u, 0))
+    (point_l, axis_l), (point_u, axis_u) = c.mechanism.side_view_lines(c.state)
+    side_l = _homogeneous_line(side(point_l, 1), side(axis_l, 0))
+    side_u = _homogeneous_line(side(point_u, 1), side(axis_u, 0))
     ic = ca.cross(side_l, side_u)
     y_r, z_r = c.contact[1], c.contact[2]
     # Parallel lines (flat arms): the centre is at infinity along them, so Y (and Z, unless the
@@ -374,14 +393,15 @@ def state_report(c: StateContext) -> dict[str, ca.SX]:
     """What is reported with every state beside the characteristics: the stroke, dZ_W/dθ_L,
     the contact point's and the roll angle's rates per mm of stroke, the closure residuals and
     the moving points."""
-    closures = km.loop_closures(c.p, c.q, c.rack)
+    closures = c.mechanism.residuals(c.p, c.q, c.rack)
     rt = c.rates
     out = {"wheel_stroke": c.stroke, "dstroke_dtheta": rt["stroke"],
            "contact_x_rate": rt["contact_x"] / rt["stroke"],
            "contact_z_rate": rt["contact_z"] / rt["stroke"],
-           "roll_rate": c.roll[1] * DEG / rt["stroke"],
-           "upper_closure": closures[0], "tie_rod_closure": closures[1],
-           "rocker_reach": c.state.rocker_reach, "droplink_reach": c.state.droplink_reach}
+           "roll_rate": c.roll[1] * DEG / rt["stroke"]}
+    out |= {closure.column: closures[closure.name] for closure in c.mechanism.closures
+            if closure.column}
+    out |= {"rocker_reach": c.state.rocker_reach, "droplink_reach": c.state.droplink_reach}
     for name in STATE_POINTS:
         pt = getattr(c.state, name)
         for i, axis in enumerate("xyz"):
@@ -389,12 +409,12 @@ def state_report(c: StateContext) -> dict[str, ca.SX]:
     return out
 
 
-def characteristic_exprs(p: ca.SX, q: ca.SX, rack: ca.SX,
+def characteristic_exprs(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX,
                          names: Iterable[str] | None = None) -> dict[str, ca.SX]:
     """All characteristics (catalogue order), then the state report, as expressions; with
     ``names``, only the groups that give those (and the wheel stroke), which is all a design
     NLP's point needs and much less to build."""
-    ctx = StateContext(p, q, rack)
+    ctx = StateContext(mechanism, p, q, rack)
     if names is not None:
         wanted = set(names)
         values: dict[str, ca.SX] = {"wheel_stroke": ctx.stroke}
@@ -436,6 +456,8 @@ def upright_dimensions(p: ca.SX) -> dict[str, ca.SX]:
     out["l_S"] = l_s
     out["phi_deg"] = phi * DEG
     out["psi_deg"] = (phi - ca.pi / 2) * DEG
-    out["kingpin_length"] = km.kingpin_length(p)
-    out["tie_rod_length"] = km.tie_rod_length(p)
+    out["kingpin_length"] = ca.norm_2(km.hardpoint(p, "upper_ball_joint")
+                                      - km.hardpoint(p, "lower_ball_joint"))
+    out["tie_rod_length"] = ca.norm_2(km.hardpoint(p, "tie_rod_outer")
+                                      - km.hardpoint(p, "tie_rod_inner"))
     return out

@@ -170,9 +170,9 @@ def _compiling(no_compile: bool) -> bool:
 def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False,
               no_compile: bool = False, plots: bool = True, construction: str = "structured") -> int:
     from ..io.problem_file import read_problem
+    from ..nlp.expanded import transcribe_expanded
     from ..nlp.solution import solve_transcription
     from ..nlp.structured import transcribe
-    from ..nlp.transcription import transcribe_expanded
     from ..report.solve import write_solution
 
     problem = read_problem(path)

@@ -14,6 +14,7 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +22,9 @@ from .actuation import DIRECT, Actuation
 from .geometry_numeric import rotated
 from .parameters import AXES, CORNER, OPTIONAL_GROUPS, OPTIONAL_POINTS, POINT_NAMES
 from .vehicle import NO_VEHICLE, Conventions, Vehicle
+
+if TYPE_CHECKING:
+    from .mechanisms import Mechanism
 
 SIDES = {"left": 1.0, "right": -1.0}
 
@@ -154,6 +158,14 @@ class Layout:
     def sign(self) -> float:
         """σ: +1 for a left corner, −1 for a right one."""
         return SIDES[self.side]
+
+    @property
+    def mechanism(self) -> Mechanism:
+        """The corner's mechanism (:mod:`dwbopt.model.mechanisms`), its parts' angles solved
+        in closed form: what analysis evaluates.  (Imported here: reading a file does no
+        numerics, and the mechanisms are CasADi expressions.)"""
+        from .mechanisms import mechanism
+        return mechanism("double_wishbone")
 
     def has(self, group: str) -> bool:
         """Whether the layout gives the optional points of ``group`` (:data:`OPTIONAL_GROUPS`)."""

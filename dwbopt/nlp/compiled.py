@@ -226,11 +226,25 @@ def _compile_jobs(where: str, jobs: list[tuple[Path, Path]]) -> None:
             lock.unlink(missing_ok=True)
 
 
+def _compiling() -> bool:
+    """Whether a background compile of this cache folder is running: a fresh lock (a stale
+    one is a compile that died, :data:`STALE_LOCK_SECONDS`, and the next cold solve takes it
+    over)."""
+    now = time.time()
+    for lock in cache_folder().glob(".dwbopt_*.so.lock"):
+        try:
+            if now - lock.stat().st_mtime < STALE_LOCK_SECONDS:
+                return True
+        except FileNotFoundError:
+            continue          # finished meanwhile
+    return False
+
+
 def wait_for_background(seconds: float = 300.0) -> None:
     """Wait until no background compile of this cache folder is running (for tests and the
     bench, which measure the compiled path)."""
     deadline = time.monotonic() + seconds
-    while any(cache_folder().glob(".dwbopt_*.so.lock")) and time.monotonic() < deadline:
+    while _compiling() and time.monotonic() < deadline:
         time.sleep(0.05)
 
 

@@ -131,7 +131,8 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
                            float(sol["f"]), layout, reanalysis)
     if reanalysis.failures:
         return result
-    for r, row in enumerate(row_values(problem, layout.params(), reanalysis.q, reanalysis.values)):
+    for r, row in enumerate(row_values(problem, layout.mechanism, layout.params(), reanalysis.q,
+                                       reanalysis.values)):
         state, side = classify(row.value, row.side.lower, row.side.upper, 0.0, 1.0, 1.0)  # the limits' rule
         if state == "violated":
             limit = row.side.lower if side == "min" else row.side.upper

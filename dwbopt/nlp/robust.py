@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.sensitivity import stack_function
-from ..model.kinematics import ARM_STATES
+from ..model.mechanisms import Mechanism
 from ..problem.problem import Constraint, Problem
 from ..problem.tolerances import Tolerances
 
@@ -55,38 +55,41 @@ def sides(problem: Problem, c: Constraint) -> list[ConstraintSide]:
 
 
 @lru_cache(maxsize=32)
-def _stacks(quantities: tuple[str, ...], tol: Tolerances, stack: str, n_states: int) -> ca.Function:
-    return stack_function(quantities, tuple(int(i) for i in tol.indices),
+def _stacks(mechanism: Mechanism, quantities: tuple[str, ...], tol: Tolerances,
+            stack: str) -> ca.Function:
+    return stack_function(mechanism, quantities, tuple(int(i) for i in tol.indices),
                           tuple(float(t) for t in tol.plus_minus), tuple(float(s) for s in tol.sigma),
-                          stack, n_states=n_states)
+                          stack)
 
 
 def stacks_function(problem: Problem, quantities: tuple[str, ...],
-                    n_states: int = ARM_STATES) -> ca.Function:
+                    mechanism: Mechanism) -> ca.Function:
     """(p, q, x_rs) → the tolerance stack of each of ``quantities`` under the problem's
-    tolerances (see the module's text), ``q`` of ``n_states`` angles."""
-    return _stacks(tuple(quantities), problem.tolerances, problem.robust, n_states)
+    tolerances (see the module's text), ``q`` the states of ``mechanism`` (the NLP's, or the
+    analysis')."""
+    return _stacks(mechanism, tuple(quantities), problem.tolerances, problem.robust)
 
 
-def robust_exprs(problem: Problem, keys: tuple[str, ...], p, q, rack, exprs: dict) -> dict:
+def robust_exprs(problem: Problem, mechanism: Mechanism, keys: tuple[str, ...], p, q, rack,
+                 exprs: dict) -> dict:
     """``exprs`` with every robust key of ``keys`` added: the quantity's value ± its stack at
-    the state (p, q, rack); SX or MX alike."""
+    the state (p, q, rack) of ``mechanism``; SX or MX alike."""
     robust = [ConstraintSide(k, None, None) for k in keys if k[-1] in "+-"]
     if not robust:
         return exprs
     names = tuple(dict.fromkeys(s.quantity for s in robust))
-    w = stacks_function(problem, names, q.shape[0])(p, q, rack)
+    w = stacks_function(problem, names, mechanism)(p, q, rack)
     out = dict(exprs)
     for s in robust:
         out[s.key] = exprs[s.quantity] + s.sign * w[names.index(s.quantity)]
     return out
 
 
-def stack_values(problem: Problem, params: np.ndarray, q: np.ndarray, racks: np.ndarray,
-                 quantity: str) -> np.ndarray:
-    """The tolerance stack of ``quantity`` at states ``q`` (3 × n, or 4 × n with the rocker's
-    state) and ``racks`` of the layout with parameter vector ``params``: for reports."""
-    f = stacks_function(problem, (quantity,), q.shape[0]).map(q.shape[1])
+def stack_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: np.ndarray,
+                 racks: np.ndarray, quantity: str) -> np.ndarray:
+    """The tolerance stack of ``quantity`` at states ``q`` (``mechanism``'s states × n) and
+    ``racks`` of the layout with parameter vector ``params``: for reports."""
+    f = stacks_function(problem, (quantity,), mechanism).map(q.shape[1])
     return np.asarray(f(params, q, np.asarray(racks, float)[None, :])).ravel()
 
 
@@ -106,14 +109,15 @@ class RowValue:
         return self.nominal + self.side.sign * self.stack
 
 
-def row_values(problem: Problem, params: np.ndarray, q: np.ndarray,
+def row_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: np.ndarray,
                values: dict[str, np.ndarray]) -> list[RowValue]:
     """Every hard-constraint row in the order of g, for the layout with parameter vector
-    ``params`` at states ``q`` (3 × grid points) with characteristics ``values``."""
+    ``params`` at states ``q`` (``mechanism``'s states × grid points) with characteristics
+    ``values``."""
     grid, out = problem.grid, []
     for i, c in enumerate(problem.constraints):
         idx = c.selection.indices(grid)
-        stack = (stack_values(problem, params, q[:, idx], grid.point_racks[idx], c.quantity)
+        stack = (stack_values(problem, mechanism, params, q[:, idx], grid.point_racks[idx], c.quantity)
                  if problem.tolerances is not None else np.zeros(len(idx)))
         for k, j in enumerate(idx):
             for side in sides(problem, c):

@@ -20,7 +20,6 @@ from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
-from ..model.kinematics import ROCKER_STATES
 from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
@@ -28,7 +27,7 @@ from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, limit_size, objective_scale, ranked
 from .robust import RowValue, row_values
 from .structured import transcribe
-from .transcription import ROD_ROW, ROW, Transcription
+from .transcription import PointRows, Transcription
 
 #: The largest difference allowed between the NLP's values and the closed-form re-analysis.
 RECHECK_TOL = 1e-6
@@ -152,23 +151,25 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     out = np.asarray(tr.values(x))
     axle = problem.axle_points
     reanalysis = analyze_with_axle(layout, problem.grid, bool(axle.size))
-    nlp_values = {name: out[ROW[name]] for name in reanalysis.quantities}
+    row = PointRows.of(tr.mechanism)
+    nlp_values = {name: out[row[name]] for name in reanalysis.quantities}
     if axle.size:
         axle_out = np.asarray(tr.axle_values(x))
         for i, name in enumerate(AXLE_QUANTITY_NAMES):
             full = np.full(problem.grid.size, np.nan)
             full[axle] = axle_out[i]
             nlp_values[name] = full
-    loop_rows = [0, 1] + ([ROD_ROW] if tr.n_states == ROCKER_STATES else [])
-    closure = float(np.abs(out[loop_rows]).max())
+    closure = float(np.abs(out[[row[name] for name in tr.mechanism.closure_names]]).max())
     diff = recheck_difference(reanalysis, nlp_values)
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                       int(stats.get("iter_count", -1)), solver_seconds,
                       time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
                       nlp_values, closure, diff, reanalysis, lam_x, lam_g,
                       start_objective=tr.start_objective)
-    states = reanalysis.q if not reanalysis.failures else tr.split(x)[1]
-    result.constraint_rows = row_values(problem, params, states, result.values)
+    # The states of the values' source: the closed form's, or the NLP's own.
+    states, whose = ((reanalysis.q, layout.mechanism) if not reanalysis.failures
+                     else (tr.split(x)[1], tr.mechanism))
+    result.constraint_rows = row_values(problem, whose, params, states, result.values)
     result.limits = confirmed(result, solver, limits(result)) if confirm else limits(result)
     result.binding = binding(result, g)
     if elastic and not result.success and status in INFEASIBLE and problem.constraints:

@@ -1,14 +1,15 @@
 """The design problem as one nonlinear program (simultaneous formulation).
 
 Decision variables ``x = [free hardpoint coordinates; q_1; …; q_N; q'_1; …; q'_K]``,
-``q_j = [θ_L, θ_U, θ_P]`` the state angles of grid point j (with a rocker ``[θ_L, θ_U, θ_P,
-φ_R]``, the rocker's angle one more state) and ``q'_k`` those of the opposite
-corner (the design corner's mirror image) at the K points where an axle quantity is asked for
-(:attr:`dwbopt.problem.problem.Problem.axle_points`).  At every grid point (wheel stroke s_j,
-rack x_j):
+``q_j`` the mechanism's states at grid point j (:func:`nlp_mechanism`: for the double wishbone
+``[θ_L, θ_U, θ_P]``, with a rocker ``[θ_L, θ_U, θ_P, φ_R]``, the rocker's angle one more state)
+and ``q'_k`` those of the opposite corner (the design corner's mirror image) at the K points
+where an axle quantity is asked for (:attr:`dwbopt.problem.problem.Problem.axle_points`).  At
+every grid point (wheel stroke s_j, rack x_j):
 
-* loop closures g(p, q_j, x_j) = 0 from :func:`dwbopt.model.kinematics.loop_closures`, with L
-  and l_T (and the rod's l_R) functions of the free hardpoints at the design position;
+* the mechanism's named loop closures g(p, q_j, x_j) = 0
+  (:meth:`dwbopt.model.mechanisms.Mechanism.residuals`), their link lengths functions of the
+  free hardpoints at the design position;
 * the position: stroke definition Z_W(p, q_j, x_j) − Z_W0(p) = s_j, or at a roll point the
   roll towards the corner, roll_angle(p, q_j) = φ_j;
 * at the axle points the same for the opposite corner, with the mirrored parameters.
@@ -21,10 +22,12 @@ expressions as ``analyze``; the axle quantities from
 constraints: bounds on characteristics at their grid points.  Packaging: box bounds on the
 free coordinates.
 
-The rows of g come in named blocks (:attr:`Transcription.blocks`): ``kingpin_loop``,
-``tie_rod_loop``, ``stroke`` and with a rocker ``rod_loop`` (one row per grid point each, in
+The rows of g come in named blocks (:attr:`Transcription.blocks`), one per row of
+:meth:`~dwbopt.model.mechanisms.Mechanism.rows` (for the double wishbone ``kingpin_loop``,
+``tie_rod_loop``, ``stroke`` and with a rocker ``rod_loop``; one row per grid point each, in
 grid order), then the opposite corner's ``mirror_kingpin_loop`` … (one row per axle point),
-then ``constraints.K`` (one row per selected point of hard constraint K).
+then ``constraints.K`` (one row per selected point of hard constraint K).  Rows of the
+per-point function are known by name (:class:`PointRows`), never by position.
 """
 
 from __future__ import annotations
@@ -43,9 +46,10 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
 from ..errors import GeometryError
 from ..model import kinematics as km
+from ..model.mechanisms import Mechanism, mechanism
 from ..model.parameters import CORNER
 from ..problem.problem import LayoutReference, Problem
-from .robust import robust_exprs, sides
+from .robust import sides
 
 #: Half-width (rad) of the box kept around each initial state angle: wide enough for the
 #: design to move (about 29°), narrow enough to keep the assembly branch.
@@ -81,37 +85,54 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
         "bar_axes": bar_axes})
 
 
+def nlp_mechanism(problem: Problem) -> Mechanism:
+    """The mechanism whose states the problem's NLP carries: the start layout's, with the
+    rocker's angle a state (closed by its rod's loop) when it has one."""
+    return mechanism(problem.start.mechanism.type, rocker_state=problem.start.actuation.rocker)
+
+
 def state_size(problem: Problem) -> int:
-    """The state angles per corner state in the problem's NLP (the rocker's angle with one)."""
-    return km.state_size(problem.start.actuation.rocker)
-
-
-@lru_cache(maxsize=2)
-def point_function(n_states: int = km.ARM_STATES) -> ca.Function:
-    """(p, q, x_rs) → [upper closure, tie-rod closure, stroke, every characteristic(, rod
-    closure)] (the characteristics' rows are :data:`ROW`, the rod's :data:`ROD_ROW`).  With the
-    arms' three states, the rows of the analysis' own function (built once per process)."""
-    if n_states == km.ARM_STATES:
-        names = output_names()
-        rows = [names.index(n) for n in ("upper_closure", "tie_rod_closure", "wheel_stroke",
-                                         *QUANTITY_NAMES, *POINT_EXTRAS)]
-        p, q, rack = ca.MX.sym("p", CORNER.size), ca.MX.sym("q", n_states), ca.MX.sym("rack")
-        out = characteristics_function()(p, q, rack)[rows]
-    else:
-        p, q, rack = km.symbols(n_states)
-        exprs = characteristic_exprs(p, q, rack)
-        closures = km.loop_closures(p, q, rack)
-        out = ca.vertcat(closures[:2], exprs["wheel_stroke"],
-                         *[exprs[name] for name in QUANTITY_NAMES + POINT_EXTRAS], closures[2:])
-    return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
+    """The states per corner state in the problem's NLP."""
+    return nlp_mechanism(problem).n_states
 
 
 #: What the axle quantities need of each wheel beyond the catalogue's quantities.
 POINT_EXTRAS = ("contact_x_rate", "contact_z_rate")
-#: Row of :func:`point_function`'s output for each characteristic (and the axle's extras, and
-#: the stroke), and the rod's closure.
-ROW = {name: 3 + i for i, name in enumerate(QUANTITY_NAMES + POINT_EXTRAS)} | {"wheel_stroke": 2}
-ROD_ROW = 3 + len(QUANTITY_NAMES) + len(POINT_EXTRAS)
+
+
+@dataclass(frozen=True)
+class PointRows:
+    """The rows of :func:`point_function`'s output, by name: each closure of the mechanism,
+    the wheel stroke, every characteristic and the axle's extras."""
+
+    names: tuple[str, ...]
+
+    def __getitem__(self, name: str) -> int:
+        return self.names.index(name)
+
+    @classmethod
+    def of(cls, mechanism: Mechanism) -> PointRows:
+        return cls((*mechanism.closure_names, "wheel_stroke", *QUANTITY_NAMES, *POINT_EXTRAS))
+
+
+@lru_cache(maxsize=4)
+def point_function(mechanism: Mechanism) -> ca.Function:
+    """(p, q, x_rs) → the rows of :class:`PointRows` (closures, stroke, every characteristic,
+    the axle's extras).  Of a mechanism with a closed form, the rows of the analysis' own
+    function (built once per process)."""
+    rows = PointRows.of(mechanism).names
+    if mechanism.has_closed_form:
+        names = output_names(mechanism)
+        columns = {c.name: c.column for c in mechanism.closures}
+        picked = [names.index(columns.get(n) or n) for n in rows]
+        p, q = ca.MX.sym("p", CORNER.size), ca.MX.sym("q", mechanism.n_states)
+        rack = ca.MX.sym("rack")
+        out = characteristics_function(mechanism)(p, q, rack)[picked]
+    else:
+        p, q, rack = mechanism.symbols()
+        exprs = characteristic_exprs(mechanism, p, q, rack) | mechanism.residuals(p, q, rack)
+        out = ca.vertcat(*[exprs[name] for name in rows])
+    return ca.Function("grid_point", [p, q, rack], [out], ["p", "q", "rack"], ["out"])
 
 
 @dataclass
@@ -140,11 +161,16 @@ class Transcription:
     p0: np.ndarray | None = None          # the NLP's parameter values, if it has parameters
     derivatives: dict | None = None       # custom grad_f, jac_g, hess_lag for nlpsol
     axle_values: ca.Function | None = None   # x → (axle quantities × K) at the axle points
-    n_states: int = km.ARM_STATES          # state angles per corner state (:func:`state_size`)
+    mechanism: Mechanism | None = None     # whose states the NLP carries (:func:`nlp_mechanism`)
     compilation: str = "uncompiled"        # what the compile cache did (:mod:`.compiled`)
     #: The objective at the problem's own start, evaluated once when built (the scale of
     #: "what binds"; kept by every copy with another start).
     start_objective: float = float("nan")
+
+    @property
+    def n_states(self) -> int:
+        """The states per corner state."""
+        return self.mechanism.n_states
 
     def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(free coordinates, q as n_states × N) — the design corner's states."""
@@ -183,11 +209,13 @@ def _require(problem: Problem, result) -> None:
 
 
 def _states(problem: Problem, result) -> np.ndarray:
-    """An analysis' states as the NLP holds them: with a rocker, its closed-form angle too."""
+    """An analysis' states as the NLP holds them, by name: a state the analysis solves in
+    closed form (the rocker's angle) from its reported value."""
     _require(problem, result)
-    if state_size(problem) == km.ARM_STATES:
-        return result.q
-    return np.vstack([result.q, np.radians(result["rocker_angle"])[None, :]])
+    analysed = problem.start.mechanism.state_names
+    rows = [result.q[analysed.index(name)] if name in analysed else np.radians(result[name])
+            for name in nlp_mechanism(problem).state_names]
+    return np.vstack(rows) if rows else result.q
 
 
 def initial_states(problem: Problem) -> np.ndarray:
@@ -255,22 +283,24 @@ def free_map(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
 def _grid_outputs(problem: Problem, x: ca.MX) -> tuple[ca.MX, ca.MX, ca.MX | None]:
     """(every point's outputs of :func:`point_function`, the model's parameter vector, the
     axle quantities at the axle points or None) at x."""
-    n_free, n, ns = len(problem.free), problem.grid.size, state_size(problem)
+    mech = nlp_mechanism(problem)
+    n_free, n, ns = len(problem.free), problem.grid.size, mech.n_states
     keep, select = free_map(problem)
     p = ca.DM(problem.start.params() * keep) + ca.DM(select) @ x[:n_free]
     q = ca.reshape(x[n_free:n_free + ns * n], ns, n)
     racks = problem.grid.point_racks
-    out = point_function(ns).map(n)(p, q, ca.DM(racks).T)
+    out = point_function(mech).map(n)(p, q, ca.DM(racks).T)
     axle = problem.axle_points
     if not axle.size:
         return out, p, None, None
     # The opposite corner at the axle points, once: its closures and the axle quantities.
     q_mirror = ca.reshape(x[n_free + ns * n:], ns, len(axle))
-    mirrored = point_function(ns).map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
-                                                 ca.DM(racks[axle]).T)
+    mirrored = point_function(mech).map(len(axle))(p * ca.DM(mirror_signs()), q_mirror,
+                                                   ca.DM(racks[axle]).T)
+    row = PointRows.of(mech)
 
     def rows(outputs: ca.MX, columns: list[int] | slice) -> dict[str, ca.MX]:
-        return {name: outputs[ROW[name], columns] for name in AXLE_INPUTS}
+        return {name: outputs[row[name], columns] for name in AXLE_INPUTS}
 
     exprs = axle_quantity_exprs(p, rows(out, axle.tolist()), rows(mirrored, slice(None)),
                                 ca.DM(racks[axle]).T, problem.start.side,
@@ -297,9 +327,9 @@ def n_variables(problem: Problem) -> int:
 
 @dataclass
 class RowLayout:
-    """The rows of g, shared by both constructions: per grid point a kingpin-loop, a tie-rod
-    loop, a stroke row and with a rocker a rod loop (one block each), then each hard
-    constraint's rows."""
+    """The rows of g, shared by both constructions: per grid point one row of each of the
+    mechanism's :meth:`~dwbopt.model.mechanisms.Mechanism.rows` (one block each), then each
+    hard constraint's rows."""
 
     rows: list[ConstraintRow]
     blocks: dict[str, slice]
@@ -309,13 +339,16 @@ class RowLayout:
     #                                           (the key: :class:`.robust.ConstraintSide`)
 
 
-LOOPS = (("kingpin_loop", "closure", "kingpin loop"), ("tie_rod_loop", "closure", "tie-rod loop"),
-         ("stroke", "stroke", "wheel stroke"), ("rod_loop", "closure", "rod loop"))
+#: The per-state row that places the state: the wheel stroke (or at a roll point the roll).
+POSITION = "stroke"
 
 
 def loops(problem: Problem) -> tuple[tuple[str, str, str], ...]:
-    """The per-state row blocks of the problem's NLP (the rod's loop with a rocker)."""
-    return LOOPS if state_size(problem) == km.ROCKER_STATES else LOOPS[:3]
+    """The per-state row blocks of the problem's NLP: (block, kind, label), in the mechanism's
+    row order."""
+    mech = nlp_mechanism(problem)
+    return tuple((name, "stroke", "wheel stroke") if name == POSITION
+                 else (name, "closure", mech.closure(name).label) for name in mech.rows(POSITION))
 
 
 def row_layout(problem: Problem) -> RowLayout:
@@ -329,7 +362,7 @@ def row_layout(problem: Problem) -> RowLayout:
         for block, kind, what in loops(problem):
             start = len(rows)
             for j in points:
-                label = what if block != "stroke" or j < grid.block_size else "roll"
+                label = what if block != POSITION or j < grid.block_size else "roll"
                 rows.append(ConstraintRow(kind, f"{whose}{label} at {grid.label(int(j))}"))
             blocks[prefix + block] = slice(start, len(rows))
     lbg, ubg = [0.0] * len(rows), [0.0] * len(rows)
@@ -358,70 +391,13 @@ def movement_term(problem: Problem, pf: ca.MX, start_objective: float) -> tuple[
     return c * ca.sumsqr(move), 2 * c * move / ca.DM(width), ca.diag(ca.DM(2 * c / width**2))
 
 
-def transcribe_expanded(problem: Problem, between: tuple[str, str] | None = None) -> Transcription:
-    """The NLP of ``problem`` built whole, for CasADi to expand and differentiate: the
-    baseline of the structured construction (:func:`dwbopt.nlp.structured.transcribe`), kept
-    for the bench and as a cross-check.
-
-    With ``between = (A, B)``: the ε-constraint NLP of a Pareto front, minimise the targets of
-    group A with those of group B as one more row, block ``epsilon``, ≤ ε (ε is its upper bound,
-    ``ubg``, +inf as built)."""
-    grid = problem.grid
-    n_free, n, ns = len(problem.free), grid.size, state_size(problem)
-    x = ca.MX.sym("x", n_variables(problem))
-    out, p, axle_out, mirrored = _grid_outputs(problem, x)
-    axle = problem.axle_points
-    where = {int(j): k for k, j in enumerate(axle)}
-
-    q = ca.reshape(x[n_free:n_free + ns * n], ns, n)
-
-    def value(key: str, j: int) -> ca.MX:
-        if key in AXLE_ROW:
-            return axle_out[AXLE_ROW[key], where[j]]
-        if key[-1] in "+-":   # a robust row: the value ± its tolerance stack
-            return robust_exprs(problem, (key,), p, q[:, j], grid.point_racks[j],
-                                {key.rstrip("+-"): out[ROW[key.rstrip("+-")], j]})[key]
-        return out[ROW[key], j]
-
-    def position(outputs: ca.MX, j: int, column: int, sign: float = 1.0) -> ca.MX:
-        """The stroke row, or at a roll point the roll row: the opposite corner (``sign`` −1)
-        is at the opposite roll, the body rolling away from it."""
-        if j >= grid.block_size:
-            return outputs[ROW["roll_angle"], column] - sign * grid.point_rolls[j]
-        return outputs[2, column] - grid.point_strokes[j]
-
-    layout = row_layout(problem)
-    rod = ns == km.ROCKER_STATES
-    g_parts = ([out[0, j] for j in range(n)] + [out[1, j] for j in range(n)]
-               + [position(out, j, j) for j in range(n)]
-               + ([out[ROD_ROW, j] for j in range(n)] if rod else []))
-    if axle.size:
-        k = len(axle)
-        g_parts += ([mirrored[0, i] for i in range(k)] + [mirrored[1, i] for i in range(k)]
-                    + [position(mirrored, int(j), i, -1.0) for i, j in enumerate(axle)]
-                    + ([mirrored[ROD_ROW, i] for i in range(k)] if rod else []))
-    g_parts += [value(quantity, j) for _, j, quantity in layout.constrained]
-
-    targets = target_values(problem)
-    terms = {"main": ca.MX(0), "epsilon": ca.MX(0)}
-    for t, values in zip(problem.targets, targets, strict=True):
-        idx = t.selection.indices(grid)
-        vals = ca.horzcat(*[value(t.quantity, int(j)) for j in idx])
-        side = "epsilon" if between is not None and t.group == between[1] else "main"
-        terms[side] += t.factor(len(idx), problem.normalise) * ca.sumsqr(vals - ca.DM(values).T)
-
-    x0, lbx, ubx = start_and_bounds(problem)
-    start = float(ca.Function("start_objective", [x], [terms["main"]])(x0))
-    if problem.minimise_movement:
-        terms["main"] += movement_term(problem, x[:n_free], start)[0]
-    lbg, ubg, rows, blocks = layout.lbg, layout.ubg, layout.rows, layout.blocks
-    if between is not None:
-        g_parts.append(terms["epsilon"])
-        blocks = {**blocks, "epsilon": slice(len(rows), len(rows) + 1)}
-        rows = [*rows, ConstraintRow("characteristic", f"targets of group {between[1]} ≤ ε")]
-        lbg, ubg = np.append(lbg, -np.inf), np.append(ubg, np.inf)
-    nlp = {"x": x, "f": terms["main"], "g": ca.vertcat(*g_parts)}
-    values, params, axle_values = grid_values_function(problem, x)
-    return Transcription(problem, nlp, x0, lbx, ubx, lbg, ubg, rows, blocks, targets, n_free,
-                         values, params, axle_values=axle_values, n_states=ns,
-                         start_objective=start)
+def epsilon_rows(layout: RowLayout, between: tuple[str, str] | None
+                 ) -> tuple[list[ConstraintRow], dict[str, slice], np.ndarray, np.ndarray]:
+    """(rows, blocks, lbg, ubg) of g: the row layout's, and with a Pareto pair ``between =
+    (A, B)`` one more row, block ``epsilon``: the targets of group B ≤ ε (+inf as built)."""
+    if between is None:
+        return layout.rows, layout.blocks, layout.lbg, layout.ubg
+    m = len(layout.rows)
+    return ([*layout.rows, ConstraintRow("characteristic", f"targets of group {between[1]} ≤ ε")],
+            {**layout.blocks, "epsilon": slice(m, m + 1)}, np.append(layout.lbg, -np.inf),
+            np.append(layout.ubg, np.inf))

@@ -1,13 +1,14 @@
 """Pareto fronts between two target groups by the ε-constraint method (``dwbopt pareto``).
 
 Minimise the targets of group A subject to those of group B ≤ ε, for ε from B's own minimum to
-B at A's minimum (:func:`epsilon_values`).  One NLP is built
-(:func:`dwbopt.nlp.transcription.transcribe_expanded` with its ``epsilon`` row); ε is that
-row's upper bound, so every point reuses the built solver.  The points run in chains of
-:data:`CHAIN` neighbours on Dask, each point warm-started from its neighbour and each chain
-from the nearer of the two end solutions, so the front does not depend on how many workers
-trace it.  Every point is re-verified by the closed-form re-analysis; dominated and failed
-points are dropped and reported.
+B at A's minimum (:func:`epsilon_values`).  One NLP is built, with structured derivatives
+(:func:`dwbopt.nlp.structured.transcribe` with its ``epsilon`` row, its point functions from
+the compile cache where a compiler is installed); ε is that row's upper bound, so every point
+reuses the built solver.  The points run in chains of :data:`CHAIN` neighbours on Dask, each
+point warm-started from its neighbour and each chain from the nearer of the two end
+solutions, so the front does not depend on how many workers trace it.  Every point is
+re-verified by the closed-form re-analysis; dominated and failed points are dropped and
+reported.
 """
 
 from __future__ import annotations
@@ -22,9 +23,10 @@ from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import BY_NAME
 from ..errors import GeometryError
 from ..model.layout import Layout
+from ..nlp import compiled
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import Solution, solve, solve_transcription
-from ..nlp.transcription import transcribe_expanded
+from ..nlp.structured import transcribe
 from ..problem.problem import LayoutReference, Problem
 from .engine import built_once, default_workers, run_tasks
 from .explore import start_from
@@ -69,7 +71,7 @@ def goal_rms(problem: Problem, values: dict[str, np.ndarray], target_values: lis
 def _built(problem: Problem, between: tuple[str, str]):
     """The ε-constraint transcription and its solver, built once per process."""
     def build():
-        tr = transcribe_expanded(problem, between)
+        tr = transcribe(problem, compile=compiled.wanted(), between=between)
         return tr, make_solver(tr)
 
     return built_once(("pareto", problem, between), build)

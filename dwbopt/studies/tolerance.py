@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -27,8 +28,8 @@ import numpy as np
 from ..analysis.analyze import analyze, require_assembled
 from ..analysis.functions import characteristics_function, closed_form_function, output_names
 from ..analysis.sensitivity import sensitivity
-from ..model import kinematics as km
 from ..model.layout import Layout
+from ..model.mechanisms import Mechanism
 from ..nlp.compiled import compiled, wanted
 from ..nlp.solution import Solution, solve
 from ..problem.grid import Grid
@@ -57,13 +58,13 @@ DEFAULT_QUANTITIES = ("toe", "camber", "caster", "kpi", "caster_trail", "scrub_r
 
 
 @lru_cache(maxsize=8)
-def sample_function(quantities: tuple[str, ...], compile: bool,
+def sample_function(mechanism: Mechanism, quantities: tuple[str, ...], compile: bool,
                     steps: int = ROOT_STEPS) -> ca.Function:
     """(p, θ_L nominal, rack, stroke, nominal dZ/dθ_L) → [quantities; stroke error; worst
     |reach|] for one sample-state, in ``steps`` root steps (see the module's text)."""
-    p, _, rack = km.symbols()
+    p, _, rack = mechanism.symbols()
     theta0, stroke, slope = ca.SX.sym("theta0"), ca.SX.sym("stroke"), ca.SX.sym("slope")
-    closed = closed_form_function()
+    closed = closed_form_function(mechanism)[1]
 
     def miss(theta: ca.SX) -> ca.SX:
         return closed(p, theta, rack)[2] - stroke
@@ -76,8 +77,8 @@ def sample_function(quantities: tuple[str, ...], compile: bool,
         step = ca.if_else(change == 0, 0, f * (theta - before) / ca.if_else(change == 0, 1, change))
         before, f_before, theta = theta, f, theta - step
     q, reach, s, _ = closed(p, theta, rack)
-    rows = [output_names().index(n) for n in quantities]
-    values = characteristics_function()(p, q, rack)
+    rows = [output_names(mechanism).index(n) for n in quantities]
+    values = characteristics_function(mechanism)(p, q, rack)
     out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
     # Common subexpressions merged: the root steps repeat every hardpoint-only expression
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
@@ -93,12 +94,26 @@ def _as_is(fn: ca.Function) -> list[ca.Function]:
     return [fn]
 
 
-def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
+class Shared(NamedTuple):
+    """What every chunk of samples shares (scattered once to Dask's workers)."""
+
+    mechanism: Mechanism
+    base: np.ndarray          # the nominal layout's parameter vector
+    indices: np.ndarray       # the toleranced entries of it
+    theta0: np.ndarray        # the nominal states' driving coordinate
+    racks: np.ndarray
+    strokes: np.ndarray
+    slopes: np.ndarray        # the nominal dZ/dθ at each state
+    quantities: tuple[str, ...]
+    compile: bool
+
+
+def evaluate_samples(shared: Shared, deltas: np.ndarray) -> np.ndarray:
     """Samples × states × (quantities + 2): the sample-states of ``deltas`` (samples × the
     toleranced coordinates), as mapped calls (a Dask task, or local); the samples with a state
     that did not converge, again with :data:`REFINE_STEPS`."""
     raw = _evaluate(shared, deltas, ROOT_STEPS)
-    k = len(shared[-2])       # the quantities
+    k = len(shared.quantities)
     error, reach = raw[..., k], raw[..., k + 1]
     # Loops that close but a stroke not reached to round-off (or NaN): more steps reach it.
     again = np.any((reach <= 1.0) & ~(np.abs(error) < REFINE_ABOVE), axis=1)
@@ -107,9 +122,9 @@ def evaluate_samples(shared: tuple, deltas: np.ndarray) -> np.ndarray:
     return raw
 
 
-def _evaluate(shared: tuple, deltas: np.ndarray, steps: int) -> np.ndarray:
+def _evaluate(shared: Shared, deltas: np.ndarray, steps: int) -> np.ndarray:
     """:func:`evaluate_samples` in ``steps`` root steps, without the second pass."""
-    base, indices, theta0, racks, strokes, slopes, quantities, compile = shared
+    mechanism, base, indices, theta0, racks, strokes, slopes, quantities, compile = shared
     n_samples, n_states = len(deltas), len(strokes)
     # One sample: its deviations scattered into the layout's parameters, its states sharing
     # them; the states' data are constants of the function, not inputs repeated per sample.
@@ -117,7 +132,7 @@ def _evaluate(shared: tuple, deltas: np.ndarray, steps: int) -> np.ndarray:
     scatter = np.zeros((len(base), len(indices)))
     scatter[indices, np.arange(len(indices))] = 1.0
     p = ca.DM(base) + ca.mtimes(ca.DM(ca.sparsify(ca.DM(scatter))), delta)
-    states = sample_function(quantities, compile, steps).map("states", "serial", n_states, [0], [])
+    states = sample_function(mechanism, quantities, compile, steps).map("states", "serial", n_states, [0], [])
     one = ca.Function("sample", [delta], [states(p, ca.DM(theta0).T, ca.DM(racks).T,
                                                  ca.DM(strokes).T, ca.DM(slopes).T)])
     chunk = min(CHUNK, n_samples)
@@ -172,11 +187,13 @@ def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[
     ``nominal_q`` at the same states)."""
     deltas = tol.sample(n, seed)
     points = np.arange(grid.size) if points is None else np.asarray(points, dtype=int)
-    params, theta0, racks = layout.params(), nominal_q[0] * layout.sign, grid.point_racks[points]
-    slopes = np.array([float(closed_form_function()(params, t, r)[3])
+    mechanism = layout.mechanism
+    params, racks = layout.params(), grid.point_racks[points]
+    theta0 = nominal_q[mechanism.driving_index] * layout.sign
+    slopes = np.array([float(closed_form_function(mechanism)[1](params, t, r)[3])
                        for t, r in zip(theta0, racks, strict=True)])
-    shared = (params, tol.indices, theta0, racks, grid.point_strokes[points], slopes, quantities,
-              compile)
+    shared = Shared(mechanism, params, tol.indices, theta0, racks, grid.point_strokes[points],
+                    slopes, quantities, compile)
     if n * len(points) <= SPLIT_ABOVE and workers is None and scheduler is None:
         return evaluate_samples(shared, deltas)
     chunks = np.array_split(deltas, max(1, min(64, n * len(points) // 200_000)))

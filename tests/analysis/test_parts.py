@@ -37,7 +37,7 @@ def test_a_failing_rocker_blanks_only_its_own_columns(corner):
     failed = {f.wheel_stroke for f in a.part_failures}
     assert failed and 0.0 not in failed and all(f.part == "rocker" for f in a.part_failures)
     at = np.isin(a["wheel_stroke"], sorted(failed))
-    own = set(part_outputs(None, "rocker"))
+    own = set(part_outputs(corner.mechanism, None, "rocker"))
     assert {"rocker_angle", "motion_ratio", "damper_length"} <= own
     assert not own & {"toe", "camber", "caster_trail", "roll_centre_height"}
     for name in ("toe", "camber", "caster_trail", "roll_centre_height", "track"):

@@ -12,9 +12,9 @@ from dwbopt.errors import InputError
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
 from dwbopt.model.axle import axle_of
+from dwbopt.nlp.expanded import transcribe_expanded
 from dwbopt.nlp.solution import solve, solve_transcription
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import transcribe_expanded
 from dwbopt.problem.grid import Grid
 from tests.helpers import write_file
 from tests.nlp.test_structured import assert_derivatives_match

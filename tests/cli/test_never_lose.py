@@ -455,8 +455,8 @@ def test_a_nan_characteristic_never_leaves_with_exit_0(tmp_path, files, monkeypa
 
     real = an.evaluate
 
-    def with_a_nan(params, q, rack, *which):
-        values = real(params, q, rack, *which)
+    def with_a_nan(mechanism, params, q, rack, *which):
+        values = real(mechanism, params, q, rack, *which)
         if "roll_centre_height" in values:
             values["roll_centre_height"] = np.where(np.arange(len(rack)) == 0, np.nan,
                                                     values["roll_centre_height"])

@@ -254,8 +254,8 @@ def test_a_rod_that_cannot_reach_its_rocker_is_named_like_the_other_loops(pushro
 
 def test_motion_ratio_targets_have_exact_derivatives_in_both_constructions():
     from dwbopt.io.problem_file import read_problem
+    from dwbopt.nlp.expanded import transcribe_expanded
     from dwbopt.nlp.structured import transcribe
-    from dwbopt.nlp.transcription import transcribe_expanded
 
     from ..nlp.test_structured import assert_derivatives_match
 
@@ -276,23 +276,27 @@ def test_the_rocker_as_a_state_with_the_rod_closure_gives_the_closed_form_rates(
     the rod's closure with the other two) against the analysis' (φ_R in closed form, its rate
     by differentiating the circle-sphere solution): the same quantities, first and second
     stroke derivatives included, on layouts with the rod on each member."""
-    from dwbopt.nlp.transcription import ROD_ROW, ROW, point_function
+    from dwbopt.model.mechanisms import mechanism
+    from dwbopt.nlp.transcription import PointRows, point_function
 
     layout = pushrod if seed == 0 else random_variants(pushrod, seed)
     a = assembled(layout, [-25.0, -4.0, 0.0, 18.0], [6.0, -8.0, 0.0, 0.0])
     params = layout.params()
-    arm, rocker = point_function(3), point_function(4)
+    arm_mech, rocker_mech = mechanism(), mechanism(rocker_state=True)
+    arm, rocker = point_function(arm_mech), point_function(rocker_mech)
+    row, rod_row = PointRows.of(arm_mech), PointRows.of(rocker_mech)
     for i in range(a.n):
         q4 = np.append(a.q[:, i], math.radians(a["rocker_angle"][i]))
         closed, state = (np.asarray(f(params, q, a.rack[i])).ravel()
                          for f, q in ((arm, a.q[:, i]), (rocker, q4)))
-        assert abs(state[ROD_ROW]) < 1e-10 and np.abs(state[:2]).max() < 1e-10
+        assert abs(state[rod_row["rod_loop"]]) < 1e-10
+        assert max(abs(state[rod_row[n]]) for n in ("kingpin_loop", "tie_rod_loop")) < 1e-10
         for name in ROCKER_QUANTITIES:
-            assert state[ROW[name]] == pytest.approx(closed[ROW[name]], rel=1e-9, abs=1e-10), name
+            assert state[rod_row[name]] == pytest.approx(closed[row[name]], rel=1e-9, abs=1e-10), name
         # Off the rod's closure the state's φ_R, not the closed form, drives the rocker.
         off = rocker(params, q4 + np.array([0, 0, 0, 0.01]), a.rack[i]).full().ravel()
-        assert off[ROW["rocker_angle"]] == pytest.approx(a["rocker_angle"][i] + math.degrees(0.01))
-        assert abs(off[ROD_ROW]) > 1e-3
+        assert off[rod_row["rocker_angle"]] == pytest.approx(a["rocker_angle"][i] + math.degrees(0.01))
+        assert abs(off[rod_row["rod_loop"]]) > 1e-3
 
 
 def test_the_rocker_is_one_more_state_of_the_nlp_and_its_rod_one_more_closure():
@@ -355,9 +359,9 @@ def test_the_bar_twist_in_roll_is_a_target_with_the_opposite_wheel_at_the_opposi
     for the solved layout, and its derivatives equal AD of the plain construction."""
     from dwbopt.analysis.axle import roll_axle
     from dwbopt.io.problem_file import read_problem
+    from dwbopt.nlp.expanded import transcribe_expanded
     from dwbopt.nlp.solution import solve
     from dwbopt.nlp.structured import transcribe
-    from dwbopt.nlp.transcription import transcribe_expanded
 
     from ..nlp.test_structured import assert_derivatives_match
 

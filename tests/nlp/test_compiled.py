@@ -11,7 +11,7 @@ import pytest
 
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
-from dwbopt.nlp import compiled, structured
+from dwbopt.nlp import compiled, formulation, structured
 from dwbopt.nlp.solution import solve_transcription
 from dwbopt.nlp.structured import transcribe
 
@@ -77,23 +77,23 @@ def test_the_key_is_what_is_compiled_not_where_its_code_lives(tmp_path, monkeypa
     same functions built again are the same library."""
     monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path / "cache"))
     problem = _problem(tmp_path)
-    key = (), ("toe_change",), False, False
-    model = structured._point_model(problem, *key)
-    again = structured._point_model(problem, *key)
+    key = (), ("toe_change",), (False,), False, False
+    model = formulation.point_model(problem, key)
+    again = formulation.point_model(problem, key)
     library = compiled.library_for(model, structured._derived)
     assert compiled.library_for(again, structured._derived) == library
     # An edit of the characteristics (a module the old key's list of sources left out would
     # be served stale): here, toe measured in other units.
-    exprs = structured.characteristic_exprs
+    exprs = formulation.characteristic_exprs
 
     def edited(*args, **kwargs):
         out = exprs(*args, **kwargs)
         return {**out, "toe_change": 2 * out["toe_change"]}
 
-    monkeypatch.setattr(structured, "characteristic_exprs", edited)
-    changed = structured._point_model(problem, *key)
+    monkeypatch.setattr(formulation, "characteristic_exprs", edited)
+    changed = formulation.point_model(problem, key)
     assert compiled.library_for(changed, structured._derived) != library
-    other_targets = structured._point_model(problem, (), ("camber",), False, False)
+    other_targets = formulation.point_model(problem, ((), ("camber",), (False,), False, False))
     assert compiled.library_for(other_targets, structured._derived) != library
 
 
@@ -106,3 +106,23 @@ def test_a_failing_compiler_falls_back_to_the_virtual_machine(tmp_path, monkeypa
     assert compiled.compiled(f, lambda m: [m], ["twice"], wait=True, said=said.append) == [f]
     assert said == [compiled.UNCOMPILED]
     assert not list((tmp_path / "cache").glob("*.so"))
+
+
+def test_a_compile_that_died_does_not_hold_up_a_wait(tmp_path, monkeypatch):
+    """A lock left by a background compile that was killed (older than STALE_LOCK_SECONDS) is
+    not a compile running: waiting for the background returns at once; a fresh one is waited
+    for."""
+    import os
+
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path))
+    lock = tmp_path / ".dwbopt_0123456789abcdef01234567.so.lock"
+    lock.write_text("model")
+    old = time.time() - compiled.STALE_LOCK_SECONDS - 60
+    os.utime(lock, (old, old))
+    t0 = time.perf_counter()
+    compiled.wait_for_background(seconds=5.0)
+    assert time.perf_counter() - t0 < 1.0
+    lock.touch()
+    t0 = time.perf_counter()
+    compiled.wait_for_background(seconds=0.5)
+    assert time.perf_counter() - t0 >= 0.5

@@ -13,9 +13,9 @@ from dwbopt.analysis.analyze import analyze
 from dwbopt.analysis.sensitivity import sensitivity
 from dwbopt.characteristics.catalogue import BY_NAME
 from dwbopt.model.parameters import CORNER
+from dwbopt.nlp.expanded import transcribe_expanded
 from dwbopt.nlp.solution import solve
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import transcribe_expanded
 from dwbopt.problem.grid import Grid
 from dwbopt.problem.problem import FreeCoordinate, Problem, Selection, Target
 from dwbopt.report.document import render_markdown

@@ -11,10 +11,10 @@ from dwbopt.analysis.analyze import analyze
 from dwbopt.errors import InputError, ProblemError
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
+from dwbopt.nlp.expanded import transcribe_expanded
 from dwbopt.nlp.robust import row_values, stack_values
 from dwbopt.nlp.solution import solve
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import transcribe_expanded
 from dwbopt.problem.grid import Grid
 from dwbopt.problem.tolerances import Tolerances
 from dwbopt.studies.tolerance import limit_check, tolerance_study
@@ -34,9 +34,10 @@ def test_the_stack_is_the_tolerance_studys_linear_worst_case_and_rss(robust):
                             compile=False, linearity=())
     a = analyze(layout, grid)
     for k, quantity in enumerate(("toe_change", "camber")):
-        worst = stack_values(robust, layout.params(), a.q, a.rack, quantity)
+        worst = stack_values(robust, layout.mechanism, layout.params(), a.q, a.rack, quantity)
         np.testing.assert_allclose(worst, study.worst[k], rtol=1e-9, atol=1e-12)
-        rss = stack_values(robust.replace(robust="rss"), layout.params(), a.q, a.rack, quantity)
+        rss = stack_values(robust.replace(robust="rss"), layout.mechanism, layout.params(), a.q,
+                           a.rack, quantity)
         np.testing.assert_allclose(rss, 3 * study.rss[k], rtol=1e-9, atol=1e-12)
 
 
@@ -48,7 +49,7 @@ def test_the_stack_is_the_worst_corner_of_the_box_for_small_tolerances(robust):
     small = robust.replace(tolerances=tol)
     grid = Grid([40.0], [0.0])
     a = analyze(layout, grid)
-    w = stack_values(small, layout.params(), a.q, a.rack, "toe_change")[0]
+    w = stack_values(small, layout.mechanism, layout.params(), a.q, a.rack, "toe_change")[0]
     base = a["toe_change"][0]
     # Central differences of the closed form give each coordinate's slope.
     slopes = []
@@ -82,7 +83,7 @@ def test_robust_solution_keeps_its_limits_for_the_parts_off_the_line(robust):
     nominal, held = solve(robust.replace(tolerances=None)), solve(robust)
     assert nominal.verified and held.verified
     # Every robust row holds at the closed-form re-analysis: value ± stack within the limit.
-    rows = row_values(robust, held.layout.params(), held.reanalysis.q, held.values)
+    rows = row_values(robust, held.layout.mechanism, held.layout.params(), held.reanalysis.q, held.values)
     for r in rows:
         assert r.stack > 0
         if r.side.upper is not None:

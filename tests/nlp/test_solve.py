@@ -59,7 +59,7 @@ def test_nlp_loop_closures_match_the_analysis_model(tmp_path):
     _, q = tr.split(result.x)
     params = result.layout.params()
     # The analysis model's closures at the NLP's own states are (numerically) zero ...
-    values = evaluate(params, q, problem.grid.point_racks)
+    values = evaluate(result.layout.mechanism, params, q, problem.grid.point_racks)
     assert np.abs(values["upper_closure"]).max() < 1e-9
     assert np.abs(values["tie_rod_closure"]).max() < 1e-9
     assert np.abs(values["wheel_stroke"] - problem.grid.point_strokes).max() < 1e-9

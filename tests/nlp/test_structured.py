@@ -10,9 +10,9 @@ import pytest
 
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
+from dwbopt.nlp.expanded import transcribe_expanded
 from dwbopt.nlp.solution import solve_transcription
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import transcribe_expanded
 
 
 @pytest.fixture(scope="module")

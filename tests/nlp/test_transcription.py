@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from dwbopt.analysis.analyze import analyze
+from dwbopt.nlp.expanded import transcribe_expanded
 from dwbopt.nlp.structured import transcribe
-from dwbopt.nlp.transcription import ROW, target_values, transcribe_expanded
+from dwbopt.nlp.transcription import PointRows, target_values
 from dwbopt.problem.grid import Grid
 from dwbopt.problem.problem import (
     Constraint,
@@ -63,9 +64,11 @@ def test_the_start_point_closes_the_loops_and_matches_the_analysis(problem, cons
     assert free.tolist() == problem.start_values().tolist()
     np.testing.assert_allclose(q, start.q, atol=1e-12)
     out = np.asarray(tr.values(tr.x0))
-    np.testing.assert_allclose(out[0:2], 0, atol=1e-9)
-    np.testing.assert_allclose(out[2], problem.grid.point_strokes, atol=1e-9)
-    np.testing.assert_allclose(out[ROW["caster_trail"]], start["caster_trail"], atol=1e-9)
+    row = PointRows.of(tr.mechanism)
+    for closure in tr.mechanism.closure_names:
+        np.testing.assert_allclose(out[row[closure]], 0, atol=1e-9)
+    np.testing.assert_allclose(out[row["wheel_stroke"]], problem.grid.point_strokes, atol=1e-9)
+    np.testing.assert_allclose(out[row["caster_trail"]], start["caster_trail"], atol=1e-9)
 
 
 def test_a_reference_layout_is_evaluated_at_transcription(problem, zero_offset):

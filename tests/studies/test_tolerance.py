@@ -85,11 +85,11 @@ def test_monte_carlo_states_equal_the_analysis_of_each_sampled_layout(offset):
     grid = Grid([-60.0, -20.0, 30.0, 60.0], [0.0])
     nominal = analyze(offset, grid)
     base, theta0 = offset.params(), nominal.q[0] * offset.sign
-    slopes = [float(closed_form_function()(base, t, r)[3])
+    slopes = [float(closed_form_function(offset.mechanism)[1](base, t, r)[3])
               for t, r in zip(theta0, grid.point_racks, strict=True)]
     quantities = ("toe", "camber", "caster_trail", "roll_centre_height")
-    shared = (base, tol.indices, theta0, grid.point_racks, grid.point_strokes, np.array(slopes),
-              quantities, False)
+    shared = mc.Shared(offset.mechanism, base, tol.indices, theta0, grid.point_racks,
+                       grid.point_strokes, np.array(slopes), quantities, False)
     deltas = tol.sample(60, 3)
     k = len(quantities)
     first = mc._evaluate(shared, deltas, mc.ROOT_STEPS)
