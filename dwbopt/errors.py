@@ -82,6 +82,12 @@ class GeometryError(DwboptError):
     exit_code = 1
 
 
+class ClusterError(DwboptError):
+    """The Dask cluster a study was told to use cannot be reached (exit code 1)."""
+
+    exit_code = 1
+
+
 class SolverError(DwboptError):
     """IPOPT did not return a usable solution (exit code 1)."""
 

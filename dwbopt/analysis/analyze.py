@@ -6,6 +6,7 @@ closed-form θ_U(θ_L) and θ_P(θ_L, x_rs) inside and the exact dZ_W/dθ_L from
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -348,6 +349,17 @@ def steering_racks(racks: list[float], layout: Layout | None = None) -> np.ndarr
         return np.arange(-reach, reach + 0.5, 1.0)
     lo, hi = steering_travel(layout) if layout is not None else (-50.0, 50.0)
     return np.arange(lo, hi + 0.5, 1.0)
+
+
+def steering_count(racks: list[float], layout: Layout | None = None) -> int | None:
+    """How many rack strokes :func:`steering_racks` gives, counted without making them (a rack
+    of 1e9 mm asked for is refused before its sweep fills the memory); None where the sweep is
+    the layout's own travel (at most 2 × :data:`TRAVEL_SEARCH_MM` + 1)."""
+    travel = layout.vehicle.rack_travel if layout is not None else None
+    if travel:
+        return 2 * math.floor(travel) + 1 + (0 if float(travel).is_integer() else 2)
+    reach = max(abs(r) for r in racks)
+    return math.ceil(2 * reach + 0.5) if reach else None
 
 
 def steering_sweep(layout: Layout, racks: list[float], arm_mode: bool) -> Analysis:

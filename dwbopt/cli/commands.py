@@ -5,6 +5,7 @@ Heavy modules (CasADi's model, matplotlib) are imported by the command that need
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 from pathlib import Path
@@ -22,7 +23,10 @@ def parse_range(text: str, what: str) -> list[float]:
     try:
         if ":" in text:
             return range_values(text, "value", 10_000_000).tolist()
-        return [float(v) for v in text.split(",") if v.strip()]
+        values = [float(v) for v in text.split(",") if v.strip()]
+        if not all(math.isfinite(v) for v in values):
+            raise RangeError(f"'{text}': every value must be finite")
+        return values
     except RangeError as exc:
         raise InputError("command line", what, str(exc)) from None
     except ValueError:
@@ -55,7 +59,7 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
                 rolls: list[float] | None = None) -> int:
     import numpy as np
 
-    from ..analysis.analyze import TRAVEL_SEARCH_MM, steering_racks
+    from ..analysis.analyze import TRAVEL_SEARCH_MM, steering_count
     from ..analysis.summary import analyze_layout
     from ..characteristics.catalogue import BY_NAME
     from ..io.layout_file import read_layout
@@ -64,9 +68,9 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     layout = read_layout(path)
     grid = _grid(strokes, arm_angles, racks)
     # The steering sweep: the grid's rack range, or at most the travel search's 2 × 301 states.
-    travel = layout.vehicle.rack_travel
-    steering = (len(steering_racks(racks, layout)) if travel or any(racks)
-                else 2 * (2 * int(TRAVEL_SEARCH_MM) + 1))
+    steering = steering_count(racks, layout)
+    if steering is None:       # the layout's own travel, searched on both sides
+        steering = 2 * (2 * int(TRAVEL_SEARCH_MM) + 1)
     states = grid.size + steering + len(racks) + 1
     if states > max_states:
         raise InputError("command line", "--stroke/--rack", f"{states:,} states to compute (grid and "
@@ -287,7 +291,8 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
     from ..io.layout_file import read_layout
     from ..io.tolerance_file import read_tolerances
     from ..report.tolerance import write_tolerance
-    from ..studies.tolerance import DEFAULT_QUANTITIES, tolerance_study
+    from ..studies.engine import available_mb
+    from ..studies.tolerance import DEFAULT_QUANTITIES, monte_carlo_bytes, tolerance_study
 
     for name in quantities or []:
         if name not in QUANTITY_NAMES:
@@ -300,6 +305,13 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
         raise InputError("command line", "--samples", f"{grid.size * samples:,} sample-states; at "
                          "most 50,000,000")
     chosen = tuple(quantities or (q for q in DEFAULT_QUANTITIES if q in QUANTITY_NAMES))
+    need = monte_carlo_bytes(samples, grid.size, len(tol.indices), len(chosen)) / 2**20
+    available = available_mb()
+    if available is not None and need > available / 2:
+        states = f"{grid.size} state{'s' if grid.size != 1 else ''}"
+        raise InputError("command line", "--samples", f"{samples:,} samples × {states} need about "
+                         f"{need:,.0f} MB and the system has {available:,.0f} MB available; use "
+                         "fewer samples or states")
     with OutputFolder(_folder(out, f"{layout.name}-tolerance"), "tolerance", (path, tolerances),
                       force) as output:
         folder = output.given

@@ -59,14 +59,40 @@ def _study(args: argparse.Namespace) -> int:
                               not args.no_plots)
 
 
+#: The most starts one explore run takes: each is one IPOPT solve, and a run of more would
+#: take hours on a local cluster (split it into runs with different seeds).
+MAX_STARTS = 100_000
+
+
+def _check_seed(args: argparse.Namespace) -> None:
+    if not 0 <= args.seed < 2**32:
+        raise InputError("command line", "--seed", f"a whole number from 0 to {2**32 - 1}, "
+                         f"got {args.seed}")
+
+
 def _check_workers(args: argparse.Namespace) -> None:
-    if args.workers is not None and args.workers < 1:
-        raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+    """``--workers`` and ``--scheduler`` checked before any cluster starts."""
+    from ..studies.engine import address_problem, workers_problem
+
+    if args.workers is not None:
+        if args.workers < 1:
+            raise InputError("command line", "--workers", f"must be at least 1, got {args.workers}")
+        problem = workers_problem(args.workers)
+        if problem:
+            raise InputError("command line", "--workers", problem)
+    if args.scheduler is not None:
+        problem = address_problem(args.scheduler)
+        if problem:
+            raise InputError("command line", "--scheduler", problem)
 
 
 def _explore(args: argparse.Namespace) -> int:
     if args.starts < 0:
         raise InputError("command line", "--starts", f"must not be negative, got {args.starts}")
+    if args.starts > MAX_STARTS:
+        raise InputError("command line", "--starts", f"at most {MAX_STARTS} in one run (each is "
+                         f"one solve), got {args.starts}; split it into runs with other --seed")
+    _check_seed(args)
     _check_workers(args)
     return commands.run_explore(Path(args.file), args.starts, args.seed, args.workers,
                                 args.scheduler, args.out, args.force, not args.no_plots)
@@ -84,6 +110,7 @@ def _tolerance(args: argparse.Namespace) -> int:
     quantities = [q.strip() for q in args.quantities.split(",") if q.strip()] if args.quantities else None
     if args.samples < 100:
         raise InputError("command line", "--samples", f"at least 100, got {args.samples}")
+    _check_seed(args)
     _check_workers(args)
     return commands.run_tolerance(Path(args.file), Path(args.tolerances),
                                   parse_range(args.stroke, "--stroke"), parse_range(args.rack, "--rack"),
@@ -359,6 +386,9 @@ def main(argv: list[str] | None = None) -> int:
         with contextlib.suppress(AttributeError, ValueError):
             stream.reconfigure(errors="backslashreplace")  # an ASCII terminal still gets the text
     sys.stdout, sys.stderr = _Tolerant(sys.stdout), _Tolerant(sys.stderr)
+    # Figures are drawn to files only, with Agg: a backend named in the environment (perhaps
+    # one that does not exist) is no business of a command-line run.
+    os.environ["MPLBACKEND"] = "agg"
     try:
         with warnings.catch_warnings():
             if not os.environ.get("DWBOPT_DEBUG"):

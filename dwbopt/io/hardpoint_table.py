@@ -184,6 +184,45 @@ def write_table(layout: Layout, path: Path, frame: str = "dwbopt",
 
 # -- import ---------------------------------------------------------------------------------
 
+#: The most a workbook may hold unpacked (bytes): a 1 MB file can inflate to gigabytes.
+MAX_UNPACKED_BYTES = 50 * 2**20
+
+
+def _workbook(path: Path):
+    """The workbook at ``path``, or an InputError: not a zip, a zip without a workbook, or
+    one that unpacks to more than :data:`MAX_UNPACKED_BYTES`."""
+    import zipfile
+
+    from openpyxl import load_workbook
+
+    where = str(path)
+    try:
+        with zipfile.ZipFile(path) as archive:
+            unpacked = sum(info.file_size for info in archive.infolist())
+    except (zipfile.BadZipFile, OSError, ValueError):
+        raise InputError(where, None, "is not an Excel workbook (.xlsx is a zip archive; this is "
+                         "not one)") from None
+    if unpacked > MAX_UNPACKED_BYTES:
+        raise InputError(where, None, f"unpacks to {unpacked:,} bytes; a hardpoint table is at "
+                         f"most {MAX_UNPACKED_BYTES:,}")
+    try:
+        return load_workbook(path, read_only=True, data_only=True)
+    except Exception as exc:   # openpyxl's own errors, KeyError for a missing part, ...
+        raise InputError(where, None, f"is not an Excel workbook openpyxl can read "
+                         f"({type(exc).__name__})") from None
+
+
+def _number(where: str, key: str, text: object, line: int | None = None) -> float:
+    """A table's ``key`` value as a finite number, or an InputError naming it."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise InputError(where, key, f"expected a number, got {str(text)[:40]!r}", line) from None
+    if not math.isfinite(value):
+        raise InputError(where, key, f"expected a finite number, got {text!r}", line)
+    return value
+
+
 def _rows(path: Path) -> tuple[list[tuple[int, list]], list[tuple[int, list]]]:
     """(point rows, key-value rows) of a CSV or XLSX table, each with its line (CSV) or row of
     its sheet (XLSX)."""
@@ -192,9 +231,7 @@ def _rows(path: Path) -> tuple[list[tuple[int, list]], list[tuple[int, list]]]:
             reader = csv.reader(fh)
             rows = [(reader.line_num, r) for r in reader]
     else:
-        from openpyxl import load_workbook
-
-        book = load_workbook(path, read_only=True, data_only=True)
+        book = _workbook(path)
         rows = [(i, list(r)) for i, r in enumerate(book[book.sheetnames[0]].iter_rows(values_only=True), 1)]
         if len(book.sheetnames) > 1:
             rows += [(0, [])] + [(i, list(r)) for i, r in
@@ -253,6 +290,7 @@ def read_table(path: str | Path, frame: str | None = None,
     else:
         raise InputError(where, "file", f"unknown table format '{path.suffix}' (.csv, .xlsx or .yaml)")
     info: dict[str, object] = {}
+    lines: dict[str, int | None] = {}
     known = META_KEYS + ACTUATION_KEYS + WHEEL_KEYS
     for line, row in keys:
         k = _key(row[0]).replace(" ", "_")
@@ -265,6 +303,11 @@ def read_table(path: str | Path, frame: str | None = None,
         if k not in known:
             raise InputError(where, str(row[0]), f"unknown key{did_you_mean(k, known, True)}", line)
         info[k] = row[1] if len(row) > 1 else ""
+        lines[k] = line
+
+    def number(key: str) -> float:
+        return _number(where, key, info[key], lines.get(key))
+
     frame = frame or str(info.get("frame") or "dwbopt")
     if frame not in FRAMES:
         raise InputError(where, "frame", f"'{frame}' is not one of {', '.join(FRAMES)}")
@@ -292,16 +335,18 @@ def read_table(path: str | Path, frame: str | None = None,
         _rocker_from_pivot(where, hardpoints, info, inverse)
     _require_everything(where, hardpoints, info)
     side = str(info.get("side") or ("left" if hardpoints["lower_ball_joint"][0] >= 0 else "right"))
+    if side not in ("left", "right"):
+        raise InputError(where, "side", f"'{side[:40]}' is not left or right", lines.get("side"))
     corner: dict = {"side": side, "hardpoints": {k: v for k, v in hardpoints.items()
                                                  if k not in ("wheel_centre", "spindle_point")}}
     if "wheel_centre" not in hardpoints:
         corner["hardpoints"]["spindle_point"] = hardpoints["spindle_point"]
-        corner["spindle_length"] = float(info["spindle_length"])
+        corner["spindle_length"] = number("spindle_length")
     else:
         corner["wheel_centre"] = hardpoints["wheel_centre"]
     for key in ("static_toe", "static_camber"):
         if key in info:
-            corner[key] = float(info[key])
+            corner[key] = number(key)
     if "static_toe" not in corner or "static_camber" not in corner:
         axis = np.subtract(hardpoints["wheel_centre"], hardpoints["spindle_point"])
         axis /= np.linalg.norm(axis)
@@ -319,13 +364,13 @@ def read_table(path: str | Path, frame: str | None = None,
             del corner["wheel_centre"]
     for key in ("tire_radius", "tire_diameter"):
         if key in info and str(info[key]).strip():
-            corner[key] = float(info[key])
+            corner[key] = number(key)
     if "rack_axis" in info:
         corner["rack_axis"] = (inverse @ _vector(where, "rack_axis", info["rack_axis"], "x,y,z")).tolist()
     block = {("type" if k == "actuation" else k): info[k]
              for k in ("actuation", "damper_on", "rod_on", "spring_rate") if k in info}
     if "spring_rate" in block:
-        block["spring_rate"] = float(block["spring_rate"])
+        block["spring_rate"] = number("spring_rate")
     if block:
         corner["actuation"] = block
     if "droplink_on" in info:

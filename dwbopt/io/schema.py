@@ -30,9 +30,15 @@ def range_values(text: str, what: str, limit: int) -> np.ndarray:
     start, stop, step = (float(v) for v in text.split(":"))
     if step == 0 or (stop - start) * step < 0 or not np.isfinite([start, stop, step]).all():
         raise RangeError(f"'{text}': the step must be non-zero and lead from START to STOP")
-    n = int(np.floor((stop - start) / step + 1e-9)) + 1
-    if n > limit:
-        raise RangeError(f"'{text}' gives {n} {what}s; at most {limit}")
+    with np.errstate(over="ignore"):
+        span = np.float64(stop) - np.float64(start)
+        count = np.floor(span / step + 1e-9) + 1          # inf for a tiny step
+    if not np.isfinite(span):
+        raise RangeError(f"'{text}': START to STOP spans more than a number can hold")
+    if not count <= limit:
+        shown = f"{count:.3g}" if np.isfinite(count) else "too many"
+        raise RangeError(f"'{text}' gives {shown} {what}s; at most {limit}")
+    n = int(count)
     return start + step * np.arange(n)
 
 

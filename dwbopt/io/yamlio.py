@@ -116,7 +116,22 @@ def _convert(node: yaml.Node, loader: _Loader, path: Path, keypath: tuple, lines
     if isinstance(node, yaml.CollectionNode):
         return _convert_collection(node, loader, path, keypath, lines)
     lines.setdefault(keypath, node.start_mark.line + 1)
-    return loader.construct_object(node, deep=True)
+    return _scalar(node, loader, path, keypath)
+
+
+def _scalar(node: yaml.Node, loader: _Loader, path: Path, keypath: tuple) -> Any:
+    """A scalar's value; one that its tag cannot make (``!!bool maybe``, ``!!timestamp x``,
+    ``!!float abc``) is an InputError at its line, naming the tag."""
+    try:
+        return loader.construct_object(node, deep=True)
+    except (ValueError, TypeError, OverflowError, KeyError, AttributeError, IndexError,
+            yaml.YAMLError):
+        tag = node.tag.rsplit(":", 1)[-1]
+        text = str(node.value)
+        shown = text[:40] + ("…" if len(text) > 40 else "")
+        raise InputError(str(path), ".".join(map(str, keypath)) or None,
+                         f"not valid YAML ({shown!r} cannot be read as a YAML {tag})",
+                         node.start_mark.line + 1) from None
 
 
 def _convert_collection(node: yaml.CollectionNode, loader: _Loader, path: Path,
@@ -128,7 +143,7 @@ def _convert_collection(node: yaml.CollectionNode, loader: _Loader, path: Path,
             if not isinstance(key_node, yaml.ScalarNode):
                 raise InputError(str(path), ".".join(map(str, keypath)) or None,
                                  "mapping keys must be plain names", key_node.start_mark.line + 1)
-            key = loader.construct_object(key_node, deep=True)
+            key = _scalar(key_node, loader, path, keypath)
             if not isinstance(key, (str, int, float)):
                 raise InputError(str(path), ".".join(map(str, keypath)) or None,
                                  "mapping keys must be plain names", key_node.start_mark.line + 1)

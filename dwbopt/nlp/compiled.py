@@ -22,6 +22,7 @@ seconds at ``-O1`` for little gain), the others with ``-O1``.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import inspect
@@ -89,12 +90,20 @@ def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Functio
         return derive(model)
     library = library_for(model, derive)
     if library.is_file():
-        try:
-            functions = [ca.external(name, str(library)) for name in names]
-            said(LOADED)
-            return functions
-        except RuntimeError:   # a damaged library: compiled again below
-            library.unlink(missing_ok=True)
+        if intact(library):
+            try:
+                functions = [ca.external(name, str(library)) for name in names]
+                said(LOADED)
+                return functions
+            except RuntimeError:
+                pass
+        # Truncated, overwritten or unloadable (loading a truncated library can kill the
+        # process with SIGBUS), or an older dwbopt's without a check file: removed, and
+        # compiled again below like a cold one.
+        if _check_file(library).exists():
+            print(f"dwbopt: notice: the compile cache's {library.name} was damaged; it is "
+                  "compiled again (uncompiled meanwhile)", file=sys.stderr)
+        _discard(library)
     functions = derive(model)
     if [f.name() for f in functions] != list(names):
         raise ValueError(f"compiled: derived {[f.name() for f in functions]}, not {list(names)}")
@@ -129,6 +138,40 @@ def _generate(functions: list[ca.Function], work: Path) -> tuple[Path, str]:
     return work / source, level
 
 
+#: How much of each end of a library its check covers (bytes): with its size, enough to see a
+#: truncated or overwritten file without reading a 10 MB library on every solve.
+CHECKED_BYTES = 1 << 16
+
+
+def _fingerprint(path: Path) -> str:
+    """The size of ``path`` and a hash of its first and last :data:`CHECKED_BYTES`."""
+    size = path.stat().st_size
+    digest = hashlib.sha256(str(size).encode())
+    with open(path, "rb") as fh:
+        digest.update(fh.read(CHECKED_BYTES))
+        fh.seek(max(0, size - CHECKED_BYTES))
+        digest.update(fh.read(CHECKED_BYTES))
+    return f"{size} {digest.hexdigest()}"
+
+
+def _check_file(library: Path) -> Path:
+    return library.with_name(f"{library.name}.check")
+
+
+def intact(library: Path) -> bool:
+    """Whether ``library`` is the file its build left (its check file says so)."""
+    try:
+        return _check_file(library).read_text(encoding="ascii") == _fingerprint(library)
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def _discard(library: Path) -> None:
+    for path in (library, _check_file(library)):
+        with contextlib.suppress(OSError):
+            path.unlink(missing_ok=True)
+
+
 def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
     library.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="dwbopt-cc-") as work:
@@ -136,10 +179,20 @@ def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
         built = Path(work) / library.name
         subprocess.run([cc, level, "-fPIC", "-shared", str(source), "-o", str(built)],
                        check=True, capture_output=True)
-        # Into place in one rename: a half-written library is never loaded.
+        # Into place in one rename, its check file first: a half-written library is never
+        # loaded, and one damaged later is seen before it is.
         staged = library.with_name(f".{library.name}.{os.getpid()}")
-        shutil.copyfile(built, staged)
-        os.replace(staged, library)
+        check = _check_file(library)
+        staged_check = check.with_name(f".{check.name}.{os.getpid()}")
+        try:
+            shutil.copyfile(built, staged)
+            staged_check.write_text(_fingerprint(staged), encoding="ascii")
+            os.replace(staged_check, check)
+            os.replace(staged, library)
+        finally:      # a full or read-only cache leaves nothing behind
+            for path in (staged, staged_check):
+                with contextlib.suppress(OSError):
+                    path.unlink(missing_ok=True)
 
 
 class Background:

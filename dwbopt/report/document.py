@@ -68,9 +68,16 @@ class Document:
 
 # -- markdown -------------------------------------------------------------------------------
 
+def _text(text: str) -> str:
+    """Text as markdown shows it and no markdown viewer runs: '&' and '<' as entities, so that
+    a name like ``<img onerror=…>`` from a user's file stays text (as the HTML report escapes
+    it)."""
+    return text.replace("&", "&amp;").replace("<", "&lt;")
+
+
 def _cell(text: str) -> str:
     """Text for a markdown table cell (a bare '|' would end the cell)."""
-    return text.replace("|", "\\|")
+    return _text(text).replace("|", "\\|")
 
 
 def _row(cells: list[str]) -> str:
@@ -79,25 +86,25 @@ def _row(cells: list[str]) -> str:
 
 def _markdown_block(block: Block) -> str:
     if isinstance(block, Paragraph):
-        return block.text
+        return _text(block.text)
     if isinstance(block, Bullets):
-        return "\n".join(f"- {item}" for item in block.items)
+        return "\n".join(f"- {_text(item)}" for item in block.items)
     if isinstance(block, Table):
         lines = [_row([_cell(c.title) for c in block.columns]),
                  "|" + "|".join("---:" if c.numeric else "---" for c in block.columns) + "|"]
         lines += [_row([_cell(c) for c in row]) for row in block.rows]
         return "\n".join(lines)
     if isinstance(block, Figure):
-        return f"![{block.caption}]({block.path})"
+        return f"![{_text(block.caption)}]({block.path})"
     raise TypeError(f"not a report block: {block!r}")
 
 
 def render_markdown(doc: Document) -> str:
     """The document as markdown: blocks separated by blank lines, sections as ``##``."""
-    parts = [f"# {doc.title}"]
+    parts = [f"# {_text(doc.title)}"]
     for block in doc.blocks:
         if isinstance(block, Section):
-            parts.append(f"## {block.title}")
+            parts.append(f"## {_text(block.title)}")
             parts += [_markdown_block(b) for b in block.blocks]
         else:
             parts.append(_markdown_block(block))

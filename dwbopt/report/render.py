@@ -139,10 +139,19 @@ def save(fig, path: Path, **kwargs: object) -> None:
         fig.savefig(path, **kwargs)
 
 
+def _plain_text() -> None:
+    """Text in figures is text: a layout's name such as ``$\\foo$`` would otherwise be read
+    as mathtext and fail to parse (dwbopt writes no mathtext of its own)."""
+    import matplotlib
+
+    matplotlib.rcParams["text.parse_math"] = False
+
+
 def figure(**kwargs: object):
     """A new ``matplotlib.figure.Figure`` (matplotlib is imported here, by what draws)."""
     from matplotlib.figure import Figure
 
+    _plain_text()
     return Figure(**kwargs)
 
 
@@ -207,6 +216,7 @@ def _warm_up() -> None:
     """Import matplotlib and draw a little text, so that fonts and glyphs are loaded."""
     from matplotlib.figure import Figure
 
+    _plain_text()
     fig = Figure(figsize=(2.0, 1.0), dpi=50)
     ax = fig.add_subplot(1, 1, 1)
     ax.plot([0.0, 1.0], [0.0, 1.0], label="warm-up 0123456789")

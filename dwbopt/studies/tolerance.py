@@ -53,8 +53,20 @@ STROKE_TOL = 1e-7
 #: Above this many sample-states, the Monte Carlo is split across Dask workers.
 SPLIT_ABOVE = 2_000_000
 QUANTILES = (0.00135, 0.5, 0.99865)
+#: What the Monte Carlo holds per sample (bytes per toleranced coordinate: the deviations and
+#: their copies) and per sample-state (bytes per quantity and its two checks: the values, the
+#: masked copy the statistics take); measured on the paper's corner, 27 coordinates, 8
+#: quantities (0.57 GB for 800,000 samples at one state, 0.74 GB for 200,000 at 13).
+BYTES_PER_COORDINATE, BYTES_PER_VALUE = 14, 24
 DEFAULT_QUANTITIES = ("toe", "camber", "caster", "kpi", "caster_trail", "scrub_radius", "track",
                       "roll_centre_height")
+
+
+def monte_carlo_bytes(samples: int, states: int, coordinates: int, quantities: int) -> int:
+    """About how much memory a Monte Carlo of ``samples`` layouts at ``states`` states takes
+    (beyond the process itself): checked before it starts."""
+    return samples * (BYTES_PER_COORDINATE * coordinates
+                      + BYTES_PER_VALUE * states * (quantities + 2))
 
 
 @lru_cache(maxsize=8)

@@ -196,3 +196,52 @@ def test_an_unknown_name_gets_its_line_and_a_guess(tmp_path):
     path.write_text("\n".join(lines) + "\n")
     with pytest.raises(InputError, match=rf":{key + 1}: tyre_radius: unknown key; did you mean 'tire_"):
         read_table(path)
+
+
+def _exported(tmp_path, suffix: str = ".csv") -> Path:
+    path = tmp_path / f"table{suffix}"
+    write_table(read_layout(example("mori2014_offset.yaml")), path)
+    return path
+
+
+@pytest.mark.parametrize("key", ["static_toe", "static_camber", "tire_radius", "tire_diameter"])
+@pytest.mark.parametrize("value", ["abc", "nan", "inf", "1,2"])
+def test_a_wheel_value_that_is_not_a_number_is_named_with_its_line(tmp_path, key, value):
+    path = _exported(tmp_path)
+    text = re.sub(rf"^{key},[^\n]*$", f'{key},"{value}"', path.read_text(encoding="utf-8"),
+                  count=1, flags=re.M)
+    path.write_text(text, encoding="utf-8")
+    line = next(i for i, row in enumerate(text.splitlines(), 1) if row.startswith(f"{key},"))
+    with pytest.raises(InputError, match=rf"table.csv:{line}: {key}: expected a (finite )?number"):
+        read_table(path)
+
+
+def test_a_side_that_is_neither_is_named(tmp_path):
+    path = _exported(tmp_path)
+    path.write_text(path.read_text(encoding="utf-8").replace("side,left", "side,up"),
+                    encoding="utf-8")
+    with pytest.raises(InputError, match="side: 'up' is not left or right"):
+        read_table(path)
+
+
+def test_a_workbook_that_is_not_one_is_one_line(tmp_path):
+    import zipfile
+
+    not_zip = tmp_path / "a.xlsx"
+    not_zip.write_text("just text", encoding="utf-8")
+    with pytest.raises(InputError, match="is not an Excel workbook"):
+        read_table(not_zip)
+    no_book = tmp_path / "b.xlsx"
+    with zipfile.ZipFile(no_book, "w") as z:
+        z.writestr("hello.txt", "x")
+    with pytest.raises(InputError, match="is not an Excel workbook openpyxl can read"):
+        read_table(no_book)
+    # A small file that unpacks to far more than a table: refused before it is inflated.
+    bomb = tmp_path / "c.xlsx"
+    with zipfile.ZipFile(bomb, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        z.writestr("xl/worksheets/sheet1.xml", b"\0" * (60 * 2**20))
+    assert bomb.stat().st_size < 2**20
+    with pytest.raises(InputError, match="unpacks to"):
+        read_table(bomb)
+    code, _, err = run_cli(["import", str(bomb), "--to", str(tmp_path / "x.yaml")])
+    assert code == 2 and len(err.strip().splitlines()) == 1

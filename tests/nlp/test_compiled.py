@@ -126,3 +126,49 @@ def test_a_compile_that_died_does_not_hold_up_a_wait(tmp_path, monkeypatch):
     t0 = time.perf_counter()
     compiled.wait_for_background(seconds=0.5)
     assert time.perf_counter() - t0 >= 0.5
+
+
+def _square(k: float = 0.0) -> ca.Function:
+    x = ca.SX.sym("x", 3)
+    return ca.Function("square", [x], [ca.sumsqr(x) + ca.sin(x[0]) * x[1] + k])
+
+
+@pytest.mark.skipif(compiled.compiler() is None, reason="needs a C compiler")
+@pytest.mark.parametrize("damage", ["truncate", "overwrite"])
+def test_a_damaged_library_is_never_loaded_and_is_compiled_again(tmp_path, monkeypatch, capsys,
+                                                                 damage):
+    """A library truncated after its build (its ELF header kept: loading it would kill the
+    process with SIGBUS) or overwritten in place is seen by its check file, removed, and
+    compiled again; the functions stay right.  (Built without loading it here: a library this
+    process has mapped must not be damaged under it.)"""
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path))
+    fn = _square(1.0 if damage == "truncate" else 2.0)
+    want = float(fn([1.0, 2.0, 3.0]))
+    library = compiled.library_for(fn, lambda m: [m])
+    compiled._build([fn], library, compiled.compiler())
+    assert compiled.intact(library)
+    data = library.read_bytes()
+    if damage == "truncate":
+        library.write_bytes(data[: len(data) // 2])
+    else:
+        library.write_bytes(data[:-100] + b"\x00" * 100)
+    assert not compiled.intact(library)
+    said = []
+    again = compiled.compiled(fn, lambda m: [m], ["square"], wait=True, said=said.append)
+    assert said == [compiled.COMPILED] and compiled.intact(library)
+    assert float(again[0]([1.0, 2.0, 3.0])) == pytest.approx(want)
+    assert "was damaged" in capsys.readouterr().err
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # nothing staged left
+
+
+@pytest.mark.skipif(compiled.compiler() is None, reason="needs a C compiler")
+def test_a_cache_that_cannot_be_written_leaves_nothing_and_stays_uncompiled(tmp_path, monkeypatch):
+    import os
+
+    monkeypatch.setenv("DWBOPT_CACHE", str(tmp_path))
+    monkeypatch.setattr(os, "replace", lambda *a: (_ for _ in ()).throw(OSError(28, "No space")))
+    said = []
+    out = compiled.compiled(_square(), lambda m: [m], ["square"], wait=True, said=said.append)
+    assert said == [compiled.UNCOMPILED] and float(out[0]([1.0, 0.0, 0.0])) == pytest.approx(
+        1.0 + 0.0)
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,40 @@
+"""The Dask engine's stop: a signal whose exception a library swallowed (Dask's GC callback
+ignores whatever is raised inside it, which once let an explore run on after Ctrl-C) is still
+acted on at the next submission or result."""
+
+from __future__ import annotations
+
+import signal
+import time
+
+import pytest
+
+from dwbopt import interrupts
+from dwbopt.studies.engine import run_tasks
+
+
+def _slow(shared, task):
+    time.sleep(0.05)
+    return task
+
+
+def test_a_recorded_signal_stops_the_tasks_even_if_its_exception_was_swallowed(monkeypatch):
+    calls = []
+    real = interrupts.check
+
+    def swallowed_then_recorded() -> None:
+        calls.append(1)
+        if len(calls) == 3:     # as if the handler's raise had been eaten by a GC callback
+            interrupts._state["received"] = signal.SIGINT
+        real()
+
+    monkeypatch.setattr(interrupts, "check", swallowed_then_recorded)
+    t0 = time.perf_counter()
+    try:
+        with pytest.raises(interrupts.Interrupted):
+            run_tasks(_slow, list(range(200)), workers=1, progress=False)
+    finally:
+        interrupts.reset()
+    assert len(calls) == 3 and time.perf_counter() - t0 < 30.0
+    # Nothing recorded: every task runs and the results come back in order.
+    assert run_tasks(_slow, list(range(5)), workers=1, progress=False).results == [0, 1, 2, 3, 4]
