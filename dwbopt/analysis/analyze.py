@@ -11,7 +11,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..characteristics.catalogue import LOOP_REACHES, QUANTITY_NAMES, STATE_POINT_GROUPS, available
+from ..characteristics.catalogue import (
+    LOOP_REACHES,
+    QUANTITY_NAMES,
+    STATE_POINT_GROUPS,
+    STATE_POINT_TYPES,
+    available,
+)
 from ..errors import GeometryError
 from ..model.kinematics import PART_FAILURES as LINK_FAILURES
 from ..model.layout import Layout
@@ -148,10 +154,11 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
     moving points of optional groups it leaves out (their stand-ins are no one's)."""
     for name in set(QUANTITY_NAMES) - set(available(layout)):
         values.pop(name, None)
-    for point, group in STATE_POINT_GROUPS.items():
-        if not layout.has(group):
-            for axis in "xyz":
-                values.pop(f"{point}_{axis}", None)
+    absent = [point for point, group in STATE_POINT_GROUPS.items() if not layout.has(group)]
+    absent += [point for point, kind in STATE_POINT_TYPES.items() if layout.corner_type != kind]
+    for point in absent:
+        for axis in "xyz":
+            values.pop(f"{point}_{axis}", None)
 
 
 def _closed_form_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None,
@@ -304,12 +311,13 @@ def evaluate(mechanism: Mechanism, params: np.ndarray, q: np.ndarray, rack: np.n
     quantities = None if quantities is None else tuple(quantities)
     names = state_function(mechanism, quantities)[0]
     n = q.shape[1]
+    angle = mechanism.driving_angle_column
     if n == 0:
-        return {name: np.zeros(0) for name in (*names, "lower_arm_angle", "rack_stroke")}
+        return {name: np.zeros(0) for name in (*names, *([angle] if angle else []), "rack_stroke")}
     raw = np.asarray(mapped(mechanism, quantities, n)(params, q, rack[None, :]))
     values = {name: raw[i] for i, name in enumerate(names)}
-    # The driving coordinate, reported in degrees (the double wishbone's θ_L).
-    values["lower_arm_angle"] = np.degrees(q[mechanism.driving_index])
+    if angle:    # the driving coordinate where it is an angle, in degrees (the DW's θ_L)
+        values[angle] = np.degrees(q[mechanism.driving_index])
     values["rack_stroke"] = np.asarray(rack, dtype=float)
     return values
 
@@ -418,7 +426,11 @@ def design_warnings(layout: Layout, design: dict[str, float]) -> list[str]:
 
 
 def steer_at_zero_arm_angle(layout: Layout, racks: list[float]) -> dict[float, float]:
-    """The tyre's actual steer angle at θ_L = 0 for each rack stroke (the paper's ch. 4.2)."""
+    """The tyre's actual steer angle at θ_L = 0 for each rack stroke (the paper's ch. 4.2);
+    none for a mechanism whose driving coordinate is no arm's angle (a five-link's heave held
+    is the stroke held, as in ``steering.csv``)."""
+    if not layout.mechanism.driving_angle_column:
+        return {}
     a = analyze(layout, Grid.steering(np.asarray(racks, float), arm_angle=True))
     return {float(r): round(float(s), 9) + 0.0 for r, s in zip(a.rack, a["steer_angle"], strict=True)}
 

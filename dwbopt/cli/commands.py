@@ -66,6 +66,9 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     from ..report.analyze import STATIC_ROWS, write_analysis
 
     layout = read_layout(path)
+    if arm_angles is not None and not layout.mechanism.driving_angle_column:
+        raise InputError("command line", "--arm-angle", f"a {layout.corner_type.replace('_', '-')} "
+                         "corner has no lower-arm angle to sweep; sweep the wheel stroke (--stroke)")
     grid = _grid(strokes, arm_angles, racks)
     # The steering sweep: the grid's rack range, or at most the travel search's 2 × 301 states.
     steering = steering_count(racks, layout)

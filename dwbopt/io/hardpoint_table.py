@@ -25,7 +25,8 @@ import yaml
 
 from ..errors import InputError, did_you_mean
 from ..model.layout import Layout, spindle_direction
-from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
+from ..model.parameters import POINT_NAMES
+from ..model.points import CORNER_TYPES, required_points
 from . import schema
 from .layout_file import check_corner, inside, layout_dict, parse_corner, with_car
 from .yamlio import Document, load_yaml
@@ -80,7 +81,7 @@ ALIASES: dict[str, str] = {
 IGNORED = {"16", "17", "20", "21", "22", "23", "upper spring pivot point", "lower spring pivot point",
            "part 1 c of g", "part 2 c of g", "part 3 c of g", "part 4 c of g", "axle_outboard"}
 WHEEL_KEYS = ("static_toe", "static_camber", "tire_radius", "tire_diameter", "spindle_length")
-META_KEYS = ("name", "side", "frame", "origin", "rack_axis", "rocker_axis")
+META_KEYS = ("name", "type", "side", "frame", "origin", "rack_axis", "rocker_axis")
 #: A layout file's blocks of the whole car, kept through a table: ``vehicle.wheelbase`` rows
 #: in CSV and XLSX, ``vehicle:`` mappings in YAML.
 CAR_BLOCKS = ("vehicle", "conventions")
@@ -135,7 +136,9 @@ def table(layout: Layout, frame: str = "dwbopt", origin: tuple[float, float, flo
     if layout.tire_diameter is not None:
         wheel["tire_diameter"] = layout.tire_diameter
     wheel = {k: _round(v, decimals) for k, v in wheel.items()}
-    meta = {"name": layout.name, "side": layout.side, "frame": frame,
+    meta = {"name": layout.name} | ({"type": layout.corner_type}
+                                    if layout.corner_type != "double_wishbone" else {})
+    meta |= {"side": layout.side, "frame": frame,
             "origin": [_round(c, decimals) for c in o],
             "rack_axis": [_round(c, 12) for c in matrix @ np.asarray(layout.rack_axis)]}
     act = layout.actuation
@@ -333,12 +336,19 @@ def read_table(path: str | Path, frame: str | None = None,
         hardpoints[name] = (inverse @ xyz + o).tolist()
     if ROCKER_PIVOT in hardpoints:
         _rocker_from_pivot(where, hardpoints, info, inverse)
-    _require_everything(where, hardpoints, info)
-    side = str(info.get("side") or ("left" if hardpoints["lower_ball_joint"][0] >= 0 else "right"))
+    corner_type = str(info.get("type") or "double_wishbone")
+    if corner_type not in CORNER_TYPES:
+        raise InputError(where, "type", f"'{corner_type[:40]}' is not one of "
+                         f"{', '.join(CORNER_TYPES)}", lines.get("type"))
+    _require_everything(where, hardpoints, info, corner_type)
+    lower = hardpoints[required_points(corner_type)[1]]     # a lower joint on the upright
+    side = str(info.get("side") or ("left" if lower[0] >= 0 else "right"))
     if side not in ("left", "right"):
         raise InputError(where, "side", f"'{side[:40]}' is not left or right", lines.get("side"))
     corner: dict = {"side": side, "hardpoints": {k: v for k, v in hardpoints.items()
                                                  if k not in ("wheel_centre", "spindle_point")}}
+    if corner_type != "double_wishbone":
+        corner["type"] = corner_type
     if "wheel_centre" not in hardpoints:
         corner["hardpoints"]["spindle_point"] = hardpoints["spindle_point"]
         corner["spindle_length"] = number("spindle_length")
@@ -410,7 +420,8 @@ def _rocker_from_pivot(where: str, hardpoints: dict, info: dict, inverse: np.nda
     hardpoints["rocker_axis_b"] = (pivot + ROCKER_AXIS_MM * direction / norm).tolist()
 
 
-def _require_everything(where: str, hardpoints: dict, info: dict) -> None:
+def _require_everything(where: str, hardpoints: dict, info: dict,
+                        corner_type: str = "double_wishbone") -> None:
     """Every item a corner needs and the table lacks, in one message."""
     missing = []
     if ROCKER_PIVOT in hardpoints:
@@ -419,7 +430,7 @@ def _require_everything(where: str, hardpoints: dict, info: dict) -> None:
     by_centre = "wheel_centre" in hardpoints
     if not by_centre and ("spindle_point" not in hardpoints or "spindle_length" not in info):
         missing.append("the wheel centre (or the spindle point and spindle_length)")
-    required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS and n != "spindle_point"]
+    required = [n for n in required_points(corner_type) if n != "spindle_point"]
     missing += [f"the point {n}" for n in required if n not in hardpoints]
     if ("static_toe" not in info or "static_camber" not in info) and not (
             "spindle_point" in hardpoints and by_centre):

@@ -16,10 +16,10 @@ import numpy as np
 import yaml
 
 from ..errors import LinkageError
-from ..model.actuation import ARM_MEMBERS, DROPLINK_MEMBERS, TYPES, Actuation
+from ..model.actuation import DROPLINK_MEMBERS, TYPES, Actuation
 from ..model.checks import check_linkage
-from ..model.layout import Layout, spindle_direction, spindle_point_for
-from ..model.parameters import OPTIONAL_POINTS, POINT_NAMES
+from ..model.layout import Layout, spindle_direction, spindle_point_for, virtual_joint
+from ..model.points import ACTUATION_MEMBERS, CORNER_TYPES, allowed_points, required_points
 from ..model.vehicle import (
     AXLES,
     BRAKES,
@@ -34,10 +34,8 @@ from . import schema
 from .yamlio import Document, load_yaml
 
 CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
-CORNER_OPTIONAL = ("spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis",
+CORNER_OPTIONAL = ("type", "spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis",
                    "actuation", "anti_roll_bar")
-#: A corner's hardpoints without the spindle point, which the wheel-centre form leaves out.
-BODY_POINTS = tuple(n for n in POINT_NAMES if n != "spindle_point")
 LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions", "packaging")
 #: Decimals of the free coordinates a solution writes (rounded into their packaging box).
 SOLUTION_DECIMALS = 6
@@ -88,11 +86,15 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     if not by_centre and "spindle_length" not in corner:
         raise doc.error(keypath, "missing key 'spindle_length' (or give 'wheel_centre: [x, y, z]' "
                         "instead of hardpoints.spindle_point)")
-    required = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in OPTIONAL_POINTS)
-    allowed = tuple(n for n in (BODY_POINTS if by_centre else POINT_NAMES) if n not in required)
+    corner_type = _choice(doc, keypath + ("type",), corner.get("type", "double_wishbone"),
+                          CORNER_TYPES)
+    # The wheel-centre form leaves the spindle point out.
+    required = tuple(n for n in required_points(corner_type) if not (by_centre and n == "spindle_point"))
+    allowed = tuple(n for n in allowed_points(corner_type)
+                    if n not in required and not (by_centre and n == "spindle_point"))
     hp_raw = schema.check_keys(doc, keypath + ("hardpoints",), corner["hardpoints"], required, allowed)
     hp = {n: np.array(schema.vector3(doc, keypath + ("hardpoints", n), v)) for n, v in hp_raw.items()}
-    actuation = parse_actuation(doc, keypath, corner, hp)
+    actuation = parse_actuation(doc, keypath, corner, hp, corner_type)
     side = _choice(doc, keypath + ("side",), corner.get("side", "left"), ("left", "right"))
     toe = schema.number(doc, keypath + ("static_toe",), corner["static_toe"])
     camber = schema.number(doc, keypath + ("static_camber",), corner["static_camber"])
@@ -103,8 +105,7 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     if by_centre:
         centre = np.array(schema.vector3(doc, keypath + ("wheel_centre",), corner["wheel_centre"]))
         spindle = spindle_direction(toe, camber, side)
-        hp["spindle_point"] = spindle_point_for(centre, spindle, hp["lower_ball_joint"],
-                                                hp["upper_ball_joint"])
+        hp["spindle_point"] = spindle_point_for(centre, spindle, *kingpin_points(corner_type, hp))
         sw = float(np.linalg.norm(centre - hp["spindle_point"]))
         if sw < 1.0:   # the wheel centre on the kingpin: keep W' inboard, on the spindle axis
             hp["spindle_point"] = centre - 50.0 * spindle
@@ -129,7 +130,7 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     try:
         return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
                       rack_axis=tuple(rack_axis), wheel_centre_given=by_centre,
-                      actuation=actuation)
+                      actuation=actuation, corner_type=corner_type)
     except ValueError as exc:   # the layout's own rules, said at the field they name
         raise _placed(doc, keypath, exc) from None
 
@@ -140,15 +141,28 @@ def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
     return doc.error(keypath + tuple(field.split(".")), message)
 
 
-def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Actuation:
+def kingpin_points(corner_type: str, hp: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) ball joint of the corner's kingpin at design: a five-link's are its link
+    pairs' virtual joints."""
+    if corner_type != "five_link":
+        return hp["lower_ball_joint"], hp["upper_ball_joint"]
+    return tuple(virtual_joint(*(hp[f"{arm}_{end}"] for end in ("front_pivot", "front_outer",
+                                                                "rear_pivot", "rear_outer")))
+                 for arm in ("lower", "upper"))
+
+
+def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,
+                    corner_type: str = "double_wishbone") -> Actuation:
     """The corner's ``actuation:`` block (``type``: direct, pushrod or pullrod; ``damper_on``,
     ``rod_on``, ``spring_rate``) and its ``anti_roll_bar:`` block (``droplink_on``), each
-    checked against the points the corner gives."""
+    checked against the points the corner gives.  A corner type with one member to carry the
+    parts (a five-link's upright) has it by default."""
     block = schema.check_keys(doc, keypath + ("actuation",), corner.get("actuation") or {}, (),
                               ("type", "damper_on", "rod_on", "spring_rate"))
     kp = keypath + ("actuation",)
+    members = ACTUATION_MEMBERS[corner_type]
     values: dict = {}
-    for key, choices in (("type", TYPES), ("damper_on", ARM_MEMBERS), ("rod_on", ARM_MEMBERS)):
+    for key, choices in (("type", TYPES), ("damper_on", members), ("rod_on", members)):
         if key in block:
             values[key] = _choice(doc, kp + (key,), block[key], choices)
     if "spring_rate" in block:
@@ -161,6 +175,11 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Ac
                         "damper_on is for type: direct")
     if not rocker and "rod_on" in values:
         raise doc.error(kp + ("rod_on",), "rod_on is for type: pushrod or pullrod")
+    bar_members = DROPLINK_MEMBERS
+    if len(members) == 1:      # one member carries the parts (a five-link's upright)
+        values.setdefault("rod_on" if rocker else "damper_on", members[0])
+        values["droplink_on"] = members[0]
+        bar_members = members + ("rocker",)
     bar = corner.get("anti_roll_bar")
     if bar is not None:
         bk = keypath + ("anti_roll_bar",)
@@ -170,7 +189,7 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict) -> Ac
                             "arb_lever, droplink_end")
         if "droplink_on" in bar:
             values["droplink_on"] = _choice(doc, bk + ("droplink_on",), bar["droplink_on"],
-                                            DROPLINK_MEMBERS)
+                                            bar_members)
     return Actuation(**values)      # every value checked above
 
 
@@ -278,9 +297,11 @@ def _clean(value: float) -> float | int:
 def corner_dict(layout: Layout) -> dict:
     """One corner as the plain data of a ``corner:`` block, in the form it was given; a
     solution's free coordinates at :data:`SOLUTION_DECIMALS`, rounded into their box."""
-    names = [n for n in POINT_NAMES if n in layout.hardpoints
+    names = [n for n in allowed_points(layout.corner_type) if n in layout.hardpoints
              and not (layout.wheel_centre_given and n == "spindle_point")]
     corner: dict = {}
+    if layout.corner_type != "double_wishbone":
+        corner["type"] = layout.corner_type
     if layout.side != "left":
         corner["side"] = layout.side
     corner["hardpoints"] = {n: [_clean(v) for v in layout.hardpoints[n]] for n in names}

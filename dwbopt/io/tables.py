@@ -10,19 +10,23 @@ import numpy as np
 from ..characteristics.catalogue import AXLE_QUANTITIES, QUANTITIES, STATE_POINTS
 
 
-def columns() -> list[tuple[str, str]]:
-    """(CSV column, key in the analysis values) in file order."""
+def columns(closures: tuple[str, ...] = ("upper_closure", "tie_rod_closure")
+            ) -> list[tuple[str, str]]:
+    """(CSV column, key in the analysis values) in file order; ``closures``: the mechanism's
+    closure columns (the double wishbone's by default)."""
     cols = [("wheel_stroke_mm", "wheel_stroke"), ("lower_arm_angle_deg", "lower_arm_angle"),
             ("rack_stroke_mm", "rack_stroke")]
     cols += [(q.column, q.name) for q in QUANTITIES]
-    cols += [("upper_closure_mm", "upper_closure"), ("tie_rod_closure_mm", "tie_rod_closure")]
+    cols += [(f"{name}_mm", name) for name in closures]
     cols += [(f"{pt}_{a}_mm", f"{pt}_{a}") for pt in STATE_POINTS for a in "xyz"]
     return cols
 
 
 def write_csv(path: Path, values: dict[str, np.ndarray]) -> None:
-    """One row per state of an analysis' ``values``, the columns of :func:`columns`."""
-    write_table(path, values, columns())   # absent quantities: no column
+    """One row per state of an analysis' ``values``, the columns of :func:`columns` with the
+    closure residuals its mechanism reports (``*_closure``, in its order)."""
+    closures = tuple(k for k in values if k.endswith("_closure"))
+    write_table(path, values, columns(closures))   # absent quantities: no column
 
 
 def axle_columns() -> list[tuple[str, str]]:

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import LinkageError
 from .layout import Layout
+from .points import FIVE_LINK_LINKS
 
 MIN_LENGTH = 1.0  # mm; shorter links are typos, not designs
 #: Points that may lie on either side of the centre plane.
@@ -30,15 +31,31 @@ def check_side(layout: Layout) -> None:
                                    "is this a right corner? set side: right")
             raise LinkageError(name, f"points at X > 0 (X = {point[0]:g} mm) on a right corner: "
                                "is this a left corner? set side: left")
-    if sign * (layout.wheel_centre[0] - hp["lower_ball_joint"][0]) < 0:
-        raise LinkageError("lower_ball_joint", "the wheel centre lies inboard of the lower ball "
-                           f"joint (X {layout.wheel_centre[0]:g} against {hp['lower_ball_joint'][0]:g} mm): "
-                           f"is the corner mirrored, or is side: {layout.side} wrong?")
+    # A five-link's virtual joint may lie outboard of the wheel: its lower links' joints.
+    joint = (layout.point("lower_ball_joint") if layout.corner_type != "five_link" else
+             (hp["lower_front_outer"] + hp["lower_rear_outer"]) / 2)
+    if sign * (layout.wheel_centre[0] - joint[0]) < 0:
+        raise LinkageError(_joint_name(layout, "lower"), "the wheel centre lies inboard of the "
+                           f"lower ball joint (X {layout.wheel_centre[0]:g} against {joint[0]:g} "
+                           f"mm): is the corner mirrored, or is side: {layout.side} wrong?")
 
 
-def check_linkage(layout: Layout) -> None:
-    """Raise a LinkageError for a degenerate arm axis, kingpin, tie rod or upright, or a corner
-    on the wrong side (:func:`check_side`)."""
+def _joint_name(layout: Layout, arm: str) -> str:
+    """The point a message about an arm's ball joint names: the joint, or a five-link's front
+    link's outer joint (its virtual joint is no point of the file)."""
+    return f"{arm}_front_outer" if layout.corner_type == "five_link" else f"{arm}_ball_joint"
+
+
+def _check_links(layout: Layout) -> None:
+    """A five-link's links: each with a length."""
+    hp = layout.hardpoints
+    for pivot, outer in FIVE_LINK_LINKS:
+        if np.linalg.norm(hp[outer] - hp[pivot]) < MIN_LENGTH:
+            raise LinkageError(outer, "the link's ends coincide: it has no length")
+
+
+def _check_arms(layout: Layout) -> None:
+    """A double wishbone's arms: each with an axis, its ball joint off it."""
     hp = layout.hardpoints
     for arm, front, rear, joint in (
         ("lower arm", "lower_front_pivot", "lower_rear_pivot", "lower_ball_joint"),
@@ -53,19 +70,37 @@ def check_linkage(layout: Layout) -> None:
         if radius < MIN_LENGTH:
             raise LinkageError(joint, f"the ball joint lies on the {arm}'s pivot axis "
                                f"({radius:.3g} mm off it): the arm cannot lift it")
-    kingpin = hp["upper_ball_joint"] - hp["lower_ball_joint"]
+
+
+def check_linkage(layout: Layout) -> None:
+    """Raise a LinkageError for a degenerate arm axis or link, kingpin, tie rod or upright, or a
+    corner on the wrong side (:func:`check_side`)."""
+    if layout.corner_type == "five_link":
+        _check_links(layout)
+    else:
+        _check_arms(layout)
+    hp = layout.hardpoints
+    upper, lower = layout.point("upper_ball_joint"), layout.point("lower_ball_joint")
+    upper_name = _joint_name(layout, "upper")
+    kingpin = upper - lower
     if np.linalg.norm(kingpin) < MIN_LENGTH:
-        raise LinkageError("upper_ball_joint", "the ball joints coincide: the kingpin has no length")
+        raise LinkageError(upper_name, "the ball joints coincide: the kingpin has no length")
     if abs(kingpin[2]) < 0.1 * np.linalg.norm(kingpin):
-        raise LinkageError("upper_ball_joint", "the upper ball joint must lie above the lower one "
+        raise LinkageError(upper_name, "the upper ball joint must lie above the lower one "
                            "(the kingpin is within 6 deg of horizontal)")
     if np.linalg.norm(hp["tie_rod_outer"] - hp["tie_rod_inner"]) < MIN_LENGTH:
         raise LinkageError("tie_rod_inner", "the tie-rod ends coincide: the tie rod has no length")
-    arm = np.linalg.norm(np.cross(hp["tie_rod_outer"] - hp["lower_ball_joint"],
-                                  kingpin / np.linalg.norm(kingpin)))
+    arm = np.linalg.norm(np.cross(hp["tie_rod_outer"] - lower, kingpin / np.linalg.norm(kingpin)))
     if arm < MIN_LENGTH:
         raise LinkageError("tie_rod_outer", "the outer tie-rod joint lies on the kingpin axis: "
                            "the steering arm has no length")
+    _check_parts(layout)
+    check_side(layout)
+
+
+def _check_parts(layout: Layout) -> None:
+    """The damper, the spring, the rocker and the bar: each with a length and an axis."""
+    hp = layout.hardpoints
     if layout.has_damper and np.linalg.norm(hp["damper_body"] - hp["damper_arm"]) < MIN_LENGTH:
         raise LinkageError("damper_arm", "the damper's ends coincide: it has no length")
     if layout.has("spring") and np.linalg.norm(hp["spring_body"] - hp["spring_arm"]) < MIN_LENGTH:
@@ -91,4 +126,3 @@ def check_linkage(layout: Layout) -> None:
         end, start, name = link
         if np.linalg.norm(hp[end] - hp[start]) < MIN_LENGTH:
             raise LinkageError(end, f"the {name}'s ends coincide: it has no length")
-    check_side(layout)

@@ -20,7 +20,8 @@ import numpy as np
 
 from .actuation import DIRECT, Actuation
 from .geometry_numeric import rotated
-from .parameters import AXES, CORNER, OPTIONAL_GROUPS, OPTIONAL_POINTS, POINT_NAMES
+from .parameters import AXES, CORNER, OPTIONAL_GROUPS, POINT_NAMES
+from .points import ACTUATION_MEMBERS, CORNER_TYPES, FIVE_LINK_LINKS, allowed_points, required_points
 from .vehicle import NO_VEHICLE, Conventions, Vehicle
 
 if TYPE_CHECKING:
@@ -59,6 +60,20 @@ def spindle_point_for(wheel_centre: np.ndarray, spindle: np.ndarray, lower_ball_
     return wheel_centre + t * spindle
 
 
+def virtual_joint(pivot_a: np.ndarray, outer_a: np.ndarray, pivot_b: np.ndarray,
+                  outer_b: np.ndarray) -> np.ndarray:
+    """Where two links' lines come nearest: the midpoint of their common perpendicular (the
+    ball joint of the arm the two links make; the joint itself when they meet there)."""
+    da, db = outer_a - pivot_a, outer_b - pivot_b
+    w = outer_a - outer_b
+    a, b, c, d, e = da @ da, da @ db, db @ db, da @ w, db @ w
+    den = a * c - b * b
+    if den < 1e-12 * a * c:        # parallel links: no nearest points; their outer midpoint
+        return (outer_a + outer_b) / 2
+    s, t = (b * e - c * d) / den, (a * e - b * d) / den
+    return (outer_a + s * da + outer_b + t * db) / 2
+
+
 def _rebuild(cls: type, fields: dict):
     return cls(**fields)
 
@@ -92,13 +107,29 @@ class Layout:
     #: writing it rounds towards the inside of its box (metadata, not part of the value).
     packaging: Mapping[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
     actuation: Actuation = DIRECT
+    #: ``corner.type``: which mechanism the points make (:data:`dwbopt.model.points.CORNER_TYPES`).
+    corner_type: str = "double_wishbone"
 
     def __post_init__(self) -> None:
-        required = [n for n in POINT_NAMES if n not in OPTIONAL_POINTS]
-        missing = [n for n in required if n not in self.hardpoints]
-        unknown = [n for n in self.hardpoints if n not in POINT_NAMES]
+        if self.corner_type not in CORNER_TYPES:
+            raise ValueError(f"type: '{self.corner_type}' is not one of {', '.join(CORNER_TYPES)}")
+        allowed = allowed_points(self.corner_type)
+        missing = [n for n in required_points(self.corner_type) if n not in self.hardpoints]
+        unknown = [n for n in self.hardpoints if n not in allowed]
         if missing or unknown:
-            raise ValueError(f"hardpoints: missing {missing}, unknown {unknown}")
+            raise ValueError(f"hardpoints: missing {missing}, unknown {unknown} (a "
+                             f"{self.corner_type.replace('_', '-')} corner)")
+        members = ACTUATION_MEMBERS[self.corner_type]
+        act = self.actuation
+        bar = all(n in self.hardpoints for n in OPTIONAL_GROUPS["anti_roll_bar"])
+        damper = all(n in self.hardpoints for n in OPTIONAL_GROUPS["damper"])
+        for key, member, used in (("damper_on", act.damper_on, damper and not act.rocker),
+                                  ("rod_on", act.rod_on, act.rocker),
+                                  ("droplink_on", act.droplink_on, bar)):
+            if used and member not in members + ("rocker",):
+                raise ValueError(f"actuation.{key}: a {self.corner_type.replace('_', '-')} "
+                                 f"corner has no {member.replace('_', ' ')}; give one of "
+                                 f"{', '.join(members)}")
         # Each message starts with the field of a corner block it is about (the file reader
         # places it there).
         for group, names in OPTIONAL_GROUPS.items():
@@ -123,7 +154,7 @@ class Layout:
         if self.has("spring") and not self.has("damper"):
             raise ValueError("hardpoints.spring_body: a separate spring rides on the damper's "
                              "member; give the damper points too")
-        frozen = {n: _frozen(self.hardpoints[n]) for n in POINT_NAMES if n in self.hardpoints}
+        frozen = {n: _frozen(self.hardpoints[n]) for n in allowed if n in self.hardpoints}
         object.__setattr__(self, "hardpoints", MappingProxyType(frozen))
         for key in ("spindle_length", "static_toe", "static_camber", "tire_radius"):
             object.__setattr__(self, key, float(getattr(self, key)))
@@ -141,7 +172,7 @@ class Layout:
         if not isinstance(other, Layout):
             return NotImplemented
         return (self.name == other.name and self.tire_diameter == other.tire_diameter
-                and self.actuation == other.actuation
+                and self.actuation == other.actuation and self.corner_type == other.corner_type
                 and all(self.has(g) == other.has(g) for g in OPTIONAL_GROUPS)
                 and self.other == other.other
                 and bool(np.array_equal(self.params(), other.params(), equal_nan=True)))
@@ -165,7 +196,14 @@ class Layout:
         in closed form: what analysis evaluates.  (Imported here: reading a file does no
         numerics, and the mechanisms are CasADi expressions.)"""
         from .mechanisms import mechanism
-        return mechanism("double_wishbone")
+        return mechanism(self.corner_type)
+
+    def point(self, name: str) -> np.ndarray:
+        """A hardpoint, or where the layout's type leaves it out its stand-in (a five-link's
+        virtual ball joints, a double wishbone's link joints at its ball joints)."""
+        if name in self.hardpoints:
+            return self.hardpoints[name]
+        return self._stand_ins()[name]
 
     def has(self, group: str) -> bool:
         """Whether the layout gives the optional points of ``group`` (:data:`OPTIONAL_GROUPS`)."""
@@ -198,7 +236,16 @@ class Layout:
         on the lower arm's own axis, linked to the lower ball joint: it turns with the arm, its
         loop always closes and nothing it gives is singular."""
         hp, out = self.hardpoints, {}
-        joint = hp["lower_ball_joint"]
+        if self.corner_type == "five_link":
+            # The link pairs' virtual ball joints: what the upright tables and the stand-ins use.
+            for arm in ("upper", "lower"):
+                ends = [hp[n] for link in FIVE_LINK_LINKS if link[0].startswith(arm) for n in link]
+                out[f"{arm}_ball_joint"] = virtual_joint(*ends)
+        else:
+            # A double wishbone is the five-link whose link pairs meet at its ball joints.
+            for (_, outer) in FIVE_LINK_LINKS:
+                out[outer] = hp[f"{outer.split('_')[0]}_ball_joint"]
+        joint = hp.get("lower_ball_joint", out.get("lower_ball_joint"))
         front, rear = hp["lower_front_pivot"], hp["lower_rear_pivot"]
         if not self.has("damper"):
             out |= {"damper_arm": joint, "damper_body": joint + np.array([0.0, 0.0, 200.0])}

@@ -39,10 +39,16 @@ HARDPOINTS: tuple[tuple[str, str, str], ...] = (
     ("arb_axis_b", "", "anti-roll bar's axis, second body point (turning right-handed a → b)"),
     ("arb_lever", "", "anti-roll bar lever end (the drop link's upper joint), on the bar"),
     ("droplink_end", "", "drop link's lower joint, on the member the bar names"),
+    # A five-link's outer joints (a double wishbone's stand-ins: its ball joints).
+    ("upper_front_outer", "", "five-link: upper front link's joint on the upright"),
+    ("upper_rear_outer", "", "five-link: upper rear link's joint on the upright"),
+    ("lower_front_outer", "", "five-link: lower front link's joint on the upright"),
+    ("lower_rear_outer", "", "five-link: lower rear link's joint on the upright"),
 )
 POINT_NAMES: tuple[str, ...] = tuple(name for name, _, _ in HARDPOINTS)
-#: Points a corner may leave out, in groups given whole or not at all; what needs a group
-#: left out is absent from every table (finite stand-ins fill the parameter vector).
+#: The parts' points a corner may leave out, in groups given whole or not at all; what needs a
+#: group left out is absent from every table (finite stand-ins fill the parameter vector).
+#: Which other points a corner gives depends on its type (:mod:`dwbopt.model.points`).
 OPTIONAL_GROUPS: dict[str, tuple[str, ...]] = {
     "damper": ("damper_body", "damper_arm"),
     "rocker": ("rod_outboard", "rod_inboard", "rocker_axis_a", "rocker_axis_b"),

@@ -77,7 +77,14 @@ class Solution:
     @property
     def values_source(self) -> str:
         return ("the NLP's last iterate (the solved layout does not assemble everywhere)"
-                if self.reanalysis.failures else "the closed-form re-analysis of the solved layout")
+                if self.reanalysis.failures else f"the {self.reanalysis_kind} of the solved layout")
+
+    @property
+    def reanalysis_kind(self) -> str:
+        """How the solved layout was analysed again: in closed form, or by Newton's method on
+        its mechanism's closures (a five-link)."""
+        return ("closed-form re-analysis" if self.problem.start.mechanism.has_closed_form
+                else "Newton re-analysis")
 
     def bound_limits(self) -> list[Limit]:
         return self.limits[:len(self.problem.free)]

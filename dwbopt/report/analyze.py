@@ -36,11 +36,14 @@ def summary_document(result: LayoutAnalysis) -> Document:
     upright = Table([Column("point")] + [Column(a, "mm", True) for a in "xyz"])
     for pt in ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "wheel_centre"):
         upright.add(pt, *(f"{up[f'{pt}_{a}']:.3f}" for a in "xyz"))
+    doc.blocks += [Paragraph("Design position (wheel stroke 0, rack 0)."), static]
+    if result.steer_at_zero_arm:
+        doc.blocks += [
+            Paragraph("Tyre actual steer angle at lower-arm angle θ_L = 0 (the paper's "
+                      "condition). Steering alone moves the wheel centre, so these differ "
+                      "slightly from `steering.csv`, which holds the wheel stroke at zero "
+                      "instead:"), steer]
     doc.blocks += [
-        Paragraph("Design position (wheel stroke 0, rack 0)."), static,
-        Paragraph("Tyre actual steer angle at lower-arm angle θ_L = 0 (the paper's condition). "
-                  "Steering alone moves the wheel centre, so these differ slightly from "
-                  "`steering.csv`, which holds the wheel stroke at zero instead:"), steer,
         Paragraph("Upright in the spindle frame (ch. 3.4.3: origin W', x along the spindle, "
                   "z towards B_U in the W'-W-B_U plane):"), upright,
         Paragraph(f"l_S = |W'B_U| = {up['l_S']:.3f} mm, φ = {up['phi_deg']:.3f} deg, "

@@ -57,13 +57,13 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
             ("objective", f"{solution.objective:.6g}"),
             ("constraint violation", f"{solution.violation:.3g}"),
             ("largest loop-closure residual", f"{solution.closure_residual:.3g} mm"),
-            ("NLP vs closed-form re-analysis", _recheck(solution)),
+            (f"NLP vs {solution.reanalysis_kind}", _recheck(solution)),
             ("values in this report", f"from {solution.values_source}")):
         facts.add(key, value)
     doc.blocks.append(facts)
     if solution.recheck_failures:
         doc.blocks += [Paragraph("The solved layout does not assemble at every grid point in the "
-                                 "closed-form re-analysis:"), Bullets(solution.recheck_failures)]
+                                 f"{solution.reanalysis_kind}:"), Bullets(solution.recheck_failures)]
 
     section = doc.section("Free coordinates")
     free = Table([Column("coordinate"), Column("start", "mm", True), Column("solution", "mm", True),
@@ -232,7 +232,7 @@ def _elastic_section(doc: Document, solution: Solution) -> None:
         "the elastic problem: the loops and the packaging box held, the hard constraints allowed "
         f"to be missed, their total miss (each scaled to its limit's size) minimised. IPOPT: "
         f"{el.message} (`{el.status}`); total scaled miss {el.total_violation:.4g}. The layout is "
-        "`closest.yaml`; the misses below are from its closed-form re-analysis."))
+        f"`closest.yaml`; the misses below are from its {solution.reanalysis_kind}."))
     if el.reanalysis.failures:
         section.blocks.append(Paragraph("The closest layout does not assemble at every grid point: "
                                         + el.reanalysis.failures[0].describe()))

@@ -31,7 +31,8 @@ COLOURS = ("#1f4e99", "#c0392b", "#2e8b57", "#8e44ad", "#d35400")
 TYRE_WIDTH, RIM = 0.36, 0.62
 #: Each part's colour, in the legend's order; a layout overlaid on another gets its own line
 #: style (solid, dashed, dotted).
-PART_COLOURS = {"lower arm": "#1f4e99", "upper arm": "#2e8b57", "upright": "#444444",
+PART_COLOURS = {"lower arm": "#1f4e99", "upper arm": "#2e8b57", "lower links": "#1f4e99",
+                "upper links": "#2e8b57", "upright": "#444444",
                 "tie rod": "#d35400", "damper and spring": "#8e44ad", "pushrod and rocker": "#a0522d",
                 "anti-roll bar": "#008b8b", "wheel": "#777777"}
 LINE_STYLES = ("-", "--", ":", "-.")
@@ -46,6 +47,42 @@ ISO = np.array([[np.cos(_AZ), -np.sin(_AZ), 0.0],
                 [np.sin(_AZ) * np.sin(_EL), np.cos(_AZ) * np.sin(_EL), np.cos(_EL)]])
 
 
+#: The parts' members drawn on every corner type, each with its part.
+PART_MEMBERS = (("tie_rod_inner", "tie_rod_outer", "tie rod"),
+           ("damper_body", "damper_arm", "damper and spring"),
+           ("spring_body", "spring_arm", "damper and spring"),
+           ("rod_outboard", "rod_inboard", "pushrod and rocker"),
+           # The rocker as a triangle on its axis, the bar's lever and its drop link.
+           ("rocker_axis_a", "rocker_axis_b", "pushrod and rocker"),
+           ("rocker_axis_a", "rod_inboard", "pushrod and rocker"),
+           ("rod_inboard", "damper_arm", "pushrod and rocker"),
+           ("damper_arm", "rocker_axis_a", "pushrod and rocker"),
+           ("arb_axis_a", "arb_axis_b", "anti-roll bar"), ("arb_axis_b", "arb_lever", "anti-roll bar"),
+           ("arb_lever", "droplink_end", "anti-roll bar"))
+#: Each corner type's members (its arms or links and its upright), then the parts'.
+MEMBERS = {
+    "double_wishbone": (("lower_front_pivot", "lower_ball_joint", "lower arm"),
+                        ("lower_rear_pivot", "lower_ball_joint", "lower arm"),
+                        ("upper_front_pivot", "upper_ball_joint", "upper arm"),
+                        ("upper_rear_pivot", "upper_ball_joint", "upper arm"),
+                        ("lower_ball_joint", "upper_ball_joint", "upright"),
+                        ("upper_ball_joint", "tie_rod_outer", "upright"),
+                        ("tie_rod_outer", "lower_ball_joint", "upright"),
+                        ("spindle_point", "wheel_centre", "upright")) + PART_MEMBERS,
+    "five_link": (("lower_front_pivot", "lower_front_outer", "lower links"),
+                  ("lower_rear_pivot", "lower_rear_outer", "lower links"),
+                  ("upper_front_pivot", "upper_front_outer", "upper links"),
+                  ("upper_rear_pivot", "upper_rear_outer", "upper links"),
+                  ("lower_front_outer", "lower_rear_outer", "upright"),
+                  ("lower_rear_outer", "upper_rear_outer", "upright"),
+                  ("upper_rear_outer", "upper_front_outer", "upright"),
+                  ("upper_front_outer", "lower_front_outer", "upright"),
+                  ("lower_rear_outer", "tie_rod_outer", "upright"),
+                  ("upper_rear_outer", "tie_rod_outer", "upright"),
+                  ("spindle_point", "wheel_centre", "upright")) + PART_MEMBERS,
+}
+
+
 @dataclass
 class Pose:
     """Every point of one layout at one state (mm, body frame)."""
@@ -57,6 +94,7 @@ class Pose:
     ground_z: float
     stroke: float
     rack: float
+    members: tuple[tuple[str, str, str], ...] = MEMBERS["double_wishbone"]
 
 
 def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = "") -> Pose:
@@ -85,34 +123,16 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
     wheel = np.hstack([w[:, None] + layout.tire_radius * ring + half,
                        w[:, None] + layout.tire_radius * ring - half,
                        w[:, None] + rim * ring + 0.8 * half, w[:, None] + rim * ring - 0.8 * half])
-    b_l, b_u = points["lower_ball_joint"], points["upper_ball_joint"]
-    k = (b_u - b_l) / np.linalg.norm(b_u - b_l)
+    # The steering axis (a double wishbone's kingpin, a five-link's virtual one) from where it
+    # meets the ground (scrub radius and caster trail, eqs. 63-64) up to the upper joint's
+    # height, along its caster and KPI (eqs. 61-62).
     ground = contact[2]
-    foot = b_l + k * (ground - b_l[2]) / k[2]
-    return Pose(label or layout.name, points, wheel, np.stack([b_u, foot], axis=1), ground,
-                stroke, rack)
-
-
-#: The members drawn, each with its part.
-MEMBERS = (("lower_front_pivot", "lower_ball_joint", "lower arm"),
-           ("lower_rear_pivot", "lower_ball_joint", "lower arm"),
-           ("upper_front_pivot", "upper_ball_joint", "upper arm"),
-           ("upper_rear_pivot", "upper_ball_joint", "upper arm"),
-           ("lower_ball_joint", "upper_ball_joint", "upright"),
-           ("upper_ball_joint", "tie_rod_outer", "upright"),
-           ("tie_rod_outer", "lower_ball_joint", "upright"),
-           ("spindle_point", "wheel_centre", "upright"),
-           ("tie_rod_inner", "tie_rod_outer", "tie rod"),
-           ("damper_body", "damper_arm", "damper and spring"),
-           ("spring_body", "spring_arm", "damper and spring"),
-           ("rod_outboard", "rod_inboard", "pushrod and rocker"),
-           # The rocker as a triangle on its axis, the bar's lever and its drop link.
-           ("rocker_axis_a", "rocker_axis_b", "pushrod and rocker"),
-           ("rocker_axis_a", "rod_inboard", "pushrod and rocker"),
-           ("rod_inboard", "damper_arm", "pushrod and rocker"),
-           ("damper_arm", "rocker_axis_a", "pushrod and rocker"),
-           ("arb_axis_a", "arb_axis_b", "anti-roll bar"), ("arb_axis_b", "arb_lever", "anti-roll bar"),
-           ("arb_lever", "droplink_end", "anti-roll bar"))
+    foot = contact - np.array([layout.sign * a["scrub_radius"][0], a["caster_trail"][0], 0.0])
+    k = np.array([-layout.sign * np.tan(np.radians(a["kpi"][0])),
+                  np.tan(np.radians(a["caster"][0])), 1.0])
+    top = foot + k * (points["upper_ball_joint"][2] - ground)
+    return Pose(label or layout.name, points, wheel, np.stack([top, foot], axis=1), ground,
+                stroke, rack, MEMBERS[layout.corner_type])
 
 
 def _project(view: str, xyz: np.ndarray) -> np.ndarray:
@@ -159,7 +179,7 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
         colour = COLOURS[n % len(COLOURS)]
         style = LINE_STYLES[n % len(LINE_STYLES)]
         pts = p.points
-        for a, b, part in MEMBERS:
+        for a, b, part in p.members:
             if a in pts and b in pts:
                 seg = _project(view, np.stack([pts[a], pts[b]], axis=1))
                 ax.plot(seg[0], seg[1], color=PART_COLOURS[part], linestyle=style,
@@ -177,6 +197,8 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
                 label=p.label)
         if n == 0:
             for name, tag in LABELS.items():
+                if p.members is MEMBERS["five_link"] and name.endswith("ball_joint"):
+                    tag = "v" + tag           # a five-link's virtual joints
                 if name in pts:
                     x, y = _project(view, pts[name])
                     ax.annotate(tag, (x, y), xytext=(3, 3), textcoords="offset points",
@@ -226,7 +248,7 @@ def parts_legend(fig, poses: list[Pose]) -> None:
     """The parts' colours that these poses draw, and each pose's line style, below the axes."""
     from matplotlib.lines import Line2D
 
-    drawn = {part for p in poses for a, b, part in MEMBERS if a in p.points and b in p.points}
+    drawn = {part for p in poses for a, b, part in p.members if a in p.points and b in p.points}
     handles = [Line2D([], [], color=c, linewidth=1.6, label=part)
                for part, c in PART_COLOURS.items() if part in drawn or part == "wheel"]
     if len(poses) > 1:

@@ -26,25 +26,12 @@ from typing import TYPE_CHECKING
 
 import casadi as ca
 
+from ..points import BODIES, Point  # noqa: F401  (the interface's names, declared casadi-free)
+
 if TYPE_CHECKING:
-    from .double_wishbone import CornerState
+    from .state import UprightState as CornerState
 
 Expr = ca.SX | ca.MX
-#: The bodies a point may belong to.
-BODIES = ("body", "rack", "upright", "lower_arm", "upper_arm", "rocker", "bar", "member")
-
-
-@dataclass(frozen=True)
-class Point:
-    """A hardpoint of a mechanism: its name, the body it is fixed in, whether a layout may
-    leave it out (then with the whole of its ``group``)."""
-
-    name: str
-    body: str
-    required: bool = True
-    group: str = ""
-
-
 @dataclass(frozen=True)
 class Closure:
     """One loop closure: its name (the NLP's row block), what reports call it, the column it is
@@ -75,6 +62,14 @@ class Mechanism:
     @property
     def n_states(self) -> int:
         return len(self.states)
+
+    #: The column that reports the driving coordinate in degrees ('' when it is no angle).
+    driving_angle_column: str = ""
+
+    @property
+    def state_scales(self) -> tuple[float, ...]:
+        """A typical size of each state (rad or mm): how far a Newton step may go."""
+        return (1.0,) * self.n_states
 
     @property
     def driving(self) -> str:
@@ -141,5 +136,6 @@ def mechanism(type_: str = "double_wishbone", rocker_state: bool = False) -> Mec
     """The mechanism of ``corner.type``; ``rocker_state``: the rocker's angle is a state (the
     design NLP's), with its closure, instead of solved in closed form."""
     from .double_wishbone import DoubleWishbone
-    registry = {DoubleWishbone.type: DoubleWishbone}
+    from .five_link import FiveLink
+    registry = {DoubleWishbone.type: DoubleWishbone, FiveLink.type: FiveLink}
     return registry[type_](rocker_state=rocker_state)

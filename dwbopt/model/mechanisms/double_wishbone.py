@@ -27,8 +27,7 @@ side-view lines are the arms' (through each ball joint and its arm's axis).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+from dataclasses import KW_ONLY, dataclass
 
 import casadi as ca
 
@@ -42,15 +41,11 @@ from ..geometry import (
     unit,
 )
 from ..kinematics import (
-    PART_FAILURES,
     contact_offset,
     design_spindle,
     design_wheel_centre,
-    droplink_length,
     hardpoint,
     length_residual,
-    lever_circle,
-    lever_turn,
     rack_point,
     rocker_circle,
     rod_length,
@@ -58,7 +53,9 @@ from ..kinematics import (
     side,
     tire_radius,
 )
-from . import Closure, Mechanism, Point
+from ..points import DOUBLE_WISHBONE_POINTS
+from . import Closure, Mechanism
+from .state import ROD_LOOP, UprightState
 
 Expr = ca.SX | ca.MX
 
@@ -98,27 +95,35 @@ def upright_point(p: Expr, rotation: Expr, lower_ball_joint: Expr, design_point:
 
 
 @dataclass
-class CornerState:
-    """Every moving point of the corner at one state, as CasADi expressions (mm).
+class CornerState(UprightState):
+    """The double wishbone's state (:class:`UprightState`), with the arms' turns that carry
+    the points riding on them."""
 
-    The arms, the upright and the wheel are built with the state; the actuation's points, the
-    rocker's and the anti-roll bar lever's angles (rad, from design) and their loops' cosine
-    arguments (magnitude above 1: that loop cannot close) only when asked for, so that the
-    loop closures and the quantities that do not need them cost nothing more."""
-
-    p: Expr
-    lower_ball_joint: Expr
-    upper_ball_joint: Expr
-    tie_rod_outer: Expr
-    tie_rod_inner: Expr
-    spindle_point: Expr
-    wheel_centre: Expr
-    spindle: Expr
-    contact_point: Expr
+    _: KW_ONLY
     theta_l: Expr          # σ·θ_L, the lower arm's turn
     theta_u: Expr
-    rotation: Expr         # the upright's, from design
-    rocker_state: Expr | None = None   # φ_R when the state carries it (else the closed form)
+    carried_rocker: Expr | None = None   # φ_R when the state carries it (else the closed form)
+
+    @property
+    def rocker_state(self) -> Expr | None:
+        return self.carried_rocker
+
+    # A double wishbone is the five-link whose link pairs meet at its ball joints.
+    @property
+    def upper_front_outer(self) -> Expr:
+        return self.upper_ball_joint
+
+    @property
+    def upper_rear_outer(self) -> Expr:
+        return self.upper_ball_joint
+
+    @property
+    def lower_front_outer(self) -> Expr:
+        return self.lower_ball_joint
+
+    @property
+    def lower_rear_outer(self) -> Expr:
+        return self.lower_ball_joint
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
@@ -134,64 +139,6 @@ class CornerState:
         if rocker is not None:
             out += on_rocker * point_on_circle(*rocker_circle(p, name), rocker)
         return out
-
-    @cached_property
-    def rod_outboard(self) -> Expr:
-        return self.on_member("rod_outboard", "rod")
-
-    @cached_property
-    def _rocker(self) -> tuple[Expr, Expr]:
-        """The rocker's angle: the state's φ_R (its closure is :func:`loop_closures`' rod row,
-        so its reach is not asked), or turned until the rod from its member keeps its length
-        (closed form)."""
-        if self.rocker_state is not None:
-            return self.rocker_state, 0 * self.rocker_state
-        return lever_turn(self.p, rocker_circle(self.p, "rod_inboard"), self.rod_outboard,
-                            hardpoint(self.p, "rod_outboard"), rod_length(self.p))
-
-    @property
-    def rocker_angle(self) -> Expr:
-        return self._rocker[0]
-
-    @property
-    def rocker_reach(self) -> Expr:
-        return self._rocker[1]
-
-    @cached_property
-    def rod_inboard(self) -> Expr:
-        return point_on_circle(*rocker_circle(self.p, "rod_inboard"), self.rocker_angle)
-
-    @cached_property
-    def damper_arm(self) -> Expr:
-        """The damper's moving end (eqs. 68-69 on the lower arm; or its member)."""
-        return self.on_member("damper_arm", "damper", self.rocker_angle)
-
-    @cached_property
-    def spring_arm(self) -> Expr:
-        return self.on_member("spring_arm", "damper", self.rocker_angle)
-
-    @cached_property
-    def droplink_end(self) -> Expr:
-        return self.on_member("droplink_end", "droplink", self.rocker_angle)
-
-    @cached_property
-    def _lever(self) -> tuple[Expr, Expr]:
-        """The bar's lever turned until the drop link keeps its length (closed form)."""
-        return lever_turn(self.p, lever_circle(self.p), self.droplink_end,
-                            hardpoint(self.p, "droplink_end"), droplink_length(self.p))
-
-    @property
-    def lever_angle(self) -> Expr:
-        return self._lever[0]
-
-    @property
-    def droplink_reach(self) -> Expr:
-        return self._lever[1]
-
-    @cached_property
-    def arb_lever(self) -> Expr:
-        return point_on_circle(*lever_circle(self.p), self.lever_angle)
-
 
 
 def corner_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) -> CornerState:
@@ -215,8 +162,8 @@ def corner_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) -> Co
     w = upright_point(p, rot, b_l, design_wheel_centre(p))
     spindle = rot @ design_spindle(p)
     return CornerState(p, b_l, b_u, k, rack_point(p, rack), wp, w, spindle,
-                       w + contact_offset(spindle, tire_radius(p)), theta_l, theta_u, rot,
-                       q[3] if rocker_state else None)
+                       w + contact_offset(spindle, tire_radius(p)), rot, theta_l=theta_l,
+                       theta_u=theta_u, carried_rocker=q[3] if rocker_state else None)
 
 
 def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
@@ -252,28 +199,11 @@ def _arm_axis(p: Expr, arm: str) -> Expr:
     return hardpoint(p, f"{arm}_rear_pivot") - hardpoint(p, f"{arm}_front_pivot")
 
 
-#: The points of the double wishbone and its parts, with the body each is fixed in.
-POINTS = (
-    Point("lower_rear_pivot", "body"), Point("lower_ball_joint", "lower_arm"),
-    Point("lower_front_pivot", "body"), Point("upper_rear_pivot", "body"),
-    Point("upper_ball_joint", "upper_arm"), Point("upper_front_pivot", "body"),
-    Point("tie_rod_outer", "upright"), Point("tie_rod_inner", "rack"),
-    Point("spindle_point", "upright"),
-    Point("damper_body", "body", False, "damper"), Point("damper_arm", "member", False, "damper"),
-    Point("rod_outboard", "member", False, "rocker"), Point("rod_inboard", "rocker", False, "rocker"),
-    Point("rocker_axis_a", "body", False, "rocker"), Point("rocker_axis_b", "body", False, "rocker"),
-    Point("spring_body", "body", False, "spring"), Point("spring_arm", "member", False, "spring"),
-    Point("arb_axis_a", "body", False, "anti_roll_bar"),
-    Point("arb_axis_b", "body", False, "anti_roll_bar"),
-    Point("arb_lever", "bar", False, "anti_roll_bar"),
-    Point("droplink_end", "member", False, "anti_roll_bar"),
-)
 KINGPIN_LOOP = Closure("kingpin_loop", "kingpin loop", "upper_closure",
                        "the upper arm cannot reach the lower ball joint (kingpin loop "
                        "|B_U − B_L| = L)")
 TIE_ROD_LOOP = Closure("tie_rod_loop", "tie-rod loop", "tie_rod_closure",
                        "the tie rod cannot reach the rack end (tie-rod loop |K − S_B| = l_T)")
-ROD_LOOP = Closure("rod_loop", "rod loop", "", PART_FAILURES["rocker"], part="rocker")
 
 
 @dataclass(frozen=True)
@@ -284,7 +214,8 @@ class DoubleWishbone(Mechanism):
 
     rocker_state: bool = False
     type = "double_wishbone"
-    points = POINTS
+    points = DOUBLE_WISHBONE_POINTS
+    driving_angle_column = "lower_arm_angle"
 
     @property
     def states(self) -> tuple[str, ...]:   # type: ignore[override]
