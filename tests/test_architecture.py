@@ -13,7 +13,7 @@ import dwbopt
 PACKAGE = Path(dwbopt.__file__).resolve().parent
 
 #: Bottom to top; a module may import its own layer and those before it.
-LAYERS = (("errors", "interrupts"), ("model",), ("characteristics",), ("problem",), ("analysis",),
+LAYERS = (("errors", "interrupts", "compiled"), ("model",), ("characteristics",), ("problem",), ("analysis",),
           ("nlp",), ("studies",), ("io",), ("report",), ("bench",), ("cli",))
 #: What the symbolic model must not touch: YAML, files, the file layer.
 FILE_MODULES = ("yaml", "pathlib", "os", "io", "csv", "json", "shutil", "tempfile", "dwbopt.io")
@@ -179,3 +179,12 @@ def test_the_positional_check_sees_what_the_interface_replaced():
                            "fine = q[:, i] + q[mech.driving_index] + out[row['toe'], j]\n")
     assert [u.split(":")[0] for u in uses] == ["line 1", "line 2", "line 3", "line 4", "line 5",
                                                "line 6"]
+
+
+def test_every_subpackage_is_installed():
+    """A normal install carries every package of the source tree (pyproject lists them)."""
+    tomllib = pytest.importorskip("tomllib")
+    listed = set(tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())["tool"]["setuptools"]
+                 ["packages"])
+    found = {module_name(p) for p in PACKAGE.rglob("__init__.py")}
+    assert found <= listed, f"not in pyproject.toml's packages: {sorted(found - listed)}"

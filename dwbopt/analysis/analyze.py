@@ -25,7 +25,7 @@ from ..model.mechanisms import Mechanism
 from ..problem.grid import Grid
 from .functions import closed_form_function, mapped, part_outputs, state_function, upright_function
 from .newton import failure as newton_failure
-from .newton import solve_states
+from .newton import solve_states, sweep_states
 
 STROKE_TOL = 1e-10  # mm; well inside the 1e-9 mm promised for the points
 MAX_NEWTON = 40
@@ -200,7 +200,8 @@ def _newton_states(layout: Layout, rack: np.ndarray, strokes: np.ndarray | None,
     mechanism = layout.mechanism
     by_drive = strokes is None
     held = np.radians(np.asarray(arm_angles_deg, dtype=float)) if by_drive else strokes
-    roots = solve_states(mechanism, layout.params(), held, rack, by_drive)
+    roots = (solve_states(mechanism, layout.params(), held, rack, by_drive) if by_drive
+             else sweep_states(mechanism, layout.params(), held, rack))
     reasons = {int(i): newton_failure(mechanism, roots.worst[i])
                for i in np.flatnonzero(~roots.converged)}
     return roots.q, roots.converged, reasons

@@ -14,6 +14,14 @@ every row is below :data:`TOL`.
 
 A state that does not converge fails with its mechanism's own words: the closure with the
 largest residual, or, with every closure closed, a stroke beyond the linkage's travel.
+
+Many states (a grid's strokes at each rack) are found faster by :func:`sweep_states`: the
+rack's state at zero stroke by the continuation above, then each stroke from its neighbour
+along a path out from zero in steps of at most :data:`SWEEP_MM`, in one compiled CasADi
+function (``mapaccum`` over :data:`SWEEP_CHUNK` states): a predictor along the previous state's
+tangent dq/ds (from its last Jacobian), then :data:`SWEEP_STEPS` Newton steps.  A state whose
+last step began farther than :data:`SWEEP_TOL` from a root (then the step's own error, squared,
+is not yet round-off) is found again by the continuation.
 """
 
 from __future__ import annotations
@@ -24,6 +32,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from ..compiled import compiled
 from ..model import kinematics as km
 from ..model.mechanisms import Mechanism
 
@@ -118,3 +127,128 @@ def failure(mechanism: Mechanism, worst: str) -> str:
     if worst == "stroke":
         return "the wheel cannot reach this stroke (beyond the linkage's travel)"
     return mechanism.closure(worst).failure
+
+
+#: A sweep's longest step between neighbouring states (mm of stroke), its states per compiled
+#: call, its Newton steps per state after the predictor, and the largest residual (mm) at
+#: which its last step may begin.
+SWEEP_MM, SWEEP_CHUNK, SWEEP_STEPS, SWEEP_TOL = 5.0, 64, 2, 1e-6
+
+
+def _sweep_step(mechanism: Mechanism) -> ca.Function:
+    """(a = [q; dq/ds; s of q], p, x_rs, s) → (a at s, the residual where the last Newton
+    step began): one state of a sweep from its neighbour (see the module's text)."""
+    p, q, rack = mechanism.symbols()
+    stroke = ca.SX.sym("stroke")
+    n = mechanism.n_states
+    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
+                   km.stroke_of(p, mechanism.state(p, q, rack)) - stroke)
+    rows = ca.Function("h", [p, q, rack, stroke], [h, ca.jacobian(h, q)], {"cse": True})
+    acc = ca.SX.sym("acc", 2 * n + 1)
+    x = acc[:n] + acc[n:2 * n] * (stroke - acc[2 * n])     # the predictor
+    for _ in range(SWEEP_STEPS):
+        res, jac = rows(p, x, rack, stroke)
+        x = x - ca.solve(jac, res)
+    # dq/ds from the last Jacobian: ∂h/∂q·dq/ds = e_s (the stroke row's −s).
+    tangent = ca.solve(jac, ca.DM.eye(n)[:, n - 1])
+    return ca.Function("sweep_step", [acc, p, rack, stroke],
+                       [ca.vertcat(x, tangent, stroke), ca.mmax(ca.fabs(res))],
+                       ["acc", "p", "rack", "stroke"], ["acc_next", "last_residual"], {"cse": True})
+
+
+def _as_is(fn: ca.Function) -> list[ca.Function]:
+    return [fn]
+
+
+@lru_cache(maxsize=8)
+def sweep_function(mechanism: Mechanism, compile: bool = True, wait: bool = False) -> ca.Function:
+    """:data:`SWEEP_CHUNK` states of a sweep in one call: (a, p, x_rs[1×N], s[1×N]) → (a after
+    each, the residual where each one's last step began); from the compile cache with
+    ``compile`` (in the background on a cold one, unless ``wait``)."""
+    step = _sweep_step(mechanism)
+    if compile:
+        step = compiled(step, _as_is, [step.name()], wait=wait)[0]
+    return step.mapaccum("sweep", SWEEP_CHUNK, [0], [0])
+
+
+def _path(strokes: np.ndarray) -> np.ndarray:
+    """The strokes to pass through from 0 to the farthest of ``strokes`` (all of one sign),
+    each of them among them, at most :data:`SWEEP_MM` apart."""
+    stops = np.unique(np.concatenate([[0.0], strokes]))
+    if stops[-1] <= 0:
+        stops = stops[::-1]
+    path = [0.0]
+    for target in stops[1:]:
+        k = int(np.ceil(abs(target - path[-1]) / SWEEP_MM))
+        path.extend(np.linspace(path[-1], target, k + 1)[1:])
+    return np.asarray(path[1:])
+
+
+def sweep_states(mechanism: Mechanism, params: np.ndarray, strokes: np.ndarray,
+                 racks: np.ndarray, compile: bool = True) -> Roots:
+    """:func:`solve_states` for many states at once, by sweeps (see the module's text)."""
+    strokes, racks = np.asarray(strokes, float), np.asarray(racks, float)
+    n_states = mechanism.n_states
+    q = np.zeros((n_states, len(strokes)))
+    done = np.zeros(len(strokes), dtype=bool)
+    fn = sweep_function(mechanism, compile)
+    unique = np.unique(racks)
+    bases = solve_states(mechanism, params, np.zeros(len(unique)), unique)
+    tangent_fn = tangent_function(mechanism)
+    for r, rack in enumerate(unique):
+        if not bases.converged[r]:
+            continue
+        at = np.flatnonzero(racks == rack)
+        zero = at[strokes[at] == 0]
+        q[:, zero], done[zero] = bases.q[:, [r]], True
+        base = bases.q[:, r]
+        tangent = np.asarray(tangent_fn(params, base, rack)).ravel()
+        for sign in (1.0, -1.0):
+            wanted = at[np.sign(strokes[at]) == sign]
+            if not wanted.size:
+                continue
+            path = _path(strokes[wanted])
+            acc = np.concatenate([base, tangent, [0.0]])
+            states, errors = [], []
+            for k in range(0, len(path), SWEEP_CHUNK):
+                chunk = path[k:k + SWEEP_CHUNK]
+                padded = np.concatenate([chunk, np.full(SWEEP_CHUNK - len(chunk), chunk[-1])])
+                out, err = (np.asarray(v) for v in fn(acc, params, np.full((1, SWEEP_CHUNK), rack),
+                                                      padded[None, :]))
+                states.append(out[:, :len(chunk)])
+                errors.append(err.ravel()[:len(chunk)])
+                acc = out[:, len(chunk) - 1]
+                if not np.all(np.abs(errors[-1]) < SWEEP_TOL):
+                    break     # off the branch: the continuation takes the rest
+            found = np.hstack(states)
+            error = np.concatenate(errors)
+            good = np.abs(error) < SWEEP_TOL
+            # A sweep that failed once fails from there on: its later states are not trusted.
+            good &= np.cumprod(good).astype(bool)
+            index = {float(s): i for i, s in enumerate(path[:len(error)])}
+            for i in wanted:
+                j = index.get(float(strokes[i]))
+                if j is not None and good[j]:
+                    q[:, i], done[i] = found[:n_states, j], True
+    rest = np.flatnonzero(~done)
+    converged = done.copy()
+    worst = [""] * len(strokes)
+    if rest.size:
+        roots = solve_states(mechanism, params, strokes[rest], racks[rest])
+        q[:, rest] = roots.q
+        converged[rest] = roots.converged
+        for k, i in enumerate(rest):
+            worst[i] = roots.worst[k]
+    return Roots(q, converged, worst)
+
+
+@lru_cache(maxsize=8)
+def tangent_function(mechanism: Mechanism) -> ca.Function:
+    """(p, q, x_rs) → dq/ds at a root, rack held."""
+    p, q, rack = mechanism.symbols()
+    stroke = ca.SX.sym("stroke")
+    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
+                   km.stroke_of(p, mechanism.state(p, q, rack)) - stroke)
+    jac = ca.jacobian(h, q)
+    return ca.Function("tangent", [p, q, rack],
+                       [ca.solve(jac, ca.DM.eye(mechanism.n_states)[:, mechanism.n_states - 1])])

@@ -32,12 +32,12 @@ import numpy as np
 
 from ..analysis.forward import FORWARD_POINTS, compiler_available, forward_function
 from ..analysis.functions import mapped
+from ..compiled import wait_for_background
+from ..compiled import wanted as compiler
 from ..io.examples import example
 from ..io.layout_file import read_layout
 from ..io.problem_file import read_problem
 from ..io.result_folder import OutputFolder
-from ..nlp.compiled import wait_for_background
-from ..nlp.compiled import wanted as compiler
 from ..nlp.expanded import transcribe_expanded
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import solve_transcription
@@ -127,6 +127,60 @@ def bench_forward(n_states: int, n_newton: int, n_root: int, repeats: int = 5) -
         "max_point_difference_newton_mm": agree_newton,
         "max_point_difference_rootsolve_mm": agree_root,
     }
+
+
+#: The corners without a closed form, and the sweeps the bench times on each.
+MECHANISM_LAYOUTS = (("five_link", "five_link_rear.yaml"), ("macpherson", "macpherson_front.yaml"))
+
+
+def bench_mechanisms(n_sweeps: int, repeats: int = 5) -> dict:
+    """The corners analysed by Newton's method: the compiled sweep itself (``n_sweeps`` sweeps
+    of :data:`~dwbopt.analysis.newton.SWEEP_CHUNK` states, 1 mm apart from a random rack's
+    zero-stroke state, two threads), and the whole analysis of a 161 × 5 grid by sweeps against
+    the continuation from the design position at every state, with the largest difference of
+    their states."""
+    from ..analysis.newton import (
+        SWEEP_CHUNK,
+        solve_states,
+        sweep_function,
+        sweep_states,
+        tangent_function,
+    )
+
+    out = {}
+    rng = np.random.default_rng(2)
+    for kind, file in MECHANISM_LAYOUTS:
+        layout = read_layout(example(file))
+        mech, params = layout.mechanism, layout.params()
+        racks = rng.uniform(-20.0, 20.0, n_sweeps)
+        bases = solve_states(mech, params, np.zeros(n_sweeps), racks)
+        tangent = tangent_function(mech)
+        tangents = np.hstack([np.asarray(tangent(params, bases.q[:, k], racks[k]))
+                              for k in range(n_sweeps)])
+        acc = np.vstack([bases.q, tangents, np.zeros((1, n_sweeps))])
+        kernel = sweep_function(mech, compile=compiler() is not None, wait=True).map(
+            n_sweeps, "thread", 2)
+        strokes = np.tile(np.arange(1.0, SWEEP_CHUNK + 1.0), n_sweeps)[None, :]
+        rack_row = np.repeat(racks, SWEEP_CHUNK)[None, :]
+        args = (acc, params, rack_row, strokes)
+        result = kernel(*args)
+        t_kernel = _median_time(functools.partial(kernel, *args), repeats)
+        converged = float(np.mean(np.abs(np.asarray(result[1])) < 1e-6))
+        grid_s = np.tile(np.arange(-80.0, 81.0, 1.0), 5)
+        grid_r = np.repeat([-20.0, -10.0, 0.0, 10.0, 20.0], 161)
+        t0 = time.perf_counter()
+        swept = sweep_states(mech, params, grid_s, grid_r)
+        t_sweep = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        continued = solve_states(mech, params, grid_s, grid_r)
+        t_cont = time.perf_counter() - t0
+        out[kind] = {"kernel_states": n_sweeps * SWEEP_CHUNK,
+                     "kernel_states_per_s": n_sweeps * SWEEP_CHUNK / t_kernel,
+                     "kernel_converged": converged, "grid_states": len(grid_s),
+                     "sweep_states_per_s": len(grid_s) / t_sweep,
+                     "continuation_states_per_s": len(grid_s) / t_cont,
+                     "max_state_difference": float(np.abs(swept.q - continued.q).max())}
+    return out
 
 
 def bench_design(budget_s: float) -> dict:
@@ -528,7 +582,29 @@ def bench_markdown(data: dict) -> str:
              f"{f['max_point_difference_rootsolve_mm']:.2g} |", "",
              f"dwbopt's compiled path took {f['dwbopt_build_s']:.2f} s to build (once per layout). "
              "The slower methods are timed on a subset of the same states.", "",
-             "## Design solve (flagship: problems/mori2014_offset_redesign.yaml)", "",
+             ]
+    if "mechanisms" in data:
+        lines += [
+             "## Corners without a closed form (Newton on the named closures)", "",
+             "The compiled sweep: each state from its neighbour 1 mm away (a predictor along the "
+             "tangent, two Newton steps), sweeps of 64 states from random racks' zero-stroke "
+             "states, 2 threads; then a whole 161 × 5 stroke × rack grid by sweeps, against the "
+             "continuation from the design position at every state.", "",
+             "| corner | sweep kernel: states/s | converged | grid by sweeps: states/s | "
+             "grid by continuation: states/s | speed-up | largest state difference |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
+    for kind, label in (("five_link", "five-link rear (problems/five_link_rear.yaml)"),
+                        ("macpherson", "MacPherson front (problems/macpherson_front.yaml)")):
+        if kind not in data.get("mechanisms", {}):
+            continue
+        k = data["mechanisms"][kind]
+        lines.append(f"| {label} | {_fmt(k['kernel_states_per_s'])} | "
+                     f"{100 * k['kernel_converged']:.1f} % | {_fmt(k['sweep_states_per_s'])} | "
+                     f"{_fmt(k['continuation_states_per_s'])} | "
+                     f"×{k['sweep_states_per_s'] / k['continuation_states_per_s']:.1f} | "
+                     f"{k['max_state_difference']:.2g} |")
+    lines += ["",
+              "## Design solve (flagship: problems/mori2014_offset_redesign.yaml)", "",
              f"Target: IPOPT's objective within 1 % ({_fmt(d['target_objective'], 5)}) with constraint "
              f"violation ≤ 1e-4; black-box budget {d['budget_s']:g} s.", "",
              "| method | time [s] | objective | violation | evaluations | time ratio to IPOPT |",
@@ -645,6 +721,10 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
                                 n_root=min(states, 100 if quick else 500))
         print(f"  dwbopt {forward['dwbopt_states_per_s']:,.0f} states/s; ×{forward['ratio_vs_newton']:.0f} "
               f"the paper's Newton, ×{forward['ratio_vs_rootsolve']:.0f} a generic root solve", flush=True)
+        print("dwbopt bench: the five-link and the MacPherson by Newton sweeps ...", flush=True)
+        mechanisms = bench_mechanisms(50 if quick else 400)
+        print("  " + "; ".join(f"{k}: {v['kernel_states_per_s']:,.0f} states/s (sweep kernel)"
+                               for k, v in mechanisms.items()), flush=True)
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
         design = bench_design(budget)
         print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
@@ -663,7 +743,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "design": design, "scaling": scaling, "multistart": multistart,
+                "mechanisms": mechanisms, "design": design, "scaling": scaling, "multistart": multistart,
                 "explore": explored, "tolerance": tolerance, "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

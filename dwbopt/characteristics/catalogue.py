@@ -181,11 +181,12 @@ BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
 STATE_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "tie_rod_inner",
                 "spindle_point", "wheel_centre", "damper_arm", "spring_arm", "rod_outboard",
                 "rod_inboard", "droplink_end", "arb_lever", "upper_front_outer",
-                "upper_rear_outer", "lower_front_outer", "lower_rear_outer")
+                "upper_rear_outer", "lower_front_outer", "lower_rear_outer", "strut_lower")
 #: The corner type a moving point belongs to: reported only for a layout of that type (a
 #: double wishbone's link joints are its ball joints).
 STATE_POINT_TYPES = {"upper_front_outer": "five_link", "upper_rear_outer": "five_link",
-                     "lower_front_outer": "five_link", "lower_rear_outer": "five_link"}
+                     "lower_front_outer": "five_link", "lower_rear_outer": "five_link",
+                     "strut_lower": "macpherson"}
 #: The optional point group a moving point belongs to: reported only where the layout has it.
 STATE_POINT_GROUPS = {"damper_arm": "damper", "spring_arm": "spring", "rod_outboard": "rocker",
                       "rod_inboard": "rocker", "droplink_end": "anti_roll_bar",

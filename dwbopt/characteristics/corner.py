@@ -129,7 +129,7 @@ class StateContext:
 
     @cached_property
     def damper(self) -> ca.SX:
-        return ca.norm_2(km.hardpoint(self.p, "damper_body") - self.state.damper_arm)
+        return ca.norm_2(self.state.damper_body - self.state.damper_arm)
 
     @cached_property
     def spring(self) -> ca.SX:

@@ -169,7 +169,7 @@ def _progress(quiet: bool):
 
 
 def _compiling(no_compile: bool) -> bool:
-    from ..nlp.compiled import wanted
+    from ..compiled import wanted
 
     return wanted() and not no_compile
 

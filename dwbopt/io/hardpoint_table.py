@@ -340,6 +340,12 @@ def read_table(path: str | Path, frame: str | None = None,
     if corner_type not in CORNER_TYPES:
         raise InputError(where, "type", f"'{corner_type[:40]}' is not one of "
                          f"{', '.join(CORNER_TYPES)}", lines.get("type"))
+    # open-kinematics calls a coil-over's ends strut_top and strut_bottom: a MacPherson's strut,
+    # or another corner's damper.
+    if corner_type == "macpherson" and "damper_arm" in hardpoints:
+        hardpoints.setdefault("strut_lower", hardpoints.pop("damper_arm"))
+    elif corner_type != "macpherson" and "strut_top" in hardpoints:
+        hardpoints.setdefault("damper_body", hardpoints.pop("strut_top"))
     _require_everything(where, hardpoints, info, corner_type)
     lower = hardpoints[required_points(corner_type)[1]]     # a lower joint on the upright
     side = str(info.get("side") or ("left" if lower[0] >= 0 else "right"))

@@ -144,6 +144,8 @@ def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
 def kingpin_points(corner_type: str, hp: dict) -> tuple[np.ndarray, np.ndarray]:
     """(lower, upper) ball joint of the corner's kingpin at design: a five-link's are its link
     pairs' virtual joints."""
+    if corner_type == "macpherson":       # its steering axis: to the top mount
+        return hp["lower_ball_joint"], hp["strut_top"]
     if corner_type != "five_link":
         return hp["lower_ball_joint"], hp["upper_ball_joint"]
     return tuple(virtual_joint(*(hp[f"{arm}_{end}"] for end in ("front_pivot", "front_outer",

@@ -22,6 +22,7 @@ import re
 from pathlib import Path
 
 from ..characteristics.catalogue import BY_NAME, unavailable, wrong_states
+from ..model.points import ARM_ANGLE_TYPES
 from ..problem.grid import Grid
 from ..studies.study import MEASURES, SENSES, STATE_AXES, Figure, Spread, States, Study
 from . import schema
@@ -40,6 +41,17 @@ def _mapping(doc: Document, keypath: tuple, value: object) -> dict:
     if not isinstance(value, dict):
         raise doc.error(keypath, f"expected a mapping, got {schema.describe(value)}")
     return value
+
+
+def _arm_angles_apply(doc: Document, keypath: tuple, states: States, layouts: dict) -> None:
+    """A lower-arm angle sweep needs every layout to have a lower arm (a five-link has none)."""
+    if states.by != "lower_arm_angle":
+        return
+    for label, layout in layouts.items():
+        if layout.corner_type not in ARM_ANGLE_TYPES:
+            raise doc.error(keypath + ("lower_arm_angle",), f"'{label}' is a "
+                            f"{layout.corner_type.replace('_', '-')} corner: it has no lower-arm "
+                            "angle to sweep; give 'stroke' instead")
 
 
 def _states(doc: Document, keypath: tuple, item: dict) -> States:
@@ -95,6 +107,7 @@ def _figure(doc: Document, keypath: tuple, key: str, item: object, layouts: dict
             labels: list[str]) -> Figure:
     item = schema.check_keys(doc, keypath, item, ("quantity",), FIGURE_KEYS)
     states = _states(doc, keypath, item)
+    _arm_angles_apply(doc, keypath, states, layouts)
     quantity = _quantity(doc, keypath + ("quantity",), item["quantity"], layouts)
     wrong = wrong_states(quantity, bool(states.rolls))
     if wrong:
@@ -115,6 +128,7 @@ def _figure(doc: Document, keypath: tuple, key: str, item: object, layouts: dict
 def _spread(doc: Document, keypath: tuple, key: str, item: object, layouts: dict) -> Spread:
     item = schema.check_keys(doc, keypath, item, ("quantity", "along"), STATE_KEYS)
     states = _states(doc, keypath, item)
+    _arm_angles_apply(doc, keypath, states, layouts)
     if states.rolls:
         raise doc.error(keypath + ("roll",), "a spread is taken over stroke × rack states")
     quantity = _quantity(doc, keypath + ("quantity",), item["quantity"], layouts)
@@ -183,6 +197,7 @@ def read_study(path: str | Path) -> Study:
     if "states" in data:
         item = schema.check_keys(doc, ("states",), data["states"], (), ("stroke", "rack"))
         s = _states(doc, ("states",), item)
+        _arm_angles_apply(doc, ("states",), s, every)
         states = Grid(s.strokes, s.racks) if "stroke" in item or "rack" in item else None
     figures = tuple(_figure(doc, ("figures", key), _key(doc, ("figures", key), key), item, every,
                             labels)

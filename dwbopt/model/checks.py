@@ -43,7 +43,11 @@ def check_side(layout: Layout) -> None:
 def _joint_name(layout: Layout, arm: str) -> str:
     """The point a message about an arm's ball joint names: the joint, or a five-link's front
     link's outer joint (its virtual joint is no point of the file)."""
-    return f"{arm}_front_outer" if layout.corner_type == "five_link" else f"{arm}_ball_joint"
+    if layout.corner_type == "five_link":
+        return f"{arm}_front_outer"
+    if layout.corner_type == "macpherson" and arm == "upper":
+        return "strut_top"
+    return f"{arm}_ball_joint"
 
 
 def _check_links(layout: Layout) -> None:
@@ -54,12 +58,25 @@ def _check_links(layout: Layout) -> None:
             raise LinkageError(outer, "the link's ends coincide: it has no length")
 
 
-def _check_arms(layout: Layout) -> None:
-    """A double wishbone's arms: each with an axis, its ball joint off it."""
+def _check_strut(layout: Layout) -> None:
+    """A MacPherson's strut: a length, and an axis that stands (within 60 deg of vertical)."""
+    hp = layout.hardpoints
+    axis = hp["strut_top"] - hp["strut_lower"]
+    length = float(np.linalg.norm(axis))
+    if length < MIN_LENGTH:
+        raise LinkageError("strut_lower", "the strut's points coincide: it has no axis")
+    if axis[2] < 0.5 * length:
+        raise LinkageError("strut_lower", "the strut's axis must stand within 60 deg of "
+                           "vertical, strut_top above strut_lower")
+
+
+def _check_arms(layout: Layout, arms: tuple[str, ...] = ("lower", "upper")) -> None:
+    """A double wishbone's arms (a MacPherson's lower one): each with an axis, its ball joint
+    off it."""
     hp = layout.hardpoints
     for arm, front, rear, joint in (
-        ("lower arm", "lower_front_pivot", "lower_rear_pivot", "lower_ball_joint"),
-        ("upper arm", "upper_front_pivot", "upper_rear_pivot", "upper_ball_joint"),
+        (f"{arm} arm", f"{arm}_front_pivot", f"{arm}_rear_pivot", f"{arm}_ball_joint")
+        for arm in arms
     ):
         axis = hp[rear] - hp[front]
         length = np.linalg.norm(axis)
@@ -77,6 +94,9 @@ def check_linkage(layout: Layout) -> None:
     corner on the wrong side (:func:`check_side`)."""
     if layout.corner_type == "five_link":
         _check_links(layout)
+    elif layout.corner_type == "macpherson":
+        _check_arms(layout, ("lower",))
+        _check_strut(layout)
     else:
         _check_arms(layout)
     hp = layout.hardpoints
@@ -101,7 +121,7 @@ def check_linkage(layout: Layout) -> None:
 def _check_parts(layout: Layout) -> None:
     """The damper, the spring, the rocker and the bar: each with a length and an axis."""
     hp = layout.hardpoints
-    if layout.has_damper and np.linalg.norm(hp["damper_body"] - hp["damper_arm"]) < MIN_LENGTH:
+    if "damper_body" in hp and np.linalg.norm(hp["damper_body"] - hp["damper_arm"]) < MIN_LENGTH:
         raise LinkageError("damper_arm", "the damper's ends coincide: it has no length")
     if layout.has("spring") and np.linalg.norm(hp["spring_body"] - hp["spring_arm"]) < MIN_LENGTH:
         raise LinkageError("spring_arm", "the spring's ends coincide: it has no length")

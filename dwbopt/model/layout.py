@@ -139,6 +139,9 @@ class Layout:
                 raise ValueError(f"hardpoints: missing key '{lacking}' (the "
                                  f"{group.replace('_', '-')} points come together: "
                                  f"{', '.join(names)}; give all or none)")
+        if self.corner_type == "macpherson" and self.actuation.rocker:
+            raise ValueError(f"actuation.type: a MacPherson strut is its own damper; it has no "
+                             f"{self.actuation.type} and rocker")
         rocker_points = OPTIONAL_GROUPS["rocker"] + OPTIONAL_GROUPS["damper"]
         if self.actuation.rocker and not all(n in self.hardpoints for n in rocker_points):
             lacking = next(n for n in rocker_points if n not in self.hardpoints)
@@ -206,7 +209,10 @@ class Layout:
         return self._stand_ins()[name]
 
     def has(self, group: str) -> bool:
-        """Whether the layout gives the optional points of ``group`` (:data:`OPTIONAL_GROUPS`)."""
+        """Whether the layout gives the optional points of ``group`` (:data:`OPTIONAL_GROUPS`);
+        a MacPherson strut is its damper."""
+        if group == "damper" and self.corner_type == "macpherson":
+            return True
         return all(n in self.hardpoints for n in OPTIONAL_GROUPS[group])
 
     @property
@@ -241,10 +247,21 @@ class Layout:
             for arm in ("upper", "lower"):
                 ends = [hp[n] for link in FIVE_LINK_LINKS if link[0].startswith(arm) for n in link]
                 out[f"{arm}_ball_joint"] = virtual_joint(*ends)
-        else:
+        elif self.corner_type == "macpherson":
+            # The steering axis runs from the lower ball joint to the top mount, its "upper
+            # ball joint"; the strut is the damper; the upper arm's pivots are no one's.
+            top = hp["strut_top"]
+            out |= {"upper_ball_joint": top, "damper_body": top, "damper_arm": hp["strut_lower"],
+                    "upper_front_pivot": top + np.array([-100.0, -100.0, 0.0]),
+                    "upper_rear_pivot": top + np.array([-100.0, 100.0, 0.0])}
+        if self.corner_type != "five_link":
             # A double wishbone is the five-link whose link pairs meet at its ball joints.
             for (_, outer) in FIVE_LINK_LINKS:
-                out[outer] = hp[f"{outer.split('_')[0]}_ball_joint"]
+                arm = outer.split("_")[0]
+                out[outer] = hp.get(f"{arm}_ball_joint", out.get(f"{arm}_ball_joint"))
+        if self.corner_type != "macpherson":
+            out |= {"strut_top": hp.get("upper_ball_joint", out.get("upper_ball_joint")),
+                    "strut_lower": hp.get("lower_ball_joint", out.get("lower_ball_joint"))}
         joint = hp.get("lower_ball_joint", out.get("lower_ball_joint"))
         front, rear = hp["lower_front_pivot"], hp["lower_rear_pivot"]
         if not self.has("damper"):

@@ -44,6 +44,9 @@ HARDPOINTS: tuple[tuple[str, str, str], ...] = (
     ("upper_rear_outer", "", "five-link: upper rear link's joint on the upright"),
     ("lower_front_outer", "", "five-link: lower front link's joint on the upright"),
     ("lower_rear_outer", "", "five-link: lower rear link's joint on the upright"),
+    # A MacPherson strut's top mount on the body and a second point of its axis on the upright.
+    ("strut_top", "", "MacPherson: the strut's top mount on the body (the steering axis' top)"),
+    ("strut_lower", "", "MacPherson: a point of the strut's axis on the upright, below the top"),
 )
 POINT_NAMES: tuple[str, ...] = tuple(name for name, _, _ in HARDPOINTS)
 #: The parts' points a corner may leave out, in groups given whole or not at all; what needs a

@@ -60,17 +60,30 @@ FIVE_LINK_POINTS: tuple[Point, ...] = (
     Point("upper_front_pivot", "body"), Point("upper_front_outer", "upright"),
     *_STEERING, *PART_POINTS)
 
+#: A lower A-arm, and a strut fixed in the upright that slides through its top mount on the
+#: body.  The strut is the damper (a separate spring may ride on it); there is no rocker.
+MACPHERSON_POINTS: tuple[Point, ...] = (
+    Point("lower_rear_pivot", "body"), Point("lower_ball_joint", "lower_arm"),
+    Point("lower_front_pivot", "body"), Point("strut_top", "body"),
+    Point("strut_lower", "upright"), *_STEERING,
+    *(p for p in PART_POINTS if p.group in ("spring", "anti_roll_bar")))
+
 #: ``corner.type`` → its points.
 CORNER_POINTS: dict[str, tuple[Point, ...]] = {
     "double_wishbone": DOUBLE_WISHBONE_POINTS,
     "five_link": FIVE_LINK_POINTS,
+    "macpherson": MACPHERSON_POINTS,
 }
 CORNER_TYPES: tuple[str, ...] = tuple(CORNER_POINTS)
+#: The types whose driving coordinate is a lower arm's angle (``lower_arm_angle`` sweeps).
+ARM_ANGLE_TYPES: tuple[str, ...] = tuple(
+    t for t, points in CORNER_POINTS.items() if any(p.body == "lower_arm" for p in points))
 #: The members an actuation may name on each type (a five-link has no arms: its parts ride on
 #: the upright, or the damper on the rocker).
 ACTUATION_MEMBERS: dict[str, tuple[str, ...]] = {
     "double_wishbone": ("lower_arm", "upper_arm", "upright"),
     "five_link": ("upright",),
+    "macpherson": ("lower_arm", "upright"),
 }
 
 

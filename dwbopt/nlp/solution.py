@@ -118,7 +118,7 @@ class Solution:
 
 def solve(problem: Problem, compile: bool = False) -> Solution:
     """Transcribe ``problem``, solve it with IPOPT and re-check the answer; ``compile`` takes
-    the point functions from the compile cache (:mod:`dwbopt.nlp.compiled`)."""
+    the point functions from the compile cache (:mod:`dwbopt.compiled`)."""
     return solve_transcription(transcribe(problem, compile=compile))
 
 

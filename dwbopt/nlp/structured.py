@@ -24,9 +24,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..compiled import COMPILED, LOADED, UNCOMPILED, Background, compiled
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
-from .compiled import COMPILED, LOADED, UNCOMPILED, Background, compiled
 from .formulation import groups, point_data, point_model, points
 from .transcription import (
     Transcription,

@@ -28,6 +28,7 @@ from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
 from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER, POINT_NAMES
+from ..model.points import allowed_points
 from .grid import Grid, SelectionError
 from .tolerances import STACKS, Tolerances
 
@@ -328,9 +329,12 @@ class Problem:
             why = coordinate_error(f.name)
             if why:
                 raise ProblemError(kp, why)
-            if f.name.split(".")[0] not in self.start.hardpoints:
-                raise ProblemError(kp, f"the layout has no {f.name.split('.')[0]} (its damper "
-                                   "points are left out)")
+            point = f.name.split(".")[0]
+            if point not in self.start.hardpoints:
+                kind = self.start.corner_type.replace("_", "-")
+                why = (f"a {kind} corner has no such point" if point not in
+                       allowed_points(self.start.corner_type) else "its part's points are left out")
+                raise ProblemError(kp, f"the layout has no {point} ({why})")
             if self.start.other is not None:
                 raise ProblemError(kp, "the start layout is an asymmetric axle (corners: left, "
                                    "right); a design moves one corner and its mirror image, so "

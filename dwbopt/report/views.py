@@ -32,7 +32,7 @@ TYRE_WIDTH, RIM = 0.36, 0.62
 #: Each part's colour, in the legend's order; a layout overlaid on another gets its own line
 #: style (solid, dashed, dotted).
 PART_COLOURS = {"lower arm": "#1f4e99", "upper arm": "#2e8b57", "lower links": "#1f4e99",
-                "upper links": "#2e8b57", "upright": "#444444",
+                "upper links": "#2e8b57", "strut": "#8e44ad", "upright": "#444444",
                 "tie rod": "#d35400", "damper and spring": "#8e44ad", "pushrod and rocker": "#a0522d",
                 "anti-roll bar": "#008b8b", "wheel": "#777777"}
 LINE_STYLES = ("-", "--", ":", "-.")
@@ -80,6 +80,13 @@ MEMBERS = {
                   ("lower_rear_outer", "tie_rod_outer", "upright"),
                   ("upper_rear_outer", "tie_rod_outer", "upright"),
                   ("spindle_point", "wheel_centre", "upright")) + PART_MEMBERS,
+    "macpherson": (("lower_front_pivot", "lower_ball_joint", "lower arm"),
+                   ("lower_rear_pivot", "lower_ball_joint", "lower arm"),
+                   ("lower_ball_joint", "strut_lower", "upright"),
+                   ("strut_lower", "tie_rod_outer", "upright"),
+                   ("tie_rod_outer", "lower_ball_joint", "upright"),
+                   ("spindle_point", "wheel_centre", "upright"),
+                   ("strut_lower", "strut_top", "strut")) + PART_MEMBERS,
 }
 
 
@@ -147,8 +154,10 @@ def _line_2d(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 def _construction(ax, view: str, p: Pose, colour: str) -> None:
-    """The instant-centre construction in the front or side view."""
+    """The instant-centre construction in the front or side view: the arms' lines (a
+    five-link's virtual arms'), or a MacPherson's lower arm and its strut's top line."""
     pts = p.points
+    lines_of = ("lower",) if "strut_lower" in pts else ("lower", "upper")
     if view == "front":
         # The ball joints' lines through the feet of their perpendiculars on the arm axes.
         def foot(joint, front, rear):
@@ -156,11 +165,18 @@ def _construction(ax, view: str, p: Pose, colour: str) -> None:
             a = a / np.linalg.norm(a)
             return pts[front] + a * np.dot(pts[joint] - pts[front], a)
         lines = [(pts[f"{arm}_ball_joint"], foot(f"{arm}_ball_joint", f"{arm}_front_pivot",
-                                                  f"{arm}_rear_pivot")) for arm in ("lower", "upper")]
+                                                  f"{arm}_rear_pivot")) for arm in lines_of]
     else:
         # Through each ball joint, parallel to its arm's pivot axis (the paper's ch. 3.5.5).
         lines = [(pts[f"{arm}_ball_joint"], pts[f"{arm}_ball_joint"] + pts[f"{arm}_rear_pivot"]
-                  - pts[f"{arm}_front_pivot"]) for arm in ("lower", "upper")]
+                  - pts[f"{arm}_front_pivot"]) for arm in lines_of]
+    if "strut_lower" in pts:
+        # A strut's top line: through the top mount, normal to the strut in this view.
+        i, j = VIEWS[view]
+        axis = pts["strut_top"] - pts["strut_lower"]
+        normal = np.zeros(3)
+        normal[i], normal[j] = axis[j], -axis[i]
+        lines.append((pts["strut_top"], pts["strut_top"] + normal))
     (a1, a2), (b1, b2) = [(_project(view, u), _project(view, v)) for u, v in lines]
     ic = np.cross(_line_2d(a1, a2), _line_2d(b1, b2))
     if abs(ic[2]) < 1e-12:
@@ -199,6 +215,8 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
             for name, tag in LABELS.items():
                 if p.members is MEMBERS["five_link"] and name.endswith("ball_joint"):
                     tag = "v" + tag           # a five-link's virtual joints
+                if p.members is MEMBERS["macpherson"] and name == "upper_ball_joint":
+                    tag = "top"               # a strut's top mount
                 if name in pts:
                     x, y = _project(view, pts[name])
                     ax.annotate(tag, (x, y), xytext=(3, 3), textcoords="offset points",

@@ -19,9 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import interrupts
+from ..compiled import wanted
 from ..errors import GeometryError
 from ..model.layout import Layout
-from ..nlp.compiled import wanted
 from ..nlp.ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
 from ..nlp.solution import Solution, active_set, solve_transcription
 from ..nlp.structured import transcribe

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import compiled
 from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import BY_NAME
 from ..errors import GeometryError
 from ..model.layout import Layout
-from ..nlp import compiled
 from ..nlp.ipopt import make_solver
 from ..nlp.solution import Solution, solve, solve_transcription
 from ..nlp.structured import transcribe

@@ -28,9 +28,10 @@ import numpy as np
 from ..analysis.analyze import analyze, require_assembled
 from ..analysis.functions import characteristics_function, closed_form_function, output_names
 from ..analysis.sensitivity import sensitivity
+from ..compiled import compiled, wanted
+from ..model.kinematics import stroke_of
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
-from ..nlp.compiled import compiled, wanted
 from ..nlp.solution import Solution, solve
 from ..problem.grid import Grid
 from ..problem.problem import Problem
@@ -72,8 +73,38 @@ def monte_carlo_bytes(samples: int, states: int, coordinates: int, quantities: i
 @lru_cache(maxsize=8)
 def sample_function(mechanism: Mechanism, quantities: tuple[str, ...], compile: bool,
                     steps: int = ROOT_STEPS) -> ca.Function:
-    """(p, θ_L nominal, rack, stroke, nominal dZ/dθ_L) → [quantities; stroke error; worst
-    |reach|] for one sample-state, in ``steps`` root steps (see the module's text)."""
+    """(p, nominal start, rack, stroke, nominal slope) → [quantities; stroke error; worst
+    |reach|] for one sample-state, in ``steps`` root steps (see the module's text): from the
+    nominal θ_L and dZ/dθ_L by the closed form, or, for a mechanism without one, by Newton's
+    method on its closures and the stroke from the nominal states (the slope unused, the
+    largest row of h the error, the reach 0)."""
+    fn = (_closed_form_sample(mechanism, quantities, steps) if mechanism.has_closed_form
+          else _newton_sample(mechanism, quantities, steps))
+    if compile:   # millions of evaluations: worth waiting for the compiler once
+        return compiled(fn, _as_is, [fn.name()], wait=True)[0]
+    return fn
+
+
+def _newton_sample(mechanism: Mechanism, quantities: tuple[str, ...], steps: int) -> ca.Function:
+    p, q0, rack = mechanism.symbols()
+    stroke, slope = ca.SX.sym("stroke"), ca.SX.sym("slope")
+    q = ca.SX.sym("q", mechanism.n_states)
+    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
+                   stroke_of(p, mechanism.state(p, q, rack)) - stroke)
+    step = ca.Function("step", [p, q, rack, stroke], [q - ca.solve(ca.jacobian(h, q), h), h])
+    state = q0
+    for _ in range(steps):
+        state = step(p, state, rack, stroke)[0]
+    rows = [output_names(mechanism).index(n) for n in quantities]
+    values = characteristics_function(mechanism)(p, state, rack)
+    error = ca.mmax(ca.fabs(step(p, state, rack, stroke)[1]))
+    out = ca.vertcat(values[rows], error, 0)
+    return ca.Function("tolerance_sample", [p, q0, rack, stroke, slope], [out],
+                       ["p", "start", "rack", "stroke", "slope"], ["out"], {"cse": True})
+
+
+def _closed_form_sample(mechanism: Mechanism, quantities: tuple[str, ...],
+                        steps: int) -> ca.Function:
     p, _, rack = mechanism.symbols()
     theta0, stroke, slope = ca.SX.sym("theta0"), ca.SX.sym("stroke"), ca.SX.sym("slope")
     closed = closed_form_function(mechanism)[1]
@@ -94,11 +125,8 @@ def sample_function(mechanism: Mechanism, quantities: tuple[str, ...], compile: 
     out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
     # Common subexpressions merged: the root steps repeat every hardpoint-only expression
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
-    fn = ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
-                     ["p", "theta0", "rack", "stroke", "slope"], ["out"], {"cse": True})
-    if compile:   # millions of evaluations: worth waiting for the compiler once
-        return compiled(fn, _as_is, [fn.name()], wait=True)[0]
-    return fn
+    return ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
+                       ["p", "start", "rack", "stroke", "slope"], ["out"], {"cse": True})
 
 
 def _as_is(fn: ca.Function) -> list[ca.Function]:
@@ -112,7 +140,8 @@ class Shared(NamedTuple):
     mechanism: Mechanism
     base: np.ndarray          # the nominal layout's parameter vector
     indices: np.ndarray       # the toleranced entries of it
-    theta0: np.ndarray        # the nominal states' driving coordinate
+    start: np.ndarray         # the nominal states' driving coordinate (closed form), or the
+    # nominal states themselves (Newton), one column per state
     racks: np.ndarray
     strokes: np.ndarray
     slopes: np.ndarray        # the nominal dZ/dθ at each state
@@ -136,7 +165,7 @@ def evaluate_samples(shared: Shared, deltas: np.ndarray) -> np.ndarray:
 
 def _evaluate(shared: Shared, deltas: np.ndarray, steps: int) -> np.ndarray:
     """:func:`evaluate_samples` in ``steps`` root steps, without the second pass."""
-    mechanism, base, indices, theta0, racks, strokes, slopes, quantities, compile = shared
+    mechanism, base, indices, start, racks, strokes, slopes, quantities, compile = shared
     n_samples, n_states = len(deltas), len(strokes)
     # One sample: its deviations scattered into the layout's parameters, its states sharing
     # them; the states' data are constants of the function, not inputs repeated per sample.
@@ -145,7 +174,7 @@ def _evaluate(shared: Shared, deltas: np.ndarray, steps: int) -> np.ndarray:
     scatter[indices, np.arange(len(indices))] = 1.0
     p = ca.DM(base) + ca.mtimes(ca.DM(ca.sparsify(ca.DM(scatter))), delta)
     states = sample_function(mechanism, quantities, compile, steps).map("states", "serial", n_states, [0], [])
-    one = ca.Function("sample", [delta], [states(p, ca.DM(theta0).T, ca.DM(racks).T,
+    one = ca.Function("sample", [delta], [states(p, ca.DM(np.atleast_2d(start)), ca.DM(racks).T,
                                                  ca.DM(strokes).T, ca.DM(slopes).T)])
     chunk = min(CHUNK, n_samples)
     n_chunks = -(-n_samples // chunk)
@@ -201,10 +230,13 @@ def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[
     points = np.arange(grid.size) if points is None else np.asarray(points, dtype=int)
     mechanism = layout.mechanism
     params, racks = layout.params(), grid.point_racks[points]
-    theta0 = nominal_q[mechanism.driving_index] * layout.sign
-    slopes = np.array([float(closed_form_function(mechanism)[1](params, t, r)[3])
-                       for t, r in zip(theta0, racks, strict=True)])
-    shared = Shared(mechanism, params, tol.indices, theta0, racks, grid.point_strokes[points],
+    if mechanism.has_closed_form:
+        start = nominal_q[mechanism.driving_index] * layout.sign
+        slopes = np.array([float(closed_form_function(mechanism)[1](params, t, r)[3])
+                           for t, r in zip(start, racks, strict=True)])
+    else:        # Newton from the nominal states, which need no slope
+        start, slopes = np.asarray(nominal_q, dtype=float), np.zeros(len(points))
+    shared = Shared(mechanism, params, tol.indices, start, racks, grid.point_strokes[points],
                     slopes, quantities, compile)
     if n * len(points) <= SPLIT_ABOVE and workers is None and scheduler is None:
         return evaluate_samples(shared, deltas)

@@ -70,3 +70,33 @@ def test_the_continuation_stays_on_the_design_branch():
     roots = solve_states(WithoutClosedForm(), layout.params(), strokes, racks)
     assert roots.converged.all()
     np.testing.assert_allclose(roots.q, closed.q, atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["five_link_rear.yaml", "macpherson_front.yaml",
+                                  "mori2014_offset.yaml"])
+def test_a_sweep_from_neighbour_to_neighbour_finds_the_continuations_roots(name):
+    """The compiled sweep (predictor and two Newton steps per state) against the continuation
+    from the design position at every state, on the stroke's and the rack's grid; the
+    double wishbone as a mechanism without its closed form."""
+    from dwbopt.analysis.newton import sweep_states
+
+    layout = read_layout(example(name))
+    mech = layout.mechanism if name != "mori2014_offset.yaml" else WithoutClosedForm(False)
+    strokes = np.tile(np.arange(-70.0, 71.0, 7.0), 3)
+    racks = np.repeat([-15.0, 0.0, 25.0], len(strokes) // 3)
+    a = solve_states(mech, layout.params(), strokes, racks)
+    b = sweep_states(mech, layout.params(), strokes, racks, compile=False)
+    assert a.converged.all() and b.converged.all()
+    assert np.abs(a.q - b.q).max() < 1e-10
+
+
+def test_a_sweep_past_the_linkages_travel_fails_as_the_continuation_does():
+    from dwbopt.analysis.newton import failure, sweep_states
+
+    layout = read_layout(example("macpherson_front.yaml"))
+    mech = layout.mechanism
+    strokes, racks = np.array([0.0, 40.0, 2000.0]), np.zeros(3)
+    b = sweep_states(mech, layout.params(), strokes, racks, compile=False)
+    assert b.converged.tolist() == [True, True, False]
+    a = solve_states(mech, layout.params(), strokes[2:], racks[2:])
+    assert failure(mech, b.worst[2]) == failure(mech, a.worst[0])

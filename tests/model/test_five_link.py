@@ -14,11 +14,8 @@ from scipy.spatial.transform import Rotation
 from dwbopt.analysis.analyze import analyze_points
 from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
-from dwbopt.io.problem_file import read_problem
 from dwbopt.model.actuation import Actuation
 from dwbopt.model.points import FIVE_LINK_LINKS
-from dwbopt.nlp.solution import solve_transcription
-from dwbopt.nlp.structured import transcribe
 
 STROKES = np.array([-60.0, -25.0, 0.0, 30.0, 60.0] * 3)
 RACKS = np.repeat([0.0, 20.0, -15.0], 5)
@@ -152,22 +149,31 @@ def test_virtual_kingpin_is_the_zero_pitch_screw_of_independent_poses(rear):
     assert a["scrub_radius"][0] == pytest.approx(contact[0] - ground[0], abs=1e-4)
 
 
-def test_five_link_design_solves_and_is_reverified():
-    problem = read_problem(example("five_link_rear_design.yaml")).regrid(strokes=[-60, -30, 0, 30, 60])
-    tr = transcribe(problem)
-    assert tr.mechanism.type == "five_link" and tr.mechanism.n_states == 6
-    solution = solve_transcription(tr)
-    assert solution.success
-    assert solution.closure_residual < 1e-8
-    assert solution.recheck_difference < 1e-8
-    assert solution.reanalysis_kind == "Newton re-analysis"
+def test_five_link_monte_carlo_spread_is_the_linear_stack(rear):
+    """The sampled five-links (Newton from the nominal states, per sample) spread as the exact
+    sensitivities (implicit differentiation of the closures) say, at small tolerances."""
+    from dwbopt.io.tolerance_file import read_tolerances
+    from dwbopt.problem.grid import Grid
+    from dwbopt.studies.tolerance import tolerance_study
+
+    tol = read_tolerances(example("mori2014_tolerances.yaml"),
+                          points=tuple(rear.hardpoints)).scaled(0.1)
+    study = tolerance_study(rear, Grid([-40.0, 30.0], [0.0, 10.0]), tol, samples=3000,
+                            compile=False, linearity=())
+    assert not study.failed.any()
+    assert np.allclose(study.std, study.rss, rtol=0.08)
+    assert np.all(np.abs(study.mean - study.nominal) <= 0.1 * study.rss + 1e-12)
 
 
-def test_five_link_structured_derivatives_equal_ad_of_the_expanded_nlp():
-    from dwbopt.nlp.expanded import transcribe_expanded
-    from tests.nlp.test_structured import assert_derivatives_match
+def test_coincident_five_link_with_parts_is_the_double_wishbone():
+    """A pushrod on the upright with its rocker, the damper and the bar's drop link on the
+    rocker: the parts ride on the five-link's upright as on the double wishbone's."""
+    from dataclasses import replace
 
-    problem = read_problem(example("five_link_rear_design.yaml")).regrid(strokes=[-40, 0, 40])
-    structured, plain = transcribe(problem), transcribe_expanded(problem)
-    assert structured.rows == plain.rows and "upper_front_link" in str(structured.blocks)
-    assert_derivatives_match(structured, plain, seed=5, points=2)
+    dw = read_layout(example("fs_pushrod_corner.yaml"))
+    dw = dw.replace(actuation=replace(dw.actuation, rod_on="upright"))
+    strokes, racks = np.array([-25.0, 0.0, 25.0] * 2), np.repeat([0.0, 10.0], 3)
+    a, b = analyze_points(dw, racks, strokes), analyze_points(coincident(dw), racks, strokes)
+    assert not a.failures and not b.failures
+    assert_same_values(a, b)
+    assert {"motion_ratio", "arb_ratio", "rocker_angle", "wheel_rate"} <= set(b.values)

@@ -9,9 +9,10 @@ import time
 import casadi as ca
 import pytest
 
+from dwbopt import compiled
 from dwbopt.io.examples import example
 from dwbopt.io.problem_file import read_problem
-from dwbopt.nlp import compiled, formulation, structured
+from dwbopt.nlp import formulation, structured
 from dwbopt.nlp.solution import solve_transcription
 from dwbopt.nlp.structured import transcribe
 

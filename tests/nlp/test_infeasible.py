@@ -9,11 +9,11 @@ from unittest import mock
 import pytest
 
 from dwbopt.analysis.analyze import analyze_points
+from dwbopt.compiled import compiler, wait_for_background
 from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
 from dwbopt.io.problem_file import read_problem
 from dwbopt.io.tables import read_csv
-from dwbopt.nlp.compiled import compiler, wait_for_background
 from dwbopt.nlp.structured import transcribe
 
 from ..helpers import run_cli, write_file

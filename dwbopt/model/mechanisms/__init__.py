@@ -137,5 +137,6 @@ def mechanism(type_: str = "double_wishbone", rocker_state: bool = False) -> Mec
     design NLP's), with its closure, instead of solved in closed form."""
     from .double_wishbone import DoubleWishbone
     from .five_link import FiveLink
-    registry = {DoubleWishbone.type: DoubleWishbone, FiveLink.type: FiveLink}
+    from .macpherson import MacPherson
+    registry = {m.type: m for m in (DoubleWishbone, FiveLink, MacPherson)}
     return registry[type_](rocker_state=rocker_state)

@@ -108,23 +108,6 @@ class CornerState(UprightState):
     def rocker_state(self) -> Expr | None:
         return self.carried_rocker
 
-    # A double wishbone is the five-link whose link pairs meet at its ball joints.
-    @property
-    def upper_front_outer(self) -> Expr:
-        return self.upper_ball_joint
-
-    @property
-    def upper_rear_outer(self) -> Expr:
-        return self.upper_ball_joint
-
-    @property
-    def lower_front_outer(self) -> Expr:
-        return self.lower_ball_joint
-
-    @property
-    def lower_rear_outer(self) -> Expr:
-        return self.lower_ball_joint
-
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
         (none set: the lower arm; ``rocker``: the rocker's angle, where it may ride on it)."""

@@ -63,6 +63,29 @@ class UprightState:
         """φ_R when the state carries it (else the closed form)."""
         return None
 
+    # The five-link's link joints: for the other mechanisms, their ball joints (a double
+    # wishbone is the five-link whose link pairs meet there).
+    @property
+    def upper_front_outer(self) -> Expr:
+        return self.upper_ball_joint
+
+    @property
+    def upper_rear_outer(self) -> Expr:
+        return self.upper_ball_joint
+
+    @property
+    def lower_front_outer(self) -> Expr:
+        return self.lower_ball_joint
+
+    @property
+    def lower_rear_outer(self) -> Expr:
+        return self.lower_ball_joint
+
+    @property
+    def strut_lower(self) -> Expr:
+        """A MacPherson's strut point: for the other mechanisms, their lower ball joint."""
+        return self.lower_ball_joint
+
     @cached_property
     def rod_outboard(self) -> Expr:
         return self.on_member("rod_outboard", "rod")
@@ -88,6 +111,11 @@ class UprightState:
     @cached_property
     def rod_inboard(self) -> Expr:
         return point_on_circle(*rocker_circle(self.p, "rod_inboard"), self.rocker_angle)
+
+    @property
+    def damper_body(self) -> Expr:
+        """The damper's body mount."""
+        return hardpoint(self.p, "damper_body")
 
     @cached_property
     def damper_arm(self) -> Expr:

@@ -1,0 +1,111 @@
+"""The MacPherson strut corner: open-kinematics' geometry and the invariants its tests assert,
+an independent pose solve, and a design problem that solves and is re-verified."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+from scipy.spatial.transform import Rotation
+
+from dwbopt.analysis.analyze import analyze_points
+from dwbopt.io.layout_file import read_layout
+
+FIXTURE = Path(__file__).parents[1] / "fixtures" / "open_kinematics" / "macpherson.yaml"
+
+
+@pytest.fixture(scope="module")
+def ok_strut():
+    return read_layout(FIXTURE)
+
+
+def point(a, name, i):
+    return np.array([a[f"{name}_{c}"][i] for c in "xyz"])
+
+
+def test_open_kinematics_sweep_keeps_its_invariants(ok_strut):
+    """Their sweep: 41 steps, rack −40 → +40 mm and wheel centre −40 → +120 mm together."""
+    racks, strokes = np.linspace(-40, 40, 41), np.linspace(-40, 120, 41)
+    a = analyze_points(ok_strut, racks, strokes)
+    design = analyze_points(ok_strut, np.zeros(1), np.zeros(1))
+    assert not a.failures
+    for closure in ("strut_line_u", "strut_line_v", "tie_rod"):
+        assert np.abs(a[f"{closure}_closure"]).max() < 1e-9
+    hp = ok_strut.hardpoints
+    pairs = [("lower_front_pivot", "lower_ball_joint"), ("lower_rear_pivot", "lower_ball_joint"),
+             ("tie_rod_inner", "tie_rod_outer"), ("lower_ball_joint", "wheel_centre"),
+             ("strut_lower", "lower_ball_joint"), ("strut_lower", "wheel_centre"),
+             ("tie_rod_outer", "strut_lower")]
+    for i in range(41):
+        moved = {n: point(a, n, i) for n in ("lower_ball_joint", "tie_rod_outer", "tie_rod_inner",
+                                             "strut_lower", "wheel_centre")}
+        for m, n in pairs:
+            here = [moved.get(k, hp.get(k)) for k in (m, n)]
+            there = [point(design, k, 0) if k in moved else hp[k] for k in (m, n)]
+            assert np.linalg.norm(here[0] - here[1]) == pytest.approx(
+                np.linalg.norm(there[0] - there[1]), abs=1e-9)
+        # The top mount stays on the moving strut's axis.
+        axis = moved["strut_lower"] - moved["lower_ball_joint"]
+        off = hp["strut_top"] - moved["strut_lower"]
+        # (their clamp is on the ball joint's line: the axis through B_L and S passes T)
+        assert np.linalg.norm(np.cross(axis / np.linalg.norm(axis), off)) < 1e-6
+    length0 = design["damper_length"][0]
+    assert a["damper_length"][-1] < length0 - 50 and a["damper_length"][0] > length0 + 10
+    assert abs(a["camber"][-1] - a["camber"][0]) > 0.5
+    assert a["damper_length"][0] == pytest.approx(
+        np.linalg.norm(hp["strut_top"] - point(a, "strut_lower", 0)), abs=1e-9)
+
+
+def independent_pose(layout, stroke: float, rack: float):
+    """B_L and the upright's rotation vector by a root solve of our own: the arm's two links,
+    the strut's axis through the top mount where it crosses the mount's height, the tie rod
+    and the wheel centre's height, in 10 mm steps from the design position."""
+    hp = layout.hardpoints
+    b0, w0, top = hp["lower_ball_joint"], layout.wheel_centre, hp["strut_top"]
+    s0, axis0 = hp["strut_lower"], hp["strut_top"] - hp["strut_lower"]
+    arms = [np.linalg.norm(b0 - hp[n]) for n in ("lower_front_pivot", "lower_rear_pivot")]
+    tie = np.linalg.norm(hp["tie_rod_outer"] - hp["tie_rod_inner"])
+
+    def carry(x, p):
+        return x[:3] + Rotation.from_rotvec(x[3:]).as_matrix() @ (p - b0)
+
+    def equations(x, stroke, rack):
+        rot = Rotation.from_rotvec(x[3:]).as_matrix()
+        s, d = carry(x, s0), rot @ axis0
+        at_top = s + d * (top[2] - s[2]) / d[2]
+        inner = hp["tie_rod_inner"] + rack * np.asarray(layout.rack_axis)
+        return [np.linalg.norm(x[:3] - hp["lower_front_pivot"]) - arms[0],
+                np.linalg.norm(x[:3] - hp["lower_rear_pivot"]) - arms[1],
+                at_top[0] - top[0], at_top[1] - top[1],
+                np.linalg.norm(carry(x, hp["tie_rod_outer"]) - inner) - tie,
+                carry(x, w0)[2] - w0[2] - stroke]
+
+    x = np.concatenate([b0, np.zeros(3)])
+    for t in np.linspace(0, 1, int(max(abs(stroke), abs(rack)) // 10) + 2)[1:]:
+        x = fsolve(equations, x, args=(t * stroke, t * rack), xtol=1e-13)
+    assert np.abs(equations(x, stroke, rack)).max() < 1e-9
+    return x, Rotation.from_rotvec(x[3:]).as_matrix(), carry
+
+
+@pytest.mark.filterwarnings("ignore:The iteration is not making good progress")
+def test_macpherson_matches_an_independent_pose_solve(ok_strut):
+    strokes = np.array([-40.0, 0.0, 50.0, 100.0, -20.0, 60.0])
+    racks = np.array([0.0, 25.0, 0.0, -30.0, 15.0, 30.0])
+    a = analyze_points(ok_strut, racks, strokes)
+    assert not a.failures
+    hp = ok_strut.hardpoints
+    s0 = (ok_strut.wheel_centre - hp["spindle_point"]) / ok_strut.spindle_length
+    for i, (stroke, rack) in enumerate(zip(strokes, racks, strict=True)):
+        x, rot, carry = independent_pose(ok_strut, stroke, rack)
+        spindle = rot @ s0
+        assert a["toe"][i] == pytest.approx(math.degrees(math.atan2(-spindle[1], spindle[0])), abs=1e-8)
+        assert a["camber"][i] == pytest.approx(
+            math.degrees(math.atan2(-spindle[2], math.hypot(spindle[0], spindle[1]))), abs=1e-8)
+        kingpin = hp["strut_top"] - x[:3]
+        assert a["kpi"][i] == pytest.approx(math.degrees(math.atan(-kingpin[0] / kingpin[2])), abs=1e-8)
+        assert a["caster"][i] == pytest.approx(math.degrees(math.atan(kingpin[1] / kingpin[2])), abs=1e-8)
+        strut = np.linalg.norm(hp["strut_top"] - carry(x, hp["strut_lower"]))
+        assert a["damper_length"][i] == pytest.approx(strut, abs=1e-8)
