@@ -28,6 +28,7 @@ import importlib
 import inspect
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -172,13 +173,30 @@ def _discard(library: Path) -> None:
             path.unlink(missing_ok=True)
 
 
+def _compile(command: list[str], work: Path) -> None:
+    """Run the compiler in a process group of its own, its temporary files (the ``cc*.s`` of
+    its passes) in ``work``: a stop (Ctrl-C, SIGTERM) while it runs ends the whole group —
+    gcc's ``cc1`` and ``as`` too — and leaves no file behind."""
+    env = {**os.environ, "TMPDIR": str(work)}
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                               start_new_session=True)
+    try:
+        _, err = process.communicate()
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+        raise
+    if process.returncode != 0:
+        raise subprocess.CalledProcessError(process.returncode, command, stderr=err)
+
+
 def _build(functions: list[ca.Function], library: Path, cc: str) -> None:
     library.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="dwbopt-cc-") as work:
         source, level = _generate(functions, Path(work))
         built = Path(work) / library.name
-        subprocess.run([cc, level, "-fPIC", "-shared", str(source), "-o", str(built)],
-                       check=True, capture_output=True)
+        _compile([cc, level, "-fPIC", "-shared", str(source), "-o", str(built)], Path(work))
         # Into place in one rename, its check file first: a half-written library is never
         # loaded, and one damaged later is seen before it is.
         staged = library.with_name(f".{library.name}.{os.getpid()}")

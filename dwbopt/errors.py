@@ -21,6 +21,16 @@ def printable(text: str) -> str:
                             else f"\\x{ord(m.group()) - 0xDC00:02x}", text)
 
 
+#: A file name longer than this is shown by its start and its length.
+SHOWN_NAME = 120
+
+
+def shorten(text: str, limit: int = SHOWN_NAME) -> str:
+    """``text``, or its start and its length when it is longer than ``limit`` (a file name
+    pasted whole, thousands of characters, is no message)."""
+    return text if len(text) <= limit else f"{text[:limit - 20]}… ({len(text):,} characters)"
+
+
 class DwboptError(Exception):
     """Base class; ``exit_code`` is what the command line returns for it."""
 
@@ -40,7 +50,8 @@ class InputError(DwboptError):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        where = self.path if self.line is None else f"{self.path}:{self.line}"
+        path = shorten(self.path)
+        where = path if self.line is None else f"{path}:{self.line}"
         if self.field:
             return printable(f"{where}: {self.field}: {self.message}")
         return printable(f"{where}: {self.message}")

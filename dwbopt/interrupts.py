@@ -89,7 +89,7 @@ def reset() -> None:
 def test_hook(phase: str) -> None:
     """For tests: ``DWBOPT_TEST_HOOK=phase:kill`` (or ``:term``, ``:int``) sends this process
     that signal when it reaches ``phase`` (``ipopt-iteration``, ``written``, ``commit``,
-    ``aside``, ``exchanged``)."""
+    ``aside``, ``exchanged``, ``removing``)."""
     spec = os.environ.get("DWBOPT_TEST_HOOK", "")
     name, _, action = spec.partition(":")
     if name == phase:

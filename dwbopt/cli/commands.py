@@ -10,7 +10,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..errors import InputError
+from ..errors import InputError, shorten
 from ..io.result_folder import OutputFolder, folder_name
 from ..io.schema import RangeError, range_values
 
@@ -336,11 +336,33 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
     return 0
 
 
-def _file_out(path: Path, force: bool) -> None:
-    if path.exists() and not force:
-        raise InputError("command line", "--to", f"'{path}' exists; give --force to replace it")
-    if not path.parent.is_dir():
-        raise InputError("command line", "--to", f"the folder '{path.parent}' does not exist")
+def _file_out(path: Path, force: bool, source: Path | None = None) -> Path:
+    """The file ``--to`` writes (a link's target: the link stays), checked before any work:
+    not a folder, not the input itself, in a folder that exists, a name the system takes."""
+    shown = shorten(str(path))
+    try:
+        if path.is_dir():
+            raise InputError("command line", "--to", f"'{shown}' is a folder; name the file to "
+                             f"write in it (e.g. {shorten(str(path / 'corner.csv'))})")
+        target = path.resolve() if path.is_symlink() else path
+        if source is not None and target.exists() and os.path.samefile(target, source):
+            raise InputError("command line", "--to", f"'{shown}' is the input file itself; "
+                             "name another file")
+        if target.exists() and not force:
+            raise InputError("command line", "--to", f"'{shown}' exists; give --force to replace it")
+        if not target.parent.is_dir():
+            raise InputError("command line", "--to", f"the folder '{shorten(str(target.parent))}' "
+                             "does not exist")
+    except OSError as exc:        # a name too long, a folder that cannot be searched
+        raise InputError("command line", "--to", f"'{shown}' cannot be written "
+                         f"({exc.strerror})") from None
+    if len(target.name.encode()) > 240:   # the temporary name beside it must fit too
+        raise InputError("command line", "--to", f"'{shown}': the file name is "
+                         f"{len(target.name.encode())} bytes; at most 240")
+    if not os.access(target.parent, os.W_OK | os.X_OK):
+        raise InputError("command line", "--to", f"cannot write in "
+                         f"'{shorten(str(target.parent))}' (permission denied)")
+    return target
 
 
 def _write_whole(path: Path, write) -> None:
@@ -359,12 +381,12 @@ def run_export(path: Path, to: Path, frame: str, origin: tuple[float, float, flo
     from ..io.hardpoint_table import write_table
     from ..io.layout_file import read_layout
 
+    target = _file_out(to, force, path)
     if to.suffix.lower() not in (".csv", ".xlsx", ".yaml", ".yml"):
         raise InputError("command line", "--to", f"'{to.suffix}' is not a table format "
                          "(.csv, .xlsx, .yaml)")
-    _file_out(to, force)
     layout = read_layout(path)
-    _write_whole(to, lambda tmp: write_table(layout, tmp, frame, origin, decimals))
+    _write_whole(target, lambda tmp: write_table(layout, tmp, frame, origin, decimals))
     boxed = f"; {len(layout.packaging)} free coordinates rounded into their packaging box" \
         if layout.packaging else ""
     print(f"wrote {to} ({len(layout.hardpoints) + 1} points, {frame} frame, {decimals} decimals{boxed})")
@@ -378,9 +400,9 @@ def run_import(path: Path, to: Path, frame: str | None, origin: tuple[float, flo
 
     if not path.is_file():
         raise InputError(str(path), None, "no such file")
-    _file_out(to, force)
+    target = _file_out(to, force, path)
     layout = read_table(path, frame, origin)
-    _write_whole(to, lambda tmp: tmp.write_text(
+    _write_whole(target, lambda tmp: tmp.write_text(
         f"# Imported by dwbopt from {path.name}\n" + layout_yaml(layout), encoding="utf-8"))
     print(f"wrote {to} ({layout.side} corner, {len(layout.hardpoints)} points)")
     return 0

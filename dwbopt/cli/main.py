@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
 import logging
 import math
 import os
@@ -18,7 +19,7 @@ import warnings
 from pathlib import Path
 
 from .. import interrupts
-from ..errors import DwboptError, InputError, printable
+from ..errors import DwboptError, InputError, printable, shorten
 from ..io import result_folder
 from . import commands
 from .commands import MAX_STATES, parse_range
@@ -380,6 +381,8 @@ def main(argv: list[str] | None = None) -> int:
     previous = {s: signal.getsignal(s) for s in interrupts.SIGNALS}
     interrupts.install()
     interrupts.reset()
+    if hasattr(signal, "SIGXFSZ"):   # past `ulimit -f`: a write fails (EFBIG) instead of a kill
+        previous[signal.SIGXFSZ] = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     result_folder.COMMITTED.clear()
     streams = (sys.stdout, sys.stderr)
     for stream in streams:
@@ -405,6 +408,11 @@ def main(argv: list[str] | None = None) -> int:
                 signal.signal(s, handler)
 
 
+#: The errors of writing results that are the machine's, not dwbopt's: one line and exit 1.
+WRITE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM,
+                errno.EBUSY, errno.ENAMETOOLONG, errno.EIO}
+
+
 def _run(argv: list[str] | None) -> int:
     interrupts.graceful()
     try:
@@ -418,6 +426,14 @@ def _run(argv: list[str] | None) -> int:
         return _interrupted()
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return exc.code if isinstance(exc.code, int) else 2
+    except OSError as exc:
+        if exc.errno not in WRITE_ERRNOS or os.environ.get("DWBOPT_DEBUG"):
+            raise
+        # A full disk, a file-size limit, a read-only or busy mount: the results being written
+        # are discarded whole (the result folders write into a temporary folder first).
+        where = f" {shorten(str(exc.filename))}" if exc.filename else ""
+        _say(f"dwbopt: error: cannot write{where}: {exc.strerror}")
+        return 1
     except Exception as exc:  # a bug, not bad input: still one line, unless debugging
         if interrupts.received() is not None:
             # The stop arrived inside a C extension's import or call, which turned it into its

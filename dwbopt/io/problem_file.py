@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, ProblemError
+from ..errors import InputError, ProblemError, shorten
 from ..model.parameters import AXES, POINT_NAMES
 from ..problem.grid import Grid
 from ..problem.problem import (
@@ -133,16 +133,19 @@ def resolve(doc: Document, keypath: tuple, value: object) -> Path:
     text = schema.text(doc, keypath, value)
     if "\0" in text:
         raise doc.error(keypath, "is not a usable file name")
+    shown = shorten(text)
     folder = doc.path.parent.resolve()
     try:
         ref = (folder / text).resolve()
-    except (OSError, RuntimeError) as exc:  # a symlink loop
-        raise doc.error(keypath, f"file '{text}' cannot be resolved ({exc})") from None
+        found = ref.is_file()
+    except (OSError, RuntimeError) as exc:  # a symlink loop, a name too long for the system
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise doc.error(keypath, f"file '{shown}' cannot be resolved ({reason})") from None
     if not Path(text).is_absolute() and not ref.is_relative_to(folder):
-        raise doc.error(keypath, f"'{text}' leaves the folder of {doc.path.name}; name a file "
+        raise doc.error(keypath, f"'{shown}' leaves the folder of {doc.path.name}; name a file "
                         "inside it, or give an absolute path to use one elsewhere")
-    if not ref.is_file():
-        raise doc.error(keypath, f"file '{text}' not found (looked for {ref})")
+    if not found:
+        raise doc.error(keypath, f"file '{shown}' not found (looked for {shorten(str(ref))})")
     return ref
 
 

@@ -36,6 +36,7 @@ PARTIAL = ".dwbopt-partial"     # in a temporary folder: not (yet) a result
 TMP_PREFIX = ".dwbopt-tmp-"
 OLD_PREFIX = ".dwbopt-old-"
 LOCK_PREFIX = ".dwbopt-lock-"
+TRASH_PREFIX = ".dwbopt-trash-"  # an old result on its way out: removed whatever it still holds
 
 #: Result folders committed by this process (for the message of an interrupt right after).
 COMMITTED: list[Path] = []
@@ -204,6 +205,8 @@ class OutputFolder:
                     os.rename(entry, target)
                 else:
                     shutil.rmtree(entry, ignore_errors=True)
+        for entry in parent.glob(f"{TRASH_PREFIX}{name}-*"):
+            shutil.rmtree(entry, ignore_errors=True)    # an old result half removed
         for entry in parent.glob(f"{TMP_PREFIX}{name}-*"):
             # Unfinished new results (marked partial), or old results exchanged out.
             if entry.is_dir() and ((entry / PARTIAL).is_file() or (entry / MARKER).is_file()
@@ -255,8 +258,15 @@ class OutputFolder:
                 (target / PARTIAL).unlink()
                 self.committed = True
                 COMMITTED.append(self.given)
+                if old is not None:
+                    # Renamed before it is removed: a removal cut short (its marker gone
+                    # first) still leaves a name that the next run's recovery removes.
+                    trash = target.parent / f"{TRASH_PREFIX}{target.name}-{old.name[-8:]}"
+                    os.rename(old, trash)
+                    old = trash
         finally:  # also when a signal deferred during the commit is raised on leaving it
             if old is not None:
+                interrupts.test_hook("removing")
                 shutil.rmtree(old, ignore_errors=True)
 
 

@@ -19,7 +19,7 @@ from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import BY_NAME
 from ..model.layout import Layout
-from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options
+from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options, nlpsol_options
 from .limits import classify
 from .robust import row_values
 from .transcription import Transcription
@@ -106,7 +106,7 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
     if has_p:
         nlp["p"] = tr.nlp["p"]
     p_arg = {"p": tr.p0} if has_p else {}
-    opts = {"expand": True, "print_time": False, "error_on_fail": False}
+    opts = nlpsol_options(True)
     if tr.derivatives:   # structured (perhaps compiled, which cannot be expanded): its own derivatives
         opts.update({"expand": False, "no_nlp_grad": True, "calc_lam_p": False,
                      **_elastic_derivatives(tr, first, scale)})

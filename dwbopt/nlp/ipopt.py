@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Mapping
 
 import casadi as ca
@@ -90,6 +91,14 @@ class IterationMonitor(ca.Callback):
         return [1 if interrupts.received() is not None else 0]
 
 
+def nlpsol_options(expand: bool) -> dict:
+    """The options of every IPOPT solver dwbopt builds.  ``show_eval_warnings``: a NaN or Inf
+    that IPOPT meets on a trial step is its to handle (it shortens the step, or says so in its
+    status); CasADi's own warning line would only reach the user's terminal."""
+    return {"expand": expand, "print_time": False, "error_on_fail": False,
+            "show_eval_warnings": bool(os.environ.get("DWBOPT_DEBUG"))}
+
+
 def make_solver(tr: Transcription, expand: bool = True,
                 progress: Callable[[int, float, float], None] | None = None,
                 monitor: bool = True) -> ca.Function:
@@ -97,7 +106,7 @@ def make_solver(tr: Transcription, expand: bool = True,
     violation)`` is called after every iteration when given.  The iteration callback also
     lets a signal stop the solve at the next iteration; a worker of a study, which its
     scheduler stops instead, leaves it out (``monitor=False``)."""
-    opts = {"expand": expand, "print_time": False, "error_on_fail": False}
+    opts = nlpsol_options(expand)
     if tr.derivatives:  # structured: the derivatives come ready, nothing to expand
         # no_nlp_grad: nlpsol would differentiate the whole NLP once more, only to post-process
         # the parameters' multipliers, which nothing here uses.

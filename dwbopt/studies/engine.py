@@ -121,13 +121,20 @@ def _connect(client_class: type, scheduler: str) -> Any:
                            f"{CONNECT_SECONDS:g} s ({why})") from None
 
 
+def _shared(value: Any) -> Any:
+    """The shared data as a task's result (see :func:`run_tasks`)."""
+    return value
+
+
 def run_tasks(function: Callable[..., Any], tasks: Sequence[Any], shared: Any = None,
               workers: int | None = None, scheduler: str | None = None,
               label: str = "tasks", progress: bool | None = None) -> TaskRun:
     """``function(shared, task)`` for every task, on Dask; the results in task order.
 
-    ``shared`` is sent to every worker once (scattered), not with each task.  ``progress``: a
-    bar on stderr (default: when stderr is a terminal)."""
+    ``shared`` is sent once, as a task of its own whose result every task takes (fetched once
+    per worker), not with each task: unlike scattered data, a task's result is made again
+    when the worker that held it dies (killed for memory, say), so the run goes on.
+    ``progress``: a bar on stderr (default: when stderr is a terminal)."""
     import logging
 
     from dask.distributed import Client, LocalCluster, as_completed
@@ -147,7 +154,8 @@ def run_tasks(function: Callable[..., Any], tasks: Sequence[Any], shared: Any = 
         client = _connect(Client, scheduler)
     futures = []
     try:
-        handle = client.scatter(shared, broadcast=True) if shared is not None else None
+        handle = (client.submit(_shared, shared, pure=False, retries=RETRIES)
+                  if shared is not None else None)
         t1 = time.perf_counter()
         for task in tasks:
             futures.append(client.submit(function, handle, task, pure=False, retries=RETRIES))

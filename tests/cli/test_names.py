@@ -50,3 +50,18 @@ def test_a_backend_in_the_environment_that_does_not_exist_changes_nothing(tmp_pa
                          timeout=120)
     assert run.returncode == 0, run.stderr
     assert (tmp_path / "a" / "summary.md").exists()
+
+
+def test_a_file_name_thousands_of_characters_long_is_one_short_line(tmp_path):
+    """Pasted whole into a problem's ``start:`` or onto the command line: exit 2, and the
+    message shows the name's start and its length, not the name."""
+    long = "a" * 5000 + ".yaml"
+    problem = tmp_path / "long.yaml"
+    problem.write_text(f"name: x\nstart: {long}\ndesign: {{tie_rod_inner.z: [-50, 0]}}\n"
+                       "grid: {wheel_stroke: [0]}\ntargets:\n  - {quantity: toe, target: 0}\n",
+                       encoding="utf-8")
+    for args in (["solve", str(problem)], ["analyze", str(tmp_path / long)],
+                 ["solve", str(tmp_path / long)]):
+        code, _, err = run_cli(args)
+        assert code == 2
+        assert err.count("\n") == 1 and len(err) < 400 and " characters)" in err, err

@@ -215,6 +215,19 @@ def test_a_killed_commit_leaves_old_or_new_and_the_next_run_cleans_up(tmp_path, 
     assert leftovers(tmp_path) == [] and not (out / PARTIAL).exists()
 
 
+def test_an_old_result_half_removed_is_removed_by_the_next_run(tmp_path, files):
+    """Killed while the replaced result is being removed (its marker perhaps gone already):
+    the new result stands, and the next run removes what is left of the old one."""
+    layout = files[0]
+    out, _, r = rerun_with_hook(tmp_path, layout, "removing:kill")
+    assert r.returncode == -signal.SIGKILL and "characteristics.csv" in snapshot(out)
+    left = [p for p in tmp_path.iterdir() if p.name.startswith(".dwbopt-trash-")]
+    assert len(left) == 1
+    (left[0] / MARKER).unlink(missing_ok=True)         # as a removal cut short would leave it
+    assert run_cli(["analyze", str(layout), "--stroke", "0,20", "--out", str(out)])[0] == 0
+    assert leftovers(tmp_path) == []
+
+
 def test_a_symlinked_out_is_written_through(tmp_path, files):
     layout, _ = files
     real = tmp_path / "real"

@@ -177,3 +177,16 @@ def test_coincident_five_link_with_parts_is_the_double_wishbone():
     assert not a.failures and not b.failures
     assert_same_values(a, b)
     assert {"motion_ratio", "arb_ratio", "rocker_angle", "wheel_rate"} <= set(b.values)
+
+
+def test_what_a_five_link_has_not_is_refused_in_one_line(tmp_path):
+    from tests.helpers import run_cli
+
+    code, _, err = run_cli(["analyze", str(example("five_link_rear.yaml")), "--arm-angle", "0,5"])
+    assert code == 2 and "has no lower-arm angle" in err and err.count("\n") == 1
+    study = tmp_path / "s.yaml"
+    study.write_text(f"name: s\nlayouts: {{rear: {example('five_link_rear.yaml')}}}\n"
+                     "figures:\n  toe: {quantity: toe, lower_arm_angle: 0, rack: -10:10:5}\n",
+                     encoding="utf-8")
+    code, _, err = run_cli(["study", str(study), "--out", str(tmp_path / "out")])
+    assert code == 2 and "'rear' is a five-link corner" in err, err

@@ -12,6 +12,7 @@ from scipy.optimize import fsolve
 from scipy.spatial.transform import Rotation
 
 from dwbopt.analysis.analyze import analyze_points
+from dwbopt.io.examples import example
 from dwbopt.io.layout_file import read_layout
 
 FIXTURE = Path(__file__).parents[1] / "fixtures" / "open_kinematics" / "macpherson.yaml"
@@ -109,3 +110,17 @@ def test_macpherson_matches_an_independent_pose_solve(ok_strut):
         assert a["caster"][i] == pytest.approx(math.degrees(math.atan(kingpin[1] / kingpin[2])), abs=1e-8)
         strut = np.linalg.norm(hp["strut_top"] - carry(x, hp["strut_lower"]))
         assert a["damper_length"][i] == pytest.approx(strut, abs=1e-8)
+
+
+def test_a_point_of_another_corner_type_is_named_as_such(tmp_path):
+    from tests.helpers import run_cli
+
+    text = example("mori2014_offset_redesign.yaml").read_text(encoding="utf-8")
+    text = text.replace("tie_rod_inner.z:     [-50, 0]", "strut_top.z: [800, 900]")
+    zero = example("mori2014_zero_offset.yaml")
+    text = text.replace("start: mori2014_zero_offset.yaml", f"start: {zero}")
+    text = text.replace("{layout: mori2014_zero_offset.yaml}", f"{{layout: {zero}}}")
+    problem = tmp_path / "p.yaml"
+    problem.write_text(text, encoding="utf-8")
+    code, _, err = run_cli(["solve", str(problem), "--out", str(tmp_path / "out")])
+    assert code == 2 and "a double-wishbone corner has no such point" in err, err

@@ -94,3 +94,18 @@ def test_the_elastic_mode_reports_the_closest_layout_and_its_misses(infeasible):
     assert value == pytest.approx(a["caster_trail"][0], abs=1e-3)
     assert miss == pytest.approx(limit - a["caster_trail"][0], abs=1e-2)
     assert "closest layout (closest.yaml) misses 4 limit point(s)" in err
+
+
+def test_a_nan_met_on_the_way_is_ipopts_business_not_a_warning_line(capfd):
+    """A start where the NLP evaluates to NaN: IPOPT reports it in its status; CasADi's own
+    "NaN detected" warning does not reach the terminal."""
+    import numpy as np
+
+    from dwbopt.nlp.ipopt import make_solver
+
+    tr = transcribe(read_problem(example("mori2014_offset_redesign.yaml")).regrid(strokes=[-60, 0, 60]))
+    solver = make_solver(tr, monitor=False)
+    solver(x0=np.full(tr.n_variables, np.nan), lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg,
+           **({"p": tr.p0} if tr.p0 is not None else {}))
+    err = capfd.readouterr().err
+    assert "detected" not in err and "WARNING" not in err, err

@@ -38,3 +38,22 @@ def test_a_recorded_signal_stops_the_tasks_even_if_its_exception_was_swallowed(m
     assert len(calls) == 3 and time.perf_counter() - t0 < 30.0
     # Nothing recorded: every task runs and the results come back in order.
     assert run_tasks(_slow, list(range(5)), workers=1, progress=False).results == [0, 1, 2, 3, 4]
+
+
+def _dies_once(shared, task):
+    """Task 0 kills its worker the first time (as the OOM killer would): the shared data that
+    worker held goes with it."""
+    import os
+    from pathlib import Path
+
+    marker = Path(shared["folder"]) / "died"
+    if task == 0 and not marker.exists():
+        marker.write_text("once")
+        os._exit(137)
+    return shared["value"] + task
+
+
+def test_a_worker_killed_with_the_shared_data_is_replaced_and_the_run_goes_on(tmp_path):
+    run = run_tasks(_dies_once, [0, 1, 2], shared={"folder": str(tmp_path), "value": 10},
+                    workers=1, progress=False)
+    assert run.results == [10, 11, 12] and (tmp_path / "died").exists()
