@@ -155,7 +155,7 @@ def _drop_absent(layout: Layout, values: dict[str, np.ndarray]) -> None:
     for name in set(QUANTITY_NAMES) - set(available(layout)):
         values.pop(name, None)
     absent = [point for point, group in STATE_POINT_GROUPS.items() if not layout.has(group)]
-    absent += [point for point, kind in STATE_POINT_TYPES.items() if layout.corner_type != kind]
+    absent += [point for point in STATE_POINT_TYPES if point not in layout.hardpoints]
     for point in absent:
         for axis in "xyz":
             values.pop(f"{point}_{axis}", None)

@@ -42,8 +42,8 @@ STEP_MM = 10.0
 STEPS_PER_STEP, POLISH_STEPS = 4, 30
 #: Every row of h below this (mm) is a root.
 TOL = 1e-11
-#: A Newton step longer than this (largest entry, in each state's scale: rad, or 100 mm of a
-#: displacement) leaves the branch.
+#: A Newton step longer than this (largest entry: rad, or 100 mm of a pose's displacement)
+#: leaves the branch.
 MAX_STEP = 0.5
 
 
@@ -84,11 +84,10 @@ def _steps(mechanism: Mechanism, by_drive: bool, params: np.ndarray, q: np.ndarr
     if idx.size == 0:
         return q, h
     f = _mapped(mechanism, by_drive, idx.size)
-    scales = np.asarray(mechanism.state_scales)[:, None]
     for _ in range(count):
         nxt, res = (np.asarray(v) for v in f(params, q[:, idx], rack[None, idx], stroke[None, idx]))
         h[:, idx] = res
-        jump = (np.abs(nxt - q[:, idx]) / scales).max(axis=0)
+        jump = np.abs(nxt - q[:, idx]).max(axis=0)
         ok = np.all(np.isfinite(nxt), axis=0) & (jump <= MAX_STEP)
         q[:, idx[ok]] = nxt[:, ok]
         if np.all(np.abs(res) < TOL):     # every state a root already: this step polished it

@@ -182,8 +182,8 @@ STATE_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "tie_ro
                 "spindle_point", "wheel_centre", "damper_arm", "spring_arm", "rod_outboard",
                 "rod_inboard", "droplink_end", "arb_lever", "upper_front_outer",
                 "upper_rear_outer", "lower_front_outer", "lower_rear_outer", "strut_lower")
-#: The corner type a moving point belongs to: reported only for a layout of that type (a
-#: double wishbone's link joints are its ball joints).
+#: The corner type a moving point belongs to: reported only for a layout that gives it (a
+#: double wishbone's link joints are its ball joints; a MacPherson may have lower links).
 STATE_POINT_TYPES = {"upper_front_outer": "five_link", "upper_rear_outer": "five_link",
                      "lower_front_outer": "five_link", "lower_rear_outer": "five_link",
                      "strut_lower": "macpherson"}

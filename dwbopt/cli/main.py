@@ -392,6 +392,11 @@ def main(argv: list[str] | None = None) -> int:
     # Figures are drawn to files only, with Agg: a backend named in the environment (perhaps
     # one that does not exist) is no business of a command-line run.
     os.environ["MPLBACKEND"] = "agg"
+    # Dask's worker processes use multiprocessing's semaphores; after a stopped run the
+    # resource tracker (a process of its own, which takes the interpreter's -W options) tidies
+    # what they left and says so in a warning that is not the user's to act on.
+    if TRACKER_QUIET not in sys.warnoptions:
+        sys.warnoptions.append(TRACKER_QUIET)
     try:
         with warnings.catch_warnings():
             if not os.environ.get("DWBOPT_DEBUG"):
@@ -408,6 +413,8 @@ def main(argv: list[str] | None = None) -> int:
                 signal.signal(s, handler)
 
 
+#: The warning filter the resource tracker is started with (see :func:`main`).
+TRACKER_QUIET = "ignore:resource_tracker:UserWarning"
 #: The errors of writing results that are the machine's, not dwbopt's: one line and exit 1.
 WRITE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EACCES, errno.EPERM,
                 errno.EBUSY, errno.ENAMETOOLONG, errno.EIO}

@@ -19,7 +19,7 @@ from ..errors import LinkageError
 from ..model.actuation import DROPLINK_MEMBERS, TYPES, Actuation
 from ..model.checks import check_linkage
 from ..model.layout import Layout, spindle_direction, spindle_point_for, virtual_joint
-from ..model.points import ACTUATION_MEMBERS, CORNER_TYPES, allowed_points, required_points
+from ..model.points import CORNER_TYPES, actuation_members, allowed_points, required_points
 from ..model.vehicle import (
     AXLES,
     BRAKES,
@@ -142,15 +142,16 @@ def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
 
 
 def kingpin_points(corner_type: str, hp: dict) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) ball joint of the corner's kingpin at design: a five-link's are its link
-    pairs' virtual joints."""
-    if corner_type == "macpherson":       # its steering axis: to the top mount
-        return hp["lower_ball_joint"], hp["strut_top"]
-    if corner_type != "five_link":
-        return hp["lower_ball_joint"], hp["upper_ball_joint"]
-    return tuple(virtual_joint(*(hp[f"{arm}_{end}"] for end in ("front_pivot", "front_outer",
-                                                                "rear_pivot", "rear_outer")))
-                 for arm in ("lower", "upper"))
+    """(lower, upper) ball joint of the corner's kingpin at design: a link pair's virtual joint
+    where it has links, a MacPherson's top mount above."""
+    def joint(arm: str) -> np.ndarray:
+        if f"{arm}_ball_joint" in hp:
+            return hp[f"{arm}_ball_joint"]
+        return virtual_joint(*(hp.get(f"{arm}_{end}") for end in ("front_pivot", "front_outer",
+                                                                   "rear_pivot", "rear_outer")))
+
+    top = hp["strut_top"] if corner_type == "macpherson" else joint("upper")
+    return joint("lower"), top
 
 
 def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,
@@ -162,7 +163,7 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,
     block = schema.check_keys(doc, keypath + ("actuation",), corner.get("actuation") or {}, (),
                               ("type", "damper_on", "rod_on", "spring_rate"))
     kp = keypath + ("actuation",)
-    members = ACTUATION_MEMBERS[corner_type]
+    members = actuation_members(corner_type, hp)
     values: dict = {}
     for key, choices in (("type", TYPES), ("damper_on", members), ("rod_on", members)):
         if key in block:

@@ -22,7 +22,6 @@ import re
 from pathlib import Path
 
 from ..characteristics.catalogue import BY_NAME, unavailable, wrong_states
-from ..model.points import ARM_ANGLE_TYPES
 from ..problem.grid import Grid
 from ..studies.study import MEASURES, SENSES, STATE_AXES, Figure, Spread, States, Study
 from . import schema
@@ -48,10 +47,10 @@ def _arm_angles_apply(doc: Document, keypath: tuple, states: States, layouts: di
     if states.by != "lower_arm_angle":
         return
     for label, layout in layouts.items():
-        if layout.corner_type not in ARM_ANGLE_TYPES:
+        if not layout.has_arm_angle:
             raise doc.error(keypath + ("lower_arm_angle",), f"'{label}' is a "
-                            f"{layout.corner_type.replace('_', '-')} corner: it has no lower-arm "
-                            "angle to sweep; give 'stroke' instead")
+                            f"{layout.corner_type.replace('_', '-')} corner without a lower arm: "
+                            "it has no lower-arm angle to sweep; give 'stroke' instead")
 
 
 def _states(doc: Document, keypath: tuple, item: dict) -> States:

@@ -32,7 +32,7 @@ def check_side(layout: Layout) -> None:
             raise LinkageError(name, f"points at X > 0 (X = {point[0]:g} mm) on a right corner: "
                                "is this a left corner? set side: left")
     # A five-link's virtual joint may lie outboard of the wheel: its lower links' joints.
-    joint = (layout.point("lower_ball_joint") if layout.corner_type != "five_link" else
+    joint = (layout.point("lower_ball_joint") if "lower_front_outer" not in hp else
              (hp["lower_front_outer"] + hp["lower_rear_outer"]) / 2)
     if sign * (layout.wheel_centre[0] - joint[0]) < 0:
         raise LinkageError(_joint_name(layout, "lower"), "the wheel centre lies inboard of the "
@@ -43,17 +43,17 @@ def check_side(layout: Layout) -> None:
 def _joint_name(layout: Layout, arm: str) -> str:
     """The point a message about an arm's ball joint names: the joint, or a five-link's front
     link's outer joint (its virtual joint is no point of the file)."""
-    if layout.corner_type == "five_link":
+    if f"{arm}_front_outer" in layout.hardpoints:
         return f"{arm}_front_outer"
     if layout.corner_type == "macpherson" and arm == "upper":
         return "strut_top"
     return f"{arm}_ball_joint"
 
 
-def _check_links(layout: Layout) -> None:
-    """A five-link's links: each with a length."""
+def _check_links(layout: Layout, links: tuple[tuple[str, str], ...] = FIVE_LINK_LINKS) -> None:
+    """A five-link's links (a MacPherson's two lower ones): each with a length."""
     hp = layout.hardpoints
-    for pivot, outer in FIVE_LINK_LINKS:
+    for pivot, outer in links:
         if np.linalg.norm(hp[outer] - hp[pivot]) < MIN_LENGTH:
             raise LinkageError(outer, "the link's ends coincide: it has no length")
 
@@ -95,7 +95,10 @@ def check_linkage(layout: Layout) -> None:
     if layout.corner_type == "five_link":
         _check_links(layout)
     elif layout.corner_type == "macpherson":
-        _check_arms(layout, ("lower",))
+        if layout.lower_links:
+            _check_links(layout, FIVE_LINK_LINKS[2:])
+        else:
+            _check_arms(layout, ("lower",))
         _check_strut(layout)
     else:
         _check_arms(layout)

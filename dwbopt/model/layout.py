@@ -21,7 +21,16 @@ import numpy as np
 from .actuation import DIRECT, Actuation
 from .geometry_numeric import rotated
 from .parameters import AXES, CORNER, OPTIONAL_GROUPS, POINT_NAMES
-from .points import ACTUATION_MEMBERS, CORNER_TYPES, FIVE_LINK_LINKS, allowed_points, required_points
+from .points import (
+    CORNER_TYPES,
+    FIVE_LINK_LINKS,
+    LOWER_LINKS,
+    actuation_members,
+    allowed_points,
+    has_arm_angle,
+    lower_links,
+    required_points,
+)
 from .vehicle import NO_VEHICLE, Conventions, Vehicle
 
 if TYPE_CHECKING:
@@ -119,7 +128,14 @@ class Layout:
         if missing or unknown:
             raise ValueError(f"hardpoints: missing {missing}, unknown {unknown} (a "
                              f"{self.corner_type.replace('_', '-')} corner)")
-        members = ACTUATION_MEMBERS[self.corner_type]
+        if self.corner_type == "macpherson":
+            arm, links = "lower_ball_joint" in self.hardpoints, [
+                n for n in LOWER_LINKS if n in self.hardpoints]
+            if arm == bool(links) or len(links) == 1:
+                raise ValueError("hardpoints: a MacPherson's lower arm is an A-arm "
+                                 "(lower_ball_joint) or two links (lower_front_outer and "
+                                 "lower_rear_outer): give one of the two, whole")
+        members = actuation_members(self.corner_type, self.hardpoints)
         act = self.actuation
         bar = all(n in self.hardpoints for n in OPTIONAL_GROUPS["anti_roll_bar"])
         damper = all(n in self.hardpoints for n in OPTIONAL_GROUPS["damper"])
@@ -127,7 +143,7 @@ class Layout:
                                   ("rod_on", act.rod_on, act.rocker),
                                   ("droplink_on", act.droplink_on, bar)):
             if used and member not in members + ("rocker",):
-                raise ValueError(f"actuation.{key}: a {self.corner_type.replace('_', '-')} "
+                raise ValueError(f"actuation.{key}: this {self.corner_type.replace('_', '-')} "
                                  f"corner has no {member.replace('_', ' ')}; give one of "
                                  f"{', '.join(members)}")
         # Each message starts with the field of a corner block it is about (the file reader
@@ -199,7 +215,17 @@ class Layout:
         in closed form: what analysis evaluates.  (Imported here: reading a file does no
         numerics, and the mechanisms are CasADi expressions.)"""
         from .mechanisms import mechanism
-        return mechanism(self.corner_type)
+        return mechanism(self.corner_type, lower_links=self.lower_links)
+
+    @property
+    def lower_links(self) -> bool:
+        """A MacPherson on two lower links (not an A-arm)."""
+        return lower_links(self.corner_type, self.hardpoints)
+
+    @property
+    def has_arm_angle(self) -> bool:
+        """Whether the driving coordinate is a lower arm's angle (``lower_arm_angle``)."""
+        return has_arm_angle(self.corner_type, self.hardpoints)
 
     def point(self, name: str) -> np.ndarray:
         """A hardpoint, or where the layout's type leaves it out its stand-in (a five-link's
@@ -242,21 +268,22 @@ class Layout:
         on the lower arm's own axis, linked to the lower ball joint: it turns with the arm, its
         loop always closes and nothing it gives is singular."""
         hp, out = self.hardpoints, {}
-        if self.corner_type == "five_link":
+        arms = (("upper", "lower") if self.corner_type == "five_link"
+                else ("lower",) if self.lower_links else ())
+        for arm in arms:
             # The link pairs' virtual ball joints: what the upright tables and the stand-ins use.
-            for arm in ("upper", "lower"):
-                ends = [hp[n] for link in FIVE_LINK_LINKS if link[0].startswith(arm) for n in link]
-                out[f"{arm}_ball_joint"] = virtual_joint(*ends)
-        elif self.corner_type == "macpherson":
+            ends = [hp[n] for link in FIVE_LINK_LINKS if link[0].startswith(arm) for n in link]
+            out[f"{arm}_ball_joint"] = virtual_joint(*ends)
+        if self.corner_type == "macpherson":
             # The steering axis runs from the lower ball joint to the top mount, its "upper
             # ball joint"; the strut is the damper; the upper arm's pivots are no one's.
             top = hp["strut_top"]
             out |= {"upper_ball_joint": top, "damper_body": top, "damper_arm": hp["strut_lower"],
                     "upper_front_pivot": top + np.array([-100.0, -100.0, 0.0]),
                     "upper_rear_pivot": top + np.array([-100.0, 100.0, 0.0])}
-        if self.corner_type != "five_link":
-            # A double wishbone is the five-link whose link pairs meet at its ball joints.
-            for (_, outer) in FIVE_LINK_LINKS:
+        # A double wishbone is the five-link whose link pairs meet at its ball joints.
+        for (_, outer) in FIVE_LINK_LINKS:
+            if outer not in hp:
                 arm = outer.split("_")[0]
                 out[outer] = hp.get(f"{arm}_ball_joint", out.get(f"{arm}_ball_joint"))
         if self.corner_type != "macpherson":

@@ -62,11 +62,16 @@ FIVE_LINK_POINTS: tuple[Point, ...] = (
 
 #: A lower A-arm, and a strut fixed in the upright that slides through its top mount on the
 #: body.  The strut is the damper (a separate spring may ride on it); there is no rocker.
+#: Its lower arm is an A-arm to ``lower_ball_joint`` or two links to ``lower_front_outer`` and
+#: ``lower_rear_outer`` on the upright (:data:`LOWER_LINKS`): one of the two, whole.
 MACPHERSON_POINTS: tuple[Point, ...] = (
-    Point("lower_rear_pivot", "body"), Point("lower_ball_joint", "lower_arm"),
-    Point("lower_front_pivot", "body"), Point("strut_top", "body"),
-    Point("strut_lower", "upright"), *_STEERING,
+    Point("lower_rear_pivot", "body"), Point("lower_ball_joint", "lower_arm", False, "lower_arm"),
+    Point("lower_front_pivot", "body"),
+    Point("lower_front_outer", "upright", False, "lower_links"),
+    Point("lower_rear_outer", "upright", False, "lower_links"),
+    Point("strut_top", "body"), Point("strut_lower", "upright"), *_STEERING,
     *(p for p in PART_POINTS if p.group in ("spring", "anti_roll_bar")))
+LOWER_LINKS = ("lower_front_outer", "lower_rear_outer")
 
 #: ``corner.type`` → its points.
 CORNER_POINTS: dict[str, tuple[Point, ...]] = {
@@ -85,6 +90,23 @@ ACTUATION_MEMBERS: dict[str, tuple[str, ...]] = {
     "five_link": ("upright",),
     "macpherson": ("lower_arm", "upright"),
 }
+
+
+def lower_links(corner_type: str, points: object) -> bool:
+    """Whether a MacPherson given by ``points`` (names) has two lower links, not an A-arm."""
+    return corner_type == "macpherson" and all(n in points for n in LOWER_LINKS)
+
+
+def actuation_members(corner_type: str, points: object) -> tuple[str, ...]:
+    """The members the parts of a corner given by ``points`` may ride on."""
+    if lower_links(corner_type, points):
+        return ("upright",)
+    return ACTUATION_MEMBERS[corner_type]
+
+
+def has_arm_angle(corner_type: str, points: object) -> bool:
+    """Whether the corner's driving coordinate is a lower arm's angle (a lower-arm sweep)."""
+    return corner_type in ARM_ANGLE_TYPES and "lower_ball_joint" in points
 
 
 def required_points(corner_type: str) -> tuple[str, ...]:

@@ -88,7 +88,9 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
 def nlp_mechanism(problem: Problem) -> Mechanism:
     """The mechanism whose states the problem's NLP carries: the start layout's, with the
     rocker's angle a state (closed by its rod's loop) when it has one."""
-    return mechanism(problem.start.mechanism.type, rocker_state=problem.start.actuation.rocker)
+    start = problem.start
+    return mechanism(start.corner_type, rocker_state=start.actuation.rocker,
+                     lower_links=start.lower_links)
 
 
 def state_size(problem: Problem) -> int:

@@ -87,6 +87,15 @@ MEMBERS = {
                    ("tie_rod_outer", "lower_ball_joint", "upright"),
                    ("spindle_point", "wheel_centre", "upright"),
                    ("strut_lower", "strut_top", "strut")) + PART_MEMBERS,
+    "macpherson_links": (("lower_front_pivot", "lower_front_outer", "lower links"),
+                         ("lower_rear_pivot", "lower_rear_outer", "lower links"),
+                         ("lower_front_outer", "lower_rear_outer", "upright"),
+                         ("lower_front_outer", "strut_lower", "upright"),
+                         ("lower_rear_outer", "strut_lower", "upright"),
+                         ("strut_lower", "tie_rod_outer", "upright"),
+                         ("tie_rod_outer", "lower_rear_outer", "upright"),
+                         ("spindle_point", "wheel_centre", "upright"),
+                         ("strut_lower", "strut_top", "strut")) + PART_MEMBERS,
 }
 
 
@@ -139,7 +148,7 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
                   np.tan(np.radians(a["caster"][0])), 1.0])
     top = foot + k * (points["upper_ball_joint"][2] - ground)
     return Pose(label or layout.name, points, wheel, np.stack([top, foot], axis=1), ground,
-                stroke, rack, MEMBERS[layout.corner_type])
+                stroke, rack, MEMBERS[layout.corner_type + ("_links" if layout.lower_links else "")])
 
 
 def _project(view: str, xyz: np.ndarray) -> np.ndarray:
@@ -213,9 +222,12 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
                 label=p.label)
         if n == 0:
             for name, tag in LABELS.items():
-                if p.members is MEMBERS["five_link"] and name.endswith("ball_joint"):
-                    tag = "v" + tag           # a five-link's virtual joints
-                if p.members is MEMBERS["macpherson"] and name == "upper_ball_joint":
+                if name.endswith("ball_joint") and (
+                        p.members is MEMBERS["five_link"]
+                        or (p.members is MEMBERS["macpherson_links"] and name.startswith("lower"))):
+                    tag = "v" + tag           # a link pair's virtual joint
+                if p.members in (MEMBERS["macpherson"], MEMBERS["macpherson_links"]) \
+                        and name == "upper_ball_joint":
                     tag = "top"               # a strut's top mount
                 if name in pts:
                     x, y = _project(view, pts[name])

@@ -4,16 +4,16 @@ description: solved by dwbopt from five_link_rear_design.yaml
 corner:
   type: five_link
   hardpoints:
-    lower_rear_pivot: [340, 300, -111.90848]
+    lower_rear_pivot: [340, 300, -114.821359]
     lower_rear_outer: [705, 50, -120]
-    lower_front_pivot: [330, -300, -100.105967]
+    lower_front_pivot: [330, -300, -80]
     lower_front_outer: [700, -40, -115]
-    upper_rear_pivot: [450, 200, 285.643789]
+    upper_rear_pivot: [450, 200, 287.573198]
     upper_rear_outer: [645, 60, 300]
-    upper_front_pivot: [430, -150, 269.980468]
+    upper_front_pivot: [430, -150, 285.641349]
     upper_front_outer: [640, -20, 300]
     tie_rod_outer: [690, 140, -35]
-    tie_rod_inner: [360, 120.000001, -34.166331]
+    tie_rod_inner: [360, 120.000001, -24.583985]
     spindle_point: [680, 0, 0]
   spindle_length: 90
   static_toe: 0.15

@@ -124,3 +124,92 @@ def test_a_point_of_another_corner_type_is_named_as_such(tmp_path):
     problem.write_text(text, encoding="utf-8")
     code, _, err = run_cli(["solve", str(problem), "--out", str(tmp_path / "out")])
     assert code == 2 and "a double-wishbone corner has no such point" in err, err
+
+
+def on_two_links(layout, front_offset=(0.0, 0.0, 0.0), rear_offset=(0.0, 0.0, 0.0)):
+    """The MacPherson on two lower links whose outer joints are at (or off) its ball joint."""
+    hp = {k: v for k, v in layout.hardpoints.items() if k != "lower_ball_joint"}
+    joint = layout.hardpoints["lower_ball_joint"]
+    hp["lower_front_outer"] = joint + np.asarray(front_offset)
+    hp["lower_rear_outer"] = joint + np.asarray(rear_offset)
+    return layout.replace(hardpoints=hp)
+
+
+@pytest.mark.parametrize("name", ["macpherson_front.yaml", "open_kinematics"])
+def test_two_lower_links_meeting_at_the_ball_joint_are_the_a_arm(name, ok_strut):
+    """Every characteristic, the steering axis (a zero-pitch screw on links) included, to 1e-9."""
+    arm = ok_strut if name == "open_kinematics" else read_layout(example(name))
+    strokes = np.array([-60.0, -20.0, 0.0, 30.0, 70.0] * 2)
+    racks = np.repeat([0.0, 20.0], 5)
+    a, b = analyze_points(arm, racks, strokes), analyze_points(on_two_links(arm), racks, strokes)
+    assert not a.failures and not b.failures
+    common = [k for k in a.values if k in b.values and k not in ("dstroke_dtheta",)]
+    assert len(common) > 60
+    for k in common:
+        scale = max(1.0, float(np.nanmax(np.abs(a.values[k]))))
+        assert np.allclose(a.values[k], b.values[k], rtol=0, atol=1e-9 * scale, equal_nan=True), k
+
+
+def independent_link_pose(layout, stroke: float, rack: float):
+    """The two-link MacPherson's upright by a root solve of our own: a rotation vector about the
+    wheel centre and its displacement, from the two links' lengths, the strut's axis through the
+    top mount, the tie rod and the wheel centre's height, in 10 mm steps."""
+    hp, w0 = layout.hardpoints, layout.wheel_centre
+    top, s0, axis0 = hp["strut_top"], hp["strut_lower"], hp["strut_top"] - hp["strut_lower"]
+    links = [("lower_front_pivot", "lower_front_outer"), ("lower_rear_pivot", "lower_rear_outer"),
+             ("tie_rod_inner", "tie_rod_outer")]
+    lengths = [np.linalg.norm(hp[o] - hp[i]) for i, o in links]
+
+    def carry(x, p):
+        return w0 + x[3:] + Rotation.from_rotvec(x[:3]).as_matrix() @ (p - w0)
+
+    def equations(x, stroke, rack):
+        rot = Rotation.from_rotvec(x[:3]).as_matrix()
+        s, d = carry(x, s0), rot @ axis0
+        at_top = s + d * (top[2] - s[2]) / d[2]
+        out = []
+        for (inner, outer), length in zip(links, lengths, strict=True):
+            fixed = hp[inner] + (rack * np.asarray(layout.rack_axis) if inner == "tie_rod_inner" else 0)
+            out.append(np.linalg.norm(carry(x, hp[outer]) - fixed) - length)
+        return out + [at_top[0] - top[0], at_top[1] - top[1], x[5] - stroke]
+
+    x = np.zeros(6)
+    for t in np.linspace(0, 1, int(max(abs(stroke), abs(rack)) // 10) + 2)[1:]:
+        x = fsolve(equations, x, args=(t * stroke, t * rack), xtol=1e-13)
+    assert np.abs(equations(x, stroke, rack)).max() < 1e-9
+    return x, Rotation.from_rotvec(x[:3]).as_matrix(), carry
+
+
+@pytest.mark.filterwarnings("ignore:The iteration is not making good progress")
+def test_two_lower_links_match_an_independent_pose_solve_and_screw():
+    layout = on_two_links(read_layout(example("macpherson_front.yaml")), (5, -25, -2), (-20, 30, 5))
+    strokes, racks = np.array([-50.0, 0.0, 40.0, 80.0, 20.0]), np.array([0.0, 20.0, 0.0, -25.0, 15.0])
+    a = analyze_points(layout, racks, strokes)
+    assert not a.failures
+    hp = layout.hardpoints
+    s0 = (layout.wheel_centre - hp["spindle_point"]) / layout.spindle_length
+    for i, (stroke, rack) in enumerate(zip(strokes, racks, strict=True)):
+        x, rot, carry = independent_link_pose(layout, stroke, rack)
+        spindle = rot @ s0
+        assert a["toe"][i] == pytest.approx(math.degrees(math.atan2(-spindle[1], spindle[0])), abs=1e-8)
+        assert a["camber"][i] == pytest.approx(
+            math.degrees(math.atan2(-spindle[2], math.hypot(spindle[0], spindle[1]))), abs=1e-8)
+        strut = np.linalg.norm(hp["strut_top"] - carry(x, hp["strut_lower"]))
+        assert a["damper_length"][i] == pytest.approx(strut, abs=1e-8)
+    # The virtual kingpin: the zero-pitch screw of finite differences of independent poses.
+    h = 1e-3
+    poses = {key: independent_link_pose(layout, *key) for key in [(-h, 0), (h, 0), (0, -h), (0, h)]}
+
+    def twist(one, two):
+        omega = Rotation.from_matrix(two[1] @ one[1].T).as_rotvec() / (2 * h)
+        return omega, (two[0][3:] - one[0][3:]) / (2 * h)
+
+    w_s, v_s = twist(poses[(-h, 0)], poses[(h, 0)])
+    w_r, v_r = twist(poses[(0, -h)], poses[(0, h)])
+    roots = np.roots([w_s @ v_s, w_s @ v_r + w_r @ v_s, w_r @ v_r])
+    alpha = roots[np.argmin(np.abs(roots))].real
+    omega = alpha * w_s + w_r
+    k = omega * np.sign(omega[2])
+    d = analyze_points(layout, np.zeros(1), np.zeros(1))
+    assert d["caster"][0] == pytest.approx(math.degrees(math.atan(k[1] / k[2])), abs=1e-5)
+    assert d["kpi"][0] == pytest.approx(math.degrees(math.atan(-k[0] / k[2])), abs=1e-5)

@@ -30,6 +30,24 @@ def test_design_solves_and_is_reverified(file, kind, n_states, closure):
     assert solution.reanalysis_kind == "Newton re-analysis"
 
 
+def test_a_macpherson_on_two_lower_links_is_designed_too():
+    """On links that meet at the A-arm's ball joint, the six-state NLP (its steering axis the
+    zero-pitch screw) finds the A-arm's optimum."""
+    from .test_macpherson import on_two_links
+
+    problem = read_problem(example("macpherson_front_design.yaml")).regrid(strokes=[-60, 0, 60])
+    arm = solve_transcription(transcribe(problem))
+    problem = problem.replace(start=on_two_links(problem.start))
+    tr = transcribe(problem)
+    assert tr.mechanism.n_states == 6 and "lower_front_link" in tr.mechanism.closure_names
+    solution = solve_transcription(tr)
+    assert arm.success and solution.success and solution.recheck_difference < 1e-8
+    assert solution.objective == pytest.approx(arm.objective, rel=1e-7)
+    structured, plain = transcribe(problem.regrid(strokes=[-40, 0, 40])), transcribe_expanded(
+        problem.regrid(strokes=[-40, 0, 40]))
+    assert_derivatives_match(structured, plain, seed=7, points=1)
+
+
 @pytest.mark.parametrize("file, kind, n_states, closure", DESIGNS)
 def test_structured_derivatives_equal_ad_of_the_expanded_nlp(file, kind, n_states, closure):
     problem = read_problem(example(file)).regrid(strokes=[-40, 0, 40])

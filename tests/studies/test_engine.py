@@ -57,3 +57,23 @@ def test_a_worker_killed_with_the_shared_data_is_replaced_and_the_run_goes_on(tm
     run = run_tasks(_dies_once, [0, 1, 2], shared={"folder": str(tmp_path), "value": 10},
                     workers=1, progress=False)
     assert run.results == [10, 11, 12] and (tmp_path / "died").exists()
+
+
+def test_the_resource_trackers_leak_warning_is_not_the_users():
+    """A stopped Dask run can leave semaphores for multiprocessing's resource tracker to tidy;
+    the tracker (started with the interpreter's -W options) is told not to warn of them."""
+    from multiprocessing import util
+
+    from dwbopt.cli.main import TRACKER_QUIET, main
+
+    main(["analyze", "--help"])
+    assert f"-W{TRACKER_QUIET}" in util._args_from_interpreter_flags()
+    # The filter matches the tracker's own words.
+    import warnings
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.resetwarnings()
+        action, message, category, *_ = TRACKER_QUIET.split(":")
+        warnings.filterwarnings(action, message, {"UserWarning": UserWarning}[category])
+        warnings.warn("resource_tracker: There appear to be 3 leaked semaphore objects to clean "
+                      "up at shutdown", UserWarning, stacklevel=1)
+    assert seen == []

@@ -67,11 +67,6 @@ class Mechanism:
     driving_angle_column: str = ""
 
     @property
-    def state_scales(self) -> tuple[float, ...]:
-        """A typical size of each state (rad or mm): how far a Newton step may go."""
-        return (1.0,) * self.n_states
-
-    @property
     def driving(self) -> str:
         """The driving coordinate: the state a stroke sweep moves."""
         return self.states[0]
@@ -132,11 +127,15 @@ class Mechanism:
         raise NotImplementedError
 
 
-def mechanism(type_: str = "double_wishbone", rocker_state: bool = False) -> Mechanism:
+def mechanism(type_: str = "double_wishbone", rocker_state: bool = False,
+              lower_links: bool = False) -> Mechanism:
     """The mechanism of ``corner.type``; ``rocker_state``: the rocker's angle is a state (the
-    design NLP's), with its closure, instead of solved in closed form."""
+    design NLP's), with its closure, instead of solved in closed form; ``lower_links``: a
+    MacPherson on two lower links."""
     from .double_wishbone import DoubleWishbone
     from .five_link import FiveLink
     from .macpherson import MacPherson
-    registry = {m.type: m for m in (DoubleWishbone, FiveLink, MacPherson)}
+    if type_ == MacPherson.type:
+        return MacPherson(lower_links=lower_links)
+    registry = {m.type: m for m in (DoubleWishbone, FiveLink)}
     return registry[type_](rocker_state=rocker_state)

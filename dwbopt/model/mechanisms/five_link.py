@@ -10,9 +10,11 @@ Links, each from a body pivot to a ball joint on the upright, kept at its design
   a rear corner's toe link is the same link with the rack held) → ``tie_rod_outer``
 
 States: the upright's pose from design, ``[Δz, Δx, Δy, φ, θ, ψ]`` — the wheel centre's
-displacement (mm; Δz, its heave, the driving coordinate) and the upright's roll, pitch and yaw
-(rad, R = R_z(ψ) R_y(θ) R_x(φ), about the wheel centre).  A point fixed in the upright is at
-W0 + Δ + R (x0 − W0).  Five closures, (|x_outer − x_pivot|² − ℓ²)/(2ℓ) each, leave one degree of
+displacement (in units of :data:`POSE_UNIT`, 100 mm, so that every state is of order one as the
+angles are: IPOPT scales the NLP's rows, not its variables; Δz, the heave, is the driving
+coordinate) and the upright's roll, pitch and yaw (rad, R = R_z(ψ) R_y(θ) R_x(φ), about the wheel
+centre).  A point fixed in the upright is at W0 + 100 mm·Δ + R (x0 − W0).  Five closures,
+(|x_outer − x_pivot|² − ℓ²)/(2ℓ) each, leave one degree of
 freedom at a given rack: the stroke.  There is no closed form; analysis solves the closures by
 Newton's method (:mod:`dwbopt.analysis.newton`).
 
@@ -61,9 +63,14 @@ from ..kinematics import (
 )
 from ..points import FIVE_LINK_LINKS, FIVE_LINK_POINTS
 from . import Closure, Mechanism
+from .screw import link_row, zero_pitch_axis
 from .state import ROD_LOOP, UprightState
 
 Expr = ca.SX | ca.MX
+
+#: The unit of the pose's displacement states (mm): 100 mm, so that every state is of order one
+#: (IPOPT scales the NLP's rows, not its variables).
+POSE_UNIT = 100.0
 
 STATES = ("upright_z", "upright_x", "upright_y", "upright_roll", "upright_pitch", "upright_yaw")
 
@@ -157,7 +164,7 @@ def five_link_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) ->
     """The upright at pose ``q`` (see the module's text) and the rack at ``rack``."""
     w0 = design_wheel_centre(p)
     rotation = pose_rotation(q[3], q[4], q[5])
-    w = w0 + ca.vertcat(q[1], q[2], q[0])
+    w = w0 + POSE_UNIT * ca.vertcat(q[1], q[2], q[0])
 
     def carried(name: str) -> Expr:
         return w + rotation @ (hardpoint(p, name) - w0)
@@ -175,37 +182,15 @@ def link_length(p: Expr, pivot: str, outer: str) -> Expr:
     return ca.norm_2(hardpoint(p, outer) - hardpoint(p, pivot))
 
 
-def _twist_rows(state: FiveLinkState) -> tuple[Expr, Expr]:
-    """The links' reciprocity rows on t = (ω, v_W) (a link of direction u at joint x allows
-    only twists with u·(v_W + ω × (x − W)) = 0) and the heave row, with the tie rod's last
-    among the links: (6×6 matrix, the tie rod's u·a_rs, what a unit rack asks of it)."""
-    p, w = state.p, state.wheel_centre
-    rows = []
-    for pivot, outer in FIVE_LINK_LINKS:
-        u = state.outer[outer] - hardpoint(p, pivot)
-        rows.append(ca.horzcat(ca.cross(state.outer[outer] - w, u).T, u.T))
-    u_t = state.tie_rod_outer - state.tie_rod_inner
-    rows.append(ca.horzcat(ca.cross(state.tie_rod_outer - w, u_t).T, u_t.T))
-    rows.append(ca.horzcat(ca.DM.zeros(1, 5), ca.DM.ones(1, 1)))
-    return ca.vertcat(*rows), ca.dot(u_t, setting(p, "rack_axis"))
-
-
 def steering_screw(state: FiveLinkState) -> tuple[Expr, Expr]:
-    """(a point on the upright's zero-pitch screw axis nearest the rack twist, its direction
-    upwards): see the module's text."""
-    matrix, rack_rate = _twist_rows(state)
-    rhs_s = ca.vertcat(ca.DM.zeros(5, 1), 1)
-    rhs_r = ca.vertcat(ca.DM.zeros(4, 1), rack_rate, 0)
-    t_s, t_r = ca.solve(matrix, rhs_s), ca.solve(matrix, rhs_r)
-    w_s, v_s, w_r, v_r = t_s[:3], t_s[3:], t_r[:3], t_r[3:]
-    a2, a1, a0 = ca.dot(w_s, v_s), ca.dot(w_s, v_r) + ca.dot(w_r, v_s), ca.dot(w_r, v_r)
-    root = ca.sqrt(ca.fmax(a1**2 - 4 * a2 * a0, 0))
-    sign = ca.if_else(a1 >= 0, 1, -1)
-    den = a1 + sign * root
-    a = ca.if_else(den == 0, 0, -2 * a0 / ca.if_else(den == 0, 1, den))
-    omega, v = a * w_s + w_r, a * v_s + v_r
-    point = state.wheel_centre + ca.cross(omega, v) / ca.dot(omega, omega)
-    return point, ca.if_else(omega[2] >= 0, 1, -1) * omega
+    """The upright's zero-pitch screw nearest the rack twist (:mod:`.screw`): the four links'
+    rows and the tie rod's."""
+    p, w = state.p, state.wheel_centre
+    rows = [link_row(w, state.outer[outer], state.outer[outer] - hardpoint(p, pivot))
+            for pivot, outer in FIVE_LINK_LINKS]
+    u_t = state.tie_rod_outer - state.tie_rod_inner
+    rows.append(link_row(w, state.tie_rod_outer, u_t))
+    return zero_pitch_axis(rows, 4, ca.dot(u_t, setting(p, "rack_axis")), w)
 
 
 @dataclass(frozen=True)
@@ -224,11 +209,6 @@ class FiveLink(Mechanism):
     @property
     def closures(self) -> tuple[Closure, ...]:   # type: ignore[override]
         return LINK_CLOSURES + (TIE_ROD_LOOP,) + ((ROD_LOOP,) if self.rocker_state else ())
-
-    @property
-    def state_scales(self) -> tuple[float, ...]:
-        """A typical size of each state: 100 mm for the displacements, 1 rad for the angles."""
-        return (100.0, 100.0, 100.0) + (1.0,) * (self.n_states - 3)
 
     def state(self, p: Expr, q: Expr, rack: Expr) -> FiveLinkState:
         return five_link_state(p, q, rack, self.rocker_state)

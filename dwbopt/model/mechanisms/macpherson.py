@@ -10,6 +10,13 @@ States: ``[θ_L, φ, θ, ψ]`` — the lower arm's turn (the double wishbone's �
 coordinate) and the upright's roll, pitch and yaw about the lower ball joint from design
 (R = R_z(ψ) R_y(θ) R_x(φ)); a point fixed in the upright is at B_L + R (x0 − B_L0).
 
+On two lower links (``lower_front_outer`` and ``lower_rear_outer`` on the upright instead of
+the A-arm's ball joint: ``lower_links``) the state is the five-link's pose about the wheel
+centre, two length closures (``lower_front_link``, ``lower_rear_link``) come first, the links'
+virtual joint is the corner's lower ball joint, and the steering axis is the upright's
+zero-pitch screw of the rack (:mod:`.screw`) — the line from the ball joint to the top mount
+when the links meet there, as a test checks.
+
 Closures, named:
 
 * ``strut_line_u``, ``strut_line_v``: the top mount lies on the strut's axis — its offsets from
@@ -44,15 +51,25 @@ from ..kinematics import (
     side,
     tire_radius,
 )
-from ..points import MACPHERSON_POINTS
+from ..points import LOWER_LINKS, MACPHERSON_POINTS
 from . import Closure, Mechanism
 from .double_wishbone import TIE_ROD_LOOP, lower_arm_circle, tie_rod_length
-from .five_link import pose_rotation
+from .five_link import POSE_UNIT, link_length, nearest_point, pose_rotation
+from .five_link import STATES as FIVE_LINK_STATES
+from .screw import link_row, zero_pitch_axis
 from .state import UprightState
 
 Expr = ca.SX | ca.MX
 
 STATES = ("lower_arm_angle", "upright_roll", "upright_pitch", "upright_yaw")
+#: On two lower links: the five-link's pose states.
+POSE_STATES = FIVE_LINK_STATES
+LOWER_LINK_CLOSURES = tuple(
+    Closure(n.replace("_outer", "_link"), n.replace("_outer", " link").replace("_", " "),
+            f"{n.replace('_outer', '_link')}_closure",
+            f"the {n.replace('_outer', ' link').replace('_', ' ')} cannot reach the upright "
+            f"(|{n} − {n.replace('_outer', '_pivot')}| = link length)")
+    for n in ("lower_front_outer", "lower_rear_outer"))
 STRUT_U = Closure("strut_line_u", "strut line (u)", "strut_line_u_closure",
                   "the strut cannot pass through its top mount (strut_top off the strut's axis)")
 STRUT_V = Closure("strut_line_v", "strut line (v)", "strut_line_v_closure",
@@ -74,15 +91,25 @@ class StrutState(UprightState):
     _: KW_ONLY
     theta_l: Expr
     strut_end: Expr        # the strut's lower point, carried by the upright
+    origin: Expr           # where the upright's reference point is (B_L, or W on two links)
+    design_origin: Expr    # and where it was at design
+    links: dict[str, Expr] | None = None   # two lower links' outer joints, by point name
 
     @property
     def strut_lower(self) -> Expr:
         return self.strut_end
 
+    @property
+    def lower_front_outer(self) -> Expr:
+        return self.links["lower_front_outer"] if self.links else self.lower_ball_joint
+
+    @property
+    def lower_rear_outer(self) -> Expr:
+        return self.links["lower_rear_outer"] if self.links else self.lower_ball_joint
+
     def carried(self, design_point: Expr) -> Expr:
         """A point fixed in the upright, from its design position."""
-        return self.lower_ball_joint + self.rotation @ (
-            design_point - hardpoint(self.p, "lower_ball_joint"))
+        return self.origin + self.rotation @ (design_point - self.design_origin)
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """On the lower arm (no flag set) or the upright."""
@@ -112,23 +139,37 @@ class StrutState(UprightState):
         return 0 * self.theta_l, 0 * self.theta_l
 
 
-def strut_state(p: Expr, q: Expr, rack: Expr) -> StrutState:
-    """The corner at ``q = [θ_L, φ, θ, ψ]`` and rack ``rack`` (see the module's text)."""
-    theta_l = side(p) * q[0]
-    b_l = point_on_circle(*lower_arm_circle(p), theta_l)
-    rotation = pose_rotation(q[1], q[2], q[3])
-    b_l0 = hardpoint(p, "lower_ball_joint")
+def strut_state(p: Expr, q: Expr, rack: Expr, lower_links: bool = False) -> StrutState:
+    """The corner at ``q = [θ_L, φ, θ, ψ]`` (on two lower links ``[Δz, Δx, Δy, φ, θ, ψ]``,
+    the five-link's pose) and rack ``rack`` (see the module's text)."""
+    if lower_links:
+        theta_l = 0 * q[0]      # no arm: the parts ride on the upright
+        rotation = pose_rotation(q[3], q[4], q[5])
+        origin0 = design_wheel_centre(p)
+        origin = origin0 + POSE_UNIT * ca.vertcat(q[1], q[2], q[0])
+    else:
+        theta_l = side(p) * q[0]
+        origin = point_on_circle(*lower_arm_circle(p), theta_l)
+        rotation = pose_rotation(q[1], q[2], q[3])
+        origin0 = hardpoint(p, "lower_ball_joint")
 
     def carried(point: Expr) -> Expr:
-        return b_l + rotation @ (point - b_l0)
+        return origin + rotation @ (point - origin0)
 
+    links = None
+    b_l = origin
+    if lower_links:
+        links = {n: carried(hardpoint(p, n)) for n in LOWER_LINKS}
+        b_l = nearest_point(hardpoint(p, "lower_front_pivot"), links["lower_front_outer"],
+                            hardpoint(p, "lower_rear_pivot"), links["lower_rear_outer"])
     w = carried(design_wheel_centre(p))
     spindle = rotation @ design_spindle(p)
     return StrutState(
         p, b_l, hardpoint(p, "strut_top"), carried(hardpoint(p, "tie_rod_outer")),
         rack_point(p, rack), carried(hardpoint(p, "spindle_point")), w, spindle,
         w + contact_offset(spindle, tire_radius(p)), rotation, theta_l=theta_l,
-        strut_end=carried(hardpoint(p, "strut_lower")))
+        strut_end=carried(hardpoint(p, "strut_lower")), origin=origin, design_origin=origin0,
+        links=links)
 
 
 def _normal_in_view(axis: Expr, view: str) -> Expr:
@@ -145,34 +186,72 @@ class MacPherson(Mechanism):
     angle is never a state: a strut has no rocker."""
 
     rocker_state: bool = False
+    #: Two lower links (``lower_front_outer``, ``lower_rear_outer``) instead of an A-arm.
+    lower_links: bool = False
     type = "macpherson"
     points = MACPHERSON_POINTS
-    states = STATES
-    closures = (STRUT_U, STRUT_V, TIE_ROD_LOOP)
-    driving_angle_column = "lower_arm_angle"
+
+    @property
+    def states(self) -> tuple[str, ...]:   # type: ignore[override]
+        return POSE_STATES if self.lower_links else STATES
+
+    @property
+    def closures(self) -> tuple[Closure, ...]:   # type: ignore[override]
+        return (LOWER_LINK_CLOSURES if self.lower_links else ()) + (STRUT_U, STRUT_V, TIE_ROD_LOOP)
+
+    @property
+    def driving_angle_column(self) -> str:   # type: ignore[override]
+        return "" if self.lower_links else "lower_arm_angle"
 
     def state(self, p: Expr, q: Expr, rack: Expr) -> StrutState:
-        return strut_state(p, q, rack)
+        return strut_state(p, q, rack, self.lower_links)
 
     def residuals(self, p: Expr, q: Expr, rack: Expr) -> dict[str, Expr]:
         st = self.state(p, q, rack)
         _, u0, v0 = strut_normals(p)
         to_top = hardpoint(p, "strut_top") - st.strut_lower
-        return {STRUT_U.name: ca.dot(st.rotation @ u0, to_top),
-                STRUT_V.name: ca.dot(st.rotation @ v0, to_top),
-                TIE_ROD_LOOP.name: length_residual(st.tie_rod_outer - st.tie_rod_inner,
-                                                   tie_rod_length(p))}
+        out = {}
+        if self.lower_links:
+            for closure, outer in zip(LOWER_LINK_CLOSURES, LOWER_LINKS, strict=True):
+                pivot = outer.replace("_outer", "_pivot")
+                out[closure.name] = length_residual(st.links[outer] - hardpoint(p, pivot),
+                                                    link_length(p, pivot, outer))
+        return out | {STRUT_U.name: ca.dot(st.rotation @ u0, to_top),
+                      STRUT_V.name: ca.dot(st.rotation @ v0, to_top),
+                      TIE_ROD_LOOP.name: length_residual(st.tie_rod_outer - st.tie_rod_inner,
+                                                         tie_rod_length(p))}
 
     def steering_axis(self, state: StrutState) -> tuple[Expr, Expr]:
-        """From the lower ball joint to the top mount: through T, along T − B_L."""
-        return state.upper_ball_joint, state.upper_ball_joint - state.lower_ball_joint
+        """From the lower ball joint to the top mount: through T, along T − B_L; on two lower
+        links, the upright's zero-pitch screw of the rack (:mod:`.screw`), the two links, the
+        strut through its mount and the tie rod its rows."""
+        if not self.lower_links:
+            return state.upper_ball_joint, state.upper_ball_joint - state.lower_ball_joint
+        p, w, top = state.p, state.wheel_centre, state.upper_ball_joint
+        _, u0, v0 = strut_normals(p)
+        rows = [link_row(w, state.links[outer],
+                         state.links[outer] - hardpoint(p, outer.replace("_outer", "_pivot")))
+                for outer in LOWER_LINKS]
+        rows += [link_row(w, top, state.rotation @ n) for n in (u0, v0)]
+        u_t = state.tie_rod_outer - state.tie_rod_inner
+        rows.append(link_row(w, state.tie_rod_outer, u_t))
+        return zero_pitch_axis(rows, 4, ca.dot(u_t, setting(p, "rack_axis")), w)
+
+    def _lower_foot(self, state: StrutState) -> Expr:
+        """The lower joint's foot on the lower pivots' line (the A-arm's circle centre)."""
+        p = state.p
+        if not self.lower_links:
+            return lower_arm_circle(p)[0]
+        front = hardpoint(p, "lower_front_pivot")
+        axis = hardpoint(p, "lower_rear_pivot") - front
+        return front + ca.dot(state.lower_ball_joint - front, axis) / ca.dot(axis, axis) * axis
 
     def front_view_lines(self, state: StrutState) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
-        """The lower arm's (B_L and its foot on the arm's axis), and through T normal to the
-        strut's axis in the front view."""
+        """The lower arm's (B_L, or the lower links' virtual joint, and its foot on the arm's
+        axis), and through T normal to the strut's axis in the front view."""
         axis = state.rotation @ strut_normals(state.p)[0]
         top = state.upper_ball_joint
-        return ((state.lower_ball_joint, lower_arm_circle(state.p)[0]),
+        return ((state.lower_ball_joint, self._lower_foot(state)),
                 (top, top + _normal_in_view(axis, "front")))
 
     def side_view_lines(self, state: StrutState) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
