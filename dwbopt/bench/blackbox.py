@@ -29,6 +29,9 @@ class BlackBoxObjective:
         self.base = problem.start.params()
         self.index = [f.index for f in problem.free]
         self.targets = target_values(problem)
+        # Only what the targets and limits ask for is computed (the rest costs time, not data).
+        self.quantities = tuple(dict.fromkeys(
+            [t.quantity for t in problem.targets] + [c.quantity for c in problem.constraints]))
         self.log: list[tuple[float, float, float]] = []
         self.t0 = time.perf_counter()
 
@@ -36,7 +39,7 @@ class BlackBoxObjective:
         p = self.base.copy()
         p[self.index] = x
         pr = self.problem
-        result = analyze(pr.start.with_params(p), pr.grid)
+        result = analyze(pr.start.with_params(p), pr.grid, self.quantities)
         if result.failures:
             return float("inf"), float("inf")
         objective = 0.0
@@ -52,6 +55,27 @@ class BlackBoxObjective:
             if c.upper is not None:
                 violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
         return objective, violation
+
+    def goals(self, x: np.ndarray, groups: tuple[str, str]) -> tuple[tuple[float, float], float]:
+        """(each group's share of the objective, the constraint violation) at ``x``: what a
+        multi-objective search sees (infinite where the layout cannot assemble)."""
+        from ..studies.pareto import goal
+
+        p = self.base.copy()
+        p[self.index] = np.asarray(x, float)
+        pr = self.problem
+        result = analyze(pr.start.with_params(p), pr.grid, self.quantities)
+        if result.failures:
+            return (float("inf"), float("inf")), float("inf")
+        shares = tuple(goal(pr, result.values, self.targets, g) for g in groups)
+        violation = 0.0
+        for c in pr.constraints:
+            v = result[c.quantity][c.selection.indices(pr.grid)]
+            if c.lower is not None:
+                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
+            if c.upper is not None:
+                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
+        return shares, violation
 
     def __call__(self, x: np.ndarray) -> float:
         objective, violation = self.evaluate(np.asarray(x, float))

@@ -183,55 +183,187 @@ def bench_mechanisms(n_sweeps: int, repeats: int = 5) -> dict:
     return out
 
 
-def bench_design(budget_s: float) -> dict:
-    from scipy.optimize import differential_evolution, minimize
+#: The design problems the black boxes race IPOPT on: the flagship (6 coordinates) and every
+#: hardpoint coordinate of the paper's corner free within ±5 mm (33).
+DESIGN_PROBLEMS = (("flagship", FLAGSHIP), ("all_free", "mori2014_all_free.yaml"))
+#: The black boxes, in the tables' order.
+BLACK_BOXES = ("cma_es", "ga", "de", "nelder_mead")
 
-    problem = read_problem(example(FLAGSHIP))
-    t0 = time.perf_counter()
-    tr = transcribe(problem)
-    solver = make_solver(tr)
-    build = time.perf_counter() - t0
-    result = solve_transcription(tr, solver)
-    times = [result.solver_seconds] + [solve_transcription(tr, solver).solver_seconds
-                                       for _ in range(2)]
-    ipopt_s = float(np.median(times))
-    target = 1.01 * result.objective
-    bounds = [(f.lower, f.upper) for f in problem.free]
-    x0 = problem.start_values()
-    out = {"ipopt_s": ipopt_s, "ipopt_build_s": build, "ipopt_objective": result.objective,
-           "ipopt_violation": result.violation, "ipopt_iterations": result.iterations,
-           "ipopt_status": result.status, "budget_s": budget_s, "target_objective": target}
 
-    class Budget(Exception):
+class _Budget(Exception):
+    """A black box's time budget is spent."""
+
+
+def run_black_box(name: str, box: BlackBoxObjective, bounds: list[tuple[float, float]],
+                  x0: np.ndarray, budget_s: float, seed: int = 0) -> None:
+    """Minimise ``box`` by the black box ``name`` until ``budget_s`` is spent (or it stops):
+    CMA-ES (the ``cma`` package, bounds by its own handling, σ0 a quarter of the mean box),
+    pymoo's genetic algorithm (population 50), scipy's differential evolution and
+    Nelder–Mead.  Every method sees the same penalised objective (:class:`BlackBoxObjective`)."""
+    def limited(x):
+        if box.log and box.log[-1][0] > budget_s:
+            raise _Budget()
+        return box(x)
+
+    lower, upper = (np.array(v, float) for v in zip(*bounds, strict=True))
+    try:
+        if name == "cma_es":
+            import cma
+            sigma = 0.25 * float(np.mean(upper - lower))
+            es = cma.CMAEvolutionStrategy(list(x0), sigma, {
+                "bounds": [list(lower), list(upper)], "seed": seed + 1, "verbose": -9,
+                "maxfevals": 10**9, "tolfun": 0, "tolx": 0, "tolfunhist": 0, "tolstagnation": 10**9})
+            while not es.stop():
+                xs = es.ask()
+                es.tell(xs, [limited(np.asarray(x)) for x in xs])
+        elif name == "ga":
+            from pymoo.algorithms.soo.nonconvex.ga import GA
+            from pymoo.core.problem import ElementwiseProblem
+            from pymoo.optimize import minimize as pymoo_minimize
+
+            class Wrapped(ElementwiseProblem):
+                def __init__(self):
+                    super().__init__(n_var=len(x0), n_obj=1, xl=lower, xu=upper)
+
+                def _evaluate(self, x, out, *args, **kwargs):
+                    out["F"] = limited(np.asarray(x))
+
+            pymoo_minimize(Wrapped(), GA(pop_size=50), ("n_gen", 10**9), seed=seed, verbose=False)
+        elif name == "de":
+            from scipy.optimize import differential_evolution
+            differential_evolution(limited, bounds, seed=seed, maxiter=10**6, tol=0, polish=False,
+                                   x0=x0)
+        elif name == "nelder_mead":
+            from scipy.optimize import minimize
+            minimize(limited, x0, method="Nelder-Mead", bounds=bounds,
+                     options={"maxfev": 10**9, "xatol": 1e-10, "fatol": 1e-14})
+        else:
+            raise ValueError(f"no black box {name!r}")
+    except _Budget:
         pass
 
-    for name in ("de", "nelder_mead"):
-        box = BlackBoxObjective(problem)
 
-        def limited(x, box=box):
-            if box.log and box.log[-1][0] > budget_s:
-                raise Budget()
-            return box(x)
-
-        try:
-            if name == "de":
-                differential_evolution(limited, bounds, seed=0, maxiter=100000, tol=0, polish=False,
-                                       x0=x0)
-            else:
-                minimize(limited, x0, method="Nelder-Mead", bounds=bounds,
-                         options={"maxfev": 10**7, "xatol": 1e-10, "fatol": 1e-14})
-        except Budget:
-            pass
-        best_obj, best_viol = box.best()
-        reach = box.time_to_reach(target)
-        out[f"{name}_objective"] = best_obj
-        out[f"{name}_violation"] = best_viol
-        out[f"{name}_evaluations"] = len(box.log)
-        out[f"{name}_s"] = reach if reach is not None else box.log[-1][0]
-        out[f"{name}_reached"] = reach is not None
-        out[f"{name}_ratio"] = (reach / ipopt_s) if reach is not None else None
-        out[f"{name}_ratio_lower_bound"] = box.log[-1][0] / ipopt_s
+def bench_design(budget_s: float, problems: tuple[tuple[str, str], ...] = DESIGN_PROBLEMS,
+                 compiled: bool = True) -> dict:
+    """IPOPT (as a user's second solve runs it: compiled, warm cache; and in CasADi's virtual
+    machine) against every black box of :data:`BLACK_BOXES`, each given ``budget_s`` on the
+    same model, targets and limits: the time to come within 1 % of IPOPT's objective with
+    every hard limit met (violation ≤ 1e-4; penalty 1e4 × violation²), per problem.  Without
+    ``compiled`` (the quick mode), IPOPT in the virtual machine only."""
+    out: dict = {"budget_s": budget_s, "problems": {}}
+    for key, file in problems:
+        problem = read_problem(example(file))
+        t0 = time.perf_counter()
+        tr = transcribe(problem)
+        solver = make_solver(tr)
+        build = time.perf_counter() - t0
+        result = solve_transcription(tr, solver)
+        vm_s = float(np.median([result.solver_seconds] + [
+            solve_transcription(tr, solver).solver_seconds for _ in range(2)]))
+        row = {"free": len(problem.free), "ipopt_build_s": build, "ipopt_s": vm_s,
+               "ipopt_objective": result.objective, "ipopt_violation": result.violation,
+               "ipopt_iterations": result.iterations, "ipopt_status": result.status,
+               "target_objective": 1.01 * result.objective}
+        if compiled and compiler():
+            transcribe(problem, compile=True, wait=True)        # the cache, once
+            fast = transcribe(problem, compile=True)
+            fast_solver = make_solver(fast)
+            row["ipopt_compiled_s"] = float(np.median(
+                [solve_transcription(fast, fast_solver).solver_seconds for _ in range(3)]))
+        best = row.get("ipopt_compiled_s") or vm_s
+        bounds = [(f.lower, f.upper) for f in problem.free]
+        x0 = problem.start_values()
+        for name in BLACK_BOXES:
+            box = BlackBoxObjective(problem)
+            run_black_box(name, box, bounds, x0, budget_s)
+            objective, violation = box.best()
+            reach = box.time_to_reach(row["target_objective"])
+            row[name] = {"objective": objective, "violation": violation,
+                         "evaluations": len(box.log), "reached": reach is not None,
+                         "seconds": reach if reach is not None else box.log[-1][0],
+                         "ratio": reach / best if reach is not None else None,
+                         "ratio_lower_bound": box.log[-1][0] / best}
+        out["problems"][key] = row
     return out
+
+
+PARETO_PROBLEM = "mori2014_pareto.yaml"
+
+
+def hypervolume(points: np.ndarray, reference: np.ndarray) -> float:
+    """The area the two-goal ``points`` dominate up to ``reference`` (both goals minimised)."""
+    inside = points[np.all(points < reference, axis=1)]
+    if not len(inside):
+        return 0.0
+    inside = inside[np.argsort(inside[:, 0])]
+    area, best_b = 0.0, reference[1]
+    for a, b in inside:
+        if b < best_b:
+            right = reference[0]
+            area += (right - a) * (best_b - b)
+            best_b = b
+    return float(area)
+
+
+def bench_pareto(budget_factor: float = 100.0, max_budget_s: float = 600.0) -> dict:
+    """``dwbopt pareto`` of the shipped two-goal problem against pymoo's NSGA-II on the same
+    goals and limits (infeasible layouts by pymoo's own constraint handling, the violation as
+    its inequality): the hypervolume of dwbopt's verified front (reference point 1.1 × the
+    front's worst goals), the time NSGA-II takes to dominate as much, or its hypervolume when
+    ``budget_factor`` × dwbopt's time (at most ``max_budget_s``) is spent."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import ElementwiseProblem
+    from pymoo.optimize import minimize as pymoo_minimize
+
+    from ..studies.pareto import trace
+
+    problem = read_problem(example(PARETO_PROBLEM))
+    t0 = time.perf_counter()
+    front = trace(problem, progress=False)
+    dwbopt_s = time.perf_counter() - t0
+    between = front.between
+    ours = np.array([[p.goal_a, p.goal_b] for p in front.kept])
+    reference = 1.1 * ours.max(axis=0)
+    hv_ours = hypervolume(ours, reference)
+    budget = min(budget_factor * dwbopt_s, max_budget_s)
+    box = BlackBoxObjective(problem)
+    found: list[tuple[float, float, float]] = []   # (seconds, goal a, goal b) of feasible ones
+    start = time.perf_counter()
+    reached: list[float] = []
+    calls = [0]
+    lower = np.array([f.lower for f in problem.free])
+    upper = np.array([f.upper for f in problem.free])
+
+    class Wrapped(ElementwiseProblem):
+        def __init__(self):
+            super().__init__(n_var=len(lower), n_obj=2, n_ieq_constr=1, xl=lower, xu=upper)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            elapsed = time.perf_counter() - start
+            if elapsed > budget:
+                raise _Budget()
+            calls[0] += 1
+            (a, b), violation = box.goals(x, between)
+            out["F"] = [min(a, 1e12), min(b, 1e12)]
+            out["G"] = [min(violation, 1e12) - 1e-4]
+            if violation <= 1e-4 and np.isfinite(a) and np.isfinite(b):
+                found.append((elapsed, a, b))
+                if not reached and len(found) % 20 == 0:
+                    pts = np.array([[fa, fb] for _, fa, fb in found])
+                    if hypervolume(pts, reference) >= hv_ours:
+                        reached.append(elapsed)
+
+    with contextlib.suppress(_Budget):
+        pymoo_minimize(Wrapped(), NSGA2(pop_size=40), ("n_gen", 10**9), seed=0, verbose=False)
+    pts = np.array([[a, b] for _, a, b in found]) if found else np.zeros((0, 2))
+    hv_theirs = hypervolume(pts, reference) if len(pts) else 0.0
+    return {"dwbopt_s": dwbopt_s, "dwbopt_points": len(ours), "dwbopt_hypervolume": hv_ours,
+            "reference": reference.tolist(), "nsga2_budget_s": budget,
+            "nsga2_evaluations": calls[0], "nsga2_feasible": len(found),
+            "nsga2_hypervolume": hv_theirs, "nsga2_reached": bool(reached),
+            "nsga2_seconds": reached[0] if reached else budget,
+            "ratio": (reached[0] / dwbopt_s) if reached else None,
+            "hypervolume_share": hv_theirs / hv_ours if hv_ours else None}
 
 
 def regridded_problem(problem: Problem, n_strokes: int) -> Problem:
@@ -560,6 +692,66 @@ def _fmt(v, digits: int = 3) -> str:
     return str(v)
 
 
+#: The black boxes' names in the tables.
+BLACK_BOX_LABELS = {"cma_es": "CMA-ES (`cma`, bounded, σ0 = ¼ of the mean box)",
+                    "ga": "genetic algorithm (pymoo GA, population 50)",
+                    "de": "scipy differential_evolution", "nelder_mead": "scipy Nelder-Mead"}
+DESIGN_TITLES = {"flagship": f"the flagship, problems/{FLAGSHIP}",
+                 "all_free": "all 33 hardpoint coordinates free within ±5 mm, "
+                             "problems/mori2014_all_free.yaml"}
+
+
+def design_markdown(d: dict) -> list[str]:
+    """The design race's tables: IPOPT and every black box, per problem."""
+    lines = ["", "## Design solve: IPOPT against black-box searches", "",
+             f"Each black box minimises the same penalised objective (objective + 1e4 × "
+             f"violation², dwbopt's analysis of the layout on the problem's grid) for at most "
+             f"{d['budget_s']:g} s; its time is the first evaluation within 1 % of IPOPT's "
+             "objective with every hard limit met (violation ≤ 1e-4). The ratio is to IPOPT's "
+             "solve as a user's second solve runs it (compiled, warm cache)."]
+    for key, row in d.get("problems", {}).items():
+        fast = row.get("ipopt_compiled_s") or row["ipopt_s"]
+        lines += ["", f"### {row['free']} free coordinates: {DESIGN_TITLES.get(key, key)}", "",
+                  "| method | time [s] | objective | violation | evaluations | time ratio to IPOPT |",
+                  "|---|---:|---:|---:|---:|---:|"]
+        if row.get("ipopt_compiled_s") is not None:
+            lines.append(f"| IPOPT, exact derivatives, compiled (warm cache) | {fast:.3f} | "
+                         f"{_fmt(row['ipopt_objective'], 5)} | {_fmt(row['ipopt_violation'])} | "
+                         f"{row['ipopt_iterations']} iterations | 1 |")
+        lines.append(f"| IPOPT, exact derivatives, CasADi VM (model build {row['ipopt_build_s']:.2f} s) | "
+                     f"{row['ipopt_s']:.3f} | {_fmt(row['ipopt_objective'], 5)} | "
+                     f"{_fmt(row['ipopt_violation'])} | {row['ipopt_iterations']} iterations | "
+                     f"{_fmt(row['ipopt_s'] / fast)} |")
+        for name in BLACK_BOXES:
+            b = row[name]
+            ratio = _fmt(b["ratio"]) if b["reached"] else \
+                f"never reached (> {_fmt(b['ratio_lower_bound'])})"
+            lines.append(f"| {BLACK_BOX_LABELS[name]} | {b['seconds']:.2f} | "
+                         f"{_fmt(b['objective'], 5)} | {_fmt(b['violation'])} | "
+                         f"{b['evaluations']} | {ratio} |")
+    return lines
+
+
+def pareto_markdown(p: dict) -> list[str]:
+    """The two-goal race: dwbopt pareto's verified front against NSGA-II's."""
+    if p["nsga2_reached"]:
+        outcome = (f"reached the front's hypervolume after {p['nsga2_seconds']:.1f} s: "
+                   f"**{_fmt(p['ratio'])}×** dwbopt's time")
+    else:
+        outcome = (f"did not reach it in its budget of {p['nsga2_budget_s']:.0f} s "
+                   f"({_fmt(p['nsga2_budget_s'] / p['dwbopt_s'])}× dwbopt's time): "
+                   f"**{100 * p['hypervolume_share']:.1f} %** of the front's hypervolume")
+    return ["", f"## Two goals: `dwbopt pareto` against NSGA-II (problems/{PARETO_PROBLEM})", "",
+            f"dwbopt's ε-constraint front ({p['dwbopt_points']} verified points, each point "
+            f"IPOPT's optimum re-checked by the closed form) took {p['dwbopt_s']:.1f} s with "
+            f"its Dask cluster; its hypervolume is {_fmt(p['dwbopt_hypervolume'], 4)} (reference "
+            f"point 1.1 × its worst goals, {_fmt(p['reference'][0], 4)}, "
+            f"{_fmt(p['reference'][1], 4)}). pymoo's NSGA-II (population 40, the same goals and "
+            f"limits through the same analysis, the violation as its constraint) made "
+            f"{p['nsga2_evaluations']} evaluations ({p['nsga2_feasible']} feasible) and "
+            f"{outcome}."]
+
+
 def bench_markdown(data: dict) -> str:
     m, f, d, s, o = (data[k] for k in ("machine", "forward", "design", "scaling", "options"))
     lines = ["# dwbopt benchmark", "",
@@ -603,20 +795,9 @@ def bench_markdown(data: dict) -> str:
                      f"{_fmt(k['continuation_states_per_s'])} | "
                      f"×{k['sweep_states_per_s'] / k['continuation_states_per_s']:.1f} | "
                      f"{k['max_state_difference']:.2g} |")
-    lines += ["",
-              "## Design solve (flagship: problems/mori2014_offset_redesign.yaml)", "",
-             f"Target: IPOPT's objective within 1 % ({_fmt(d['target_objective'], 5)}) with constraint "
-             f"violation ≤ 1e-4; black-box budget {d['budget_s']:g} s.", "",
-             "| method | time [s] | objective | violation | evaluations | time ratio to IPOPT |",
-             "|---|---:|---:|---:|---:|---:|",
-             f"| IPOPT, exact derivatives (solve; model build {d['ipopt_build_s']:.2f} s) | "
-             f"{d['ipopt_s']:.3f} | {_fmt(d['ipopt_objective'], 5)} | {_fmt(d['ipopt_violation'])} | "
-             f"{d['ipopt_iterations']} iterations | 1 |"]
-    for key, label in (("de", "scipy differential_evolution"), ("nelder_mead", "scipy Nelder-Mead")):
-        ratio = _fmt(d[f"{key}_ratio"]) if d[f"{key}_reached"] else \
-            f"never reached (> {_fmt(d[f'{key}_ratio_lower_bound'])})"
-        lines.append(f"| {label} | {d[f'{key}_s']:.2f} | {_fmt(d[f'{key}_objective'], 5)} | "
-                     f"{_fmt(d[f'{key}_violation'])} | {d[f'{key}_evaluations']} | {ratio} |")
+    lines += design_markdown(d)
+    if "pareto" in data:
+        lines += pareto_markdown(data["pareto"])
     lines += ["", "## Scaling with the grid (flagship problem, × 3 rack strokes)", "",
               "Structured construction (dwbopt's: per-point derivative blocks assembled by index "
               "gathers) beside the expanded baseline (the whole NLP expanded and differentiated by "
@@ -726,7 +907,9 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("  " + "; ".join(f"{k}: {v['kernel_states_per_s']:,.0f} states/s (sweep kernel)"
                                for k, v in mechanisms.items()), flush=True)
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
-        design = bench_design(budget)
+        design = bench_design(budget, compiled=not quick)
+        print("dwbopt bench: dwbopt pareto against NSGA-II ...", flush=True)
+        pareto = bench_pareto(budget_factor=1 if quick else 100, max_budget_s=5 if quick else 300)
         print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
         scaling = bench_scaling(sizes, compiled=not quick)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
@@ -743,7 +926,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "mechanisms": mechanisms, "design": design, "scaling": scaling, "multistart": multistart,
+                "mechanisms": mechanisms, "design": design, "pareto": pareto, "scaling": scaling,
+                "multistart": multistart,
                 "explore": explored, "tolerance": tolerance, "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

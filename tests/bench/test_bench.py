@@ -24,12 +24,19 @@ def test_quick_bench_on_a_tiny_size(tmp_path):
     # All three forward methods find the same points.
     assert f["max_point_difference_newton_mm"] <= 1e-9
     assert f["max_point_difference_rootsolve_mm"] <= 1e-9
-    for key in ("ipopt_s", "ipopt_objective", "de_s", "de_objective", "nelder_mead_s",
-                "nelder_mead_objective"):
-        assert key in d
-    assert d["ipopt_status"] == "Solve_Succeeded"
-    # A black-box search never beats the optimum IPOPT certifies (beyond the 1e-4 tolerance).
-    assert d["de_objective"] >= d["ipopt_objective"] * 0.99 or d["de_violation"] > 0
+    from dwbopt.bench.runner import BLACK_BOXES, DESIGN_PROBLEMS
+    assert set(d["problems"]) == {key for key, _ in DESIGN_PROBLEMS}
+    for row in d["problems"].values():
+        assert row["ipopt_status"] == "Solve_Succeeded"
+        for name in BLACK_BOXES:
+            b = row[name]
+            assert b["evaluations"] > 0
+            # A black box never beats the optimum IPOPT certifies (beyond the 1e-4 tolerance).
+            assert b["objective"] >= row["ipopt_objective"] * 0.99 or b["violation"] > 0
+    assert "IPOPT against black-box searches" in (out / "bench.md").read_text()
+    pareto = data["pareto"]
+    assert pareto["dwbopt_points"] >= 2 and pareto["dwbopt_hypervolume"] > 0
+    assert pareto["nsga2_evaluations"] > 0 and 0 <= pareto["hypervolume_share"] <= 1.5
     assert s["points"] == [13, 25] and len(s["seconds"]) == 2 and s["exponent"] == s["exponent"]
     # The structured construction and the expanded baseline find the same optimum.
     for got, want in zip(s["objective"], s["expanded_objective"], strict=True):
