@@ -9,6 +9,9 @@ import re
 import subprocess
 import sys
 
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
 from dwbopt.io.examples import example
 
 from ..helpers import run_cli
@@ -65,3 +68,18 @@ def test_a_file_name_thousands_of_characters_long_is_one_short_line(tmp_path):
         code, _, err = run_cli(args)
         assert code == 2
         assert err.count("\n") == 1 and len(err) < 400 and " characters)" in err, err
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(length=st.integers(min_value=100, max_value=6000),
+       char=st.sampled_from(["a", "é", "日", " ", "-", "%", "\\\\x"]))
+def test_any_long_reference_is_one_bounded_line(tmp_path, length, char):
+    """The family: a referenced file's name of any length and alphabet gives exit 2 and one line
+    that never grows with the name."""
+    name = (char * length)[:length] + ".yaml"
+    problem = tmp_path / "long.yaml"
+    problem.write_text("name: x\nstart: '" + name.replace("'", "''") + "'\n"
+                       "design: {tie_rod_inner.z: [-50, 0]}\ngrid: {wheel_stroke: [0]}\n"
+                       "targets:\n  - {quantity: toe, target: 0}\n", encoding="utf-8")
+    code, _, err = run_cli(["solve", str(problem)])
+    assert code == 2 and err.count("\n") == 1 and len(err) < 600, err
