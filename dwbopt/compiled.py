@@ -74,6 +74,11 @@ def library_for(model: ca.Function, derive: Callable[[ca.Function], list[ca.Func
     return cache_folder() / f"dwbopt_{digest.hexdigest()[:24]}.so"
 
 
+def as_is(fn: ca.Function) -> list[ca.Function]:
+    """The ``derive`` of a function compiled as it is (nothing derived from it)."""
+    return [fn]
+
+
 def compiled(model: ca.Function, derive: Callable[[ca.Function], list[ca.Function]],
              names: Sequence[str], wait: bool = False,
              said: Callable[[str], None] | None = None,

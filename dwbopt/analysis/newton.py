@@ -32,7 +32,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..compiled import compiled
+from ..compiled import as_is, compiled
 from ..model import kinematics as km
 from ..model.mechanisms import Mechanism
 
@@ -47,15 +47,22 @@ TOL = 1e-11
 MAX_STEP = 0.5
 
 
+def held_rows(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX, stroke: ca.SX,
+              by_drive: bool = False) -> ca.SX:
+    """h(q) of the module's text: the mechanism's closures, then the stroke held at ``stroke``
+    (``by_drive``: the driving coordinate instead, rad)."""
+    held = (q[mechanism.driving_index] if by_drive
+            else km.stroke_of(p, mechanism.state(p, q, rack)))
+    return ca.vertcat(mechanism.residual_vector(p, q, rack), held - stroke)
+
+
 @lru_cache(maxsize=8)
 def newton_step(mechanism: Mechanism, by_drive: bool = False) -> ca.Function:
     """(p, q, x_rs, s) → (q after one Newton step on h, h at q); ``by_drive``: the last row
     holds the driving coordinate at s (rad) instead of the stroke."""
     p, q, rack = mechanism.symbols()
     stroke = ca.SX.sym("stroke")
-    held = (q[mechanism.driving_index] if by_drive
-            else km.stroke_of(p, mechanism.state(p, q, rack)))
-    h = ca.vertcat(mechanism.residual_vector(p, q, rack), held - stroke)
+    h = held_rows(mechanism, p, q, rack, stroke, by_drive)
     step = ca.solve(ca.jacobian(h, q), h)
     return ca.Function("newton_step", [p, q, rack, stroke], [q - step, h],
                        ["p", "q", "rack", "stroke"], ["q_next", "h"])
@@ -140,23 +147,22 @@ def _sweep_step(mechanism: Mechanism) -> ca.Function:
     p, q, rack = mechanism.symbols()
     stroke = ca.SX.sym("stroke")
     n = mechanism.n_states
-    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
-                   km.stroke_of(p, mechanism.state(p, q, rack)) - stroke)
+    h = held_rows(mechanism, p, q, rack, stroke)
     rows = ca.Function("h", [p, q, rack, stroke], [h, ca.jacobian(h, q)], {"cse": True})
     acc = ca.SX.sym("acc", 2 * n + 1)
     x = acc[:n] + acc[n:2 * n] * (stroke - acc[2 * n])     # the predictor
     for _ in range(SWEEP_STEPS):
         res, jac = rows(p, x, rack, stroke)
         x = x - ca.solve(jac, res)
-    # dq/ds from the last Jacobian: ∂h/∂q·dq/ds = e_s (the stroke row's −s).
-    tangent = ca.solve(jac, ca.DM.eye(n)[:, n - 1])
     return ca.Function("sweep_step", [acc, p, rack, stroke],
-                       [ca.vertcat(x, tangent, stroke), ca.mmax(ca.fabs(res))],
+                       [ca.vertcat(x, _tangent(jac), stroke), ca.mmax(ca.fabs(res))],
                        ["acc", "p", "rack", "stroke"], ["acc_next", "last_residual"], {"cse": True})
 
 
-def _as_is(fn: ca.Function) -> list[ca.Function]:
-    return [fn]
+def _tangent(jac: ca.SX) -> ca.SX:
+    """dq/ds from ∂h/∂q: ∂h/∂q·dq/ds = e_s (the stroke row's −s, the last of h)."""
+    n = jac.size1()
+    return ca.solve(jac, ca.DM.eye(n)[:, n - 1])
 
 
 @lru_cache(maxsize=8)
@@ -166,7 +172,7 @@ def sweep_function(mechanism: Mechanism, compile: bool = True, wait: bool = Fals
     ``compile`` (in the background on a cold one, unless ``wait``)."""
     step = _sweep_step(mechanism)
     if compile:
-        step = compiled(step, _as_is, [step.name()], wait=wait)[0]
+        step = compiled(step, as_is, [step.name()], wait=wait)[0]
     return step.mapaccum("sweep", SWEEP_CHUNK, [0], [0])
 
 
@@ -245,9 +251,5 @@ def sweep_states(mechanism: Mechanism, params: np.ndarray, strokes: np.ndarray,
 def tangent_function(mechanism: Mechanism) -> ca.Function:
     """(p, q, x_rs) → dq/ds at a root, rack held."""
     p, q, rack = mechanism.symbols()
-    stroke = ca.SX.sym("stroke")
-    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
-                   km.stroke_of(p, mechanism.state(p, q, rack)) - stroke)
-    jac = ca.jacobian(h, q)
-    return ca.Function("tangent", [p, q, rack],
-                       [ca.solve(jac, ca.DM.eye(mechanism.n_states)[:, mechanism.n_states - 1])])
+    h = held_rows(mechanism, p, q, rack, ca.SX.sym("stroke"))
+    return ca.Function("tangent", [p, q, rack], [_tangent(ca.jacobian(h, q))])

@@ -35,47 +35,48 @@ class BlackBoxObjective:
         self.log: list[tuple[float, float, float]] = []
         self.t0 = time.perf_counter()
 
-    def evaluate(self, x: np.ndarray) -> tuple[float, float]:
+    def _analysis(self, x: np.ndarray):
+        """dwbopt's analysis of the layout at ``x`` on the problem's grid (None where it cannot
+        assemble)."""
         p = self.base.copy()
-        p[self.index] = x
+        p[self.index] = np.asarray(x, float)
         pr = self.problem
         result = analyze(pr.start.with_params(p), pr.grid, self.quantities)
-        if result.failures:
+        return None if result.failures else result
+
+    def _violation(self, result) -> float:
+        """The largest miss of a hard limit (0 when every one is met)."""
+        violation = 0.0
+        for c in self.problem.constraints:
+            v = result[c.quantity][c.selection.indices(self.problem.grid)]
+            if c.lower is not None:
+                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
+            if c.upper is not None:
+                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
+        return violation
+
+    def evaluate(self, x: np.ndarray) -> tuple[float, float]:
+        result = self._analysis(x)
+        if result is None:
             return float("inf"), float("inf")
+        pr = self.problem
         objective = 0.0
         for t, values in zip(pr.targets, self.targets, strict=True):
             idx = t.selection.indices(pr.grid)
             deviation = result[t.quantity][idx] - values
             objective += t.factor(len(idx), pr.normalise) * float(np.sum(deviation**2))
-        violation = 0.0
-        for c in pr.constraints:
-            v = result[c.quantity][c.selection.indices(pr.grid)]
-            if c.lower is not None:
-                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
-            if c.upper is not None:
-                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
-        return objective, violation
+        return objective, self._violation(result)
 
     def goals(self, x: np.ndarray, groups: tuple[str, str]) -> tuple[tuple[float, float], float]:
         """(each group's share of the objective, the constraint violation) at ``x``: what a
         multi-objective search sees (infinite where the layout cannot assemble)."""
         from ..studies.pareto import goal
 
-        p = self.base.copy()
-        p[self.index] = np.asarray(x, float)
-        pr = self.problem
-        result = analyze(pr.start.with_params(p), pr.grid, self.quantities)
-        if result.failures:
+        result = self._analysis(x)
+        if result is None:
             return (float("inf"), float("inf")), float("inf")
-        shares = tuple(goal(pr, result.values, self.targets, g) for g in groups)
-        violation = 0.0
-        for c in pr.constraints:
-            v = result[c.quantity][c.selection.indices(pr.grid)]
-            if c.lower is not None:
-                violation = max(violation, float(np.max(c.lower - v, initial=0.0)))
-            if c.upper is not None:
-                violation = max(violation, float(np.max(v - c.upper, initial=0.0)))
-        return shares, violation
+        shares = tuple(goal(self.problem, result.values, self.targets, g) for g in groups)
+        return shares, self._violation(result)
 
     def __call__(self, x: np.ndarray) -> float:
         objective, violation = self.evaluate(np.asarray(x, float))

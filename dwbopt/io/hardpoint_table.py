@@ -347,8 +347,9 @@ def read_table(path: str | Path, frame: str | None = None,
     elif corner_type != "macpherson" and "strut_top" in hardpoints:
         hardpoints.setdefault("damper_body", hardpoints.pop("strut_top"))
     _require_everything(where, hardpoints, info, corner_type)
-    lower = hardpoints[required_points(corner_type)[1]]     # a lower joint on the upright
-    side = str(info.get("side") or ("left" if lower[0] >= 0 else "right"))
+    # The side from a joint on the upright: the lower ball joint, or the tie rod's (every type).
+    joint = hardpoints.get("lower_ball_joint", hardpoints["tie_rod_outer"])
+    side = str(info.get("side") or ("left" if joint[0] >= 0 else "right"))
     if side not in ("left", "right"):
         raise InputError(where, "side", f"'{side[:40]}' is not left or right", lines.get("side"))
     corner: dict = {"side": side, "hardpoints": {k: v for k, v in hardpoints.items()

@@ -18,7 +18,7 @@ import yaml
 from ..errors import LinkageError
 from ..model.actuation import DROPLINK_MEMBERS, TYPES, Actuation
 from ..model.checks import check_linkage
-from ..model.layout import Layout, spindle_direction, spindle_point_for, virtual_joint
+from ..model.layout import Layout, design_kingpin, spindle_direction, spindle_point_for
 from ..model.points import CORNER_TYPES, actuation_members, allowed_points, required_points
 from ..model.vehicle import (
     AXLES,
@@ -105,7 +105,7 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
     if by_centre:
         centre = np.array(schema.vector3(doc, keypath + ("wheel_centre",), corner["wheel_centre"]))
         spindle = spindle_direction(toe, camber, side)
-        hp["spindle_point"] = spindle_point_for(centre, spindle, *kingpin_points(corner_type, hp))
+        hp["spindle_point"] = spindle_point_for(centre, spindle, *design_kingpin(corner_type, hp))
         sw = float(np.linalg.norm(centre - hp["spindle_point"]))
         if sw < 1.0:   # the wheel centre on the kingpin: keep W' inboard, on the spindle axis
             hp["spindle_point"] = centre - 50.0 * spindle
@@ -139,19 +139,6 @@ def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
     """A layout's or actuation's ``"field.path: message"`` as the file's error at that field."""
     field, _, message = str(exc).partition(": ")
     return doc.error(keypath + tuple(field.split(".")), message)
-
-
-def kingpin_points(corner_type: str, hp: dict) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) ball joint of the corner's kingpin at design: a link pair's virtual joint
-    where it has links, a MacPherson's top mount above."""
-    def joint(arm: str) -> np.ndarray:
-        if f"{arm}_ball_joint" in hp:
-            return hp[f"{arm}_ball_joint"]
-        return virtual_joint(*(hp.get(f"{arm}_{end}") for end in ("front_pivot", "front_outer",
-                                                                   "rear_pivot", "rear_outer")))
-
-    top = hp["strut_top"] if corner_type == "macpherson" else joint("upper")
-    return joint("lower"), top
 
 
 def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,

@@ -83,6 +83,20 @@ def virtual_joint(pivot_a: np.ndarray, outer_a: np.ndarray, pivot_b: np.ndarray,
     return (outer_a + s * da + outer_b + t * db) / 2
 
 
+def design_kingpin(corner_type: str, hardpoints: Mapping[str, np.ndarray]
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) end of the corner's kingpin at design: its ball joints; a link pair's
+    virtual joint where it has links (:func:`virtual_joint`); a MacPherson's top mount above."""
+    def joint(arm: str) -> np.ndarray:
+        if f"{arm}_ball_joint" in hardpoints:
+            return hardpoints[f"{arm}_ball_joint"]
+        return virtual_joint(*(hardpoints[f"{arm}_{end}"] for end in (
+            "front_pivot", "front_outer", "rear_pivot", "rear_outer")))
+
+    top = hardpoints["strut_top"] if corner_type == "macpherson" else joint("upper")
+    return joint("lower"), top
+
+
 def _rebuild(cls: type, fields: dict):
     return cls(**fields)
 
@@ -137,7 +151,8 @@ class Layout:
                                  "lower_rear_outer): give one of the two, whole")
         members = actuation_members(self.corner_type, self.hardpoints)
         act = self.actuation
-        bar = all(n in self.hardpoints for n in OPTIONAL_GROUPS["anti_roll_bar"])
+        bar = self.has("anti_roll_bar")
+        # The damper's own points (a MacPherson's strut, its damper, rides on no member).
         damper = all(n in self.hardpoints for n in OPTIONAL_GROUPS["damper"])
         for key, member, used in (("damper_on", act.damper_on, damper and not act.rocker),
                                   ("rod_on", act.rod_on, act.rocker),
@@ -268,17 +283,15 @@ class Layout:
         on the lower arm's own axis, linked to the lower ball joint: it turns with the arm, its
         loop always closes and nothing it gives is singular."""
         hp, out = self.hardpoints, {}
-        arms = (("upper", "lower") if self.corner_type == "five_link"
-                else ("lower",) if self.lower_links else ())
-        for arm in arms:
-            # The link pairs' virtual ball joints: what the upright tables and the stand-ins use.
-            ends = [hp[n] for link in FIVE_LINK_LINKS if link[0].startswith(arm) for n in link]
-            out[f"{arm}_ball_joint"] = virtual_joint(*ends)
+        # The kingpin's ends where the type has no ball joint there: a link pair's virtual
+        # joint, a MacPherson's top mount (what the upright tables and the stand-ins use).
+        lower, upper = design_kingpin(self.corner_type, hp)
+        out |= {name: point for name, point in (("lower_ball_joint", lower),
+                                                ("upper_ball_joint", upper)) if name not in hp}
         if self.corner_type == "macpherson":
-            # The steering axis runs from the lower ball joint to the top mount, its "upper
-            # ball joint"; the strut is the damper; the upper arm's pivots are no one's.
+            # The strut is the damper; the upper arm's pivots are no one's.
             top = hp["strut_top"]
-            out |= {"upper_ball_joint": top, "damper_body": top, "damper_arm": hp["strut_lower"],
+            out |= {"damper_body": top, "damper_arm": hp["strut_lower"],
                     "upper_front_pivot": top + np.array([-100.0, -100.0, 0.0]),
                     "upper_rear_pivot": top + np.array([-100.0, 100.0, 0.0])}
         # A double wishbone is the five-link whose link pairs meet at its ball joints.

@@ -27,9 +27,9 @@ import numpy as np
 
 from ..analysis.analyze import analyze, require_assembled
 from ..analysis.functions import characteristics_function, closed_form_function, output_names
+from ..analysis.newton import newton_step
 from ..analysis.sensitivity import sensitivity
-from ..compiled import compiled, wanted
-from ..model.kinematics import stroke_of
+from ..compiled import as_is, compiled, wanted
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
 from ..nlp.solution import Solution, solve
@@ -81,17 +81,14 @@ def sample_function(mechanism: Mechanism, quantities: tuple[str, ...], compile: 
     fn = (_closed_form_sample(mechanism, quantities, steps) if mechanism.has_closed_form
           else _newton_sample(mechanism, quantities, steps))
     if compile:   # millions of evaluations: worth waiting for the compiler once
-        return compiled(fn, _as_is, [fn.name()], wait=True)[0]
+        return compiled(fn, as_is, [fn.name()], wait=True)[0]
     return fn
 
 
 def _newton_sample(mechanism: Mechanism, quantities: tuple[str, ...], steps: int) -> ca.Function:
     p, q0, rack = mechanism.symbols()
     stroke, slope = ca.SX.sym("stroke"), ca.SX.sym("slope")
-    q = ca.SX.sym("q", mechanism.n_states)
-    h = ca.vertcat(mechanism.residual_vector(p, q, rack),
-                   stroke_of(p, mechanism.state(p, q, rack)) - stroke)
-    step = ca.Function("step", [p, q, rack, stroke], [q - ca.solve(ca.jacobian(h, q), h), h])
+    step = newton_step(mechanism)
     state = q0
     for _ in range(steps):
         state = step(p, state, rack, stroke)[0]
@@ -127,11 +124,6 @@ def _closed_form_sample(mechanism: Mechanism, quantities: tuple[str, ...],
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
     return ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
                        ["p", "start", "rack", "stroke", "slope"], ["out"], {"cse": True})
-
-
-def _as_is(fn: ca.Function) -> list[ca.Function]:
-    """The sample function compiled as it is (nothing derived from it)."""
-    return [fn]
 
 
 class Shared(NamedTuple):

@@ -102,11 +102,6 @@ class CornerState(UprightState):
     _: KW_ONLY
     theta_l: Expr          # σ·θ_L, the lower arm's turn
     theta_u: Expr
-    carried_rocker: Expr | None = None   # φ_R when the state carries it (else the closed form)
-
-    @property
-    def rocker_state(self) -> Expr | None:
-        return self.carried_rocker
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
@@ -146,7 +141,7 @@ def corner_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) -> Co
     spindle = rot @ design_spindle(p)
     return CornerState(p, b_l, b_u, k, rack_point(p, rack), wp, w, spindle,
                        w + contact_offset(spindle, tire_radius(p)), rot, theta_l=theta_l,
-                       theta_u=theta_u, carried_rocker=q[3] if rocker_state else None)
+                       theta_u=theta_u, rocker_state=q[3] if rocker_state else None)
 
 
 def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):

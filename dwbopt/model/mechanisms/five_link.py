@@ -119,11 +119,6 @@ class FiveLinkState(UprightState):
 
     _: KW_ONLY
     outer: dict[str, Expr]        # each link's outer joint, by point name
-    carried_rocker: Expr | None = None
-
-    @property
-    def rocker_state(self) -> Expr | None:
-        return self.carried_rocker
 
     @property
     def upper_front_outer(self) -> Expr:
@@ -160,11 +155,16 @@ def _pair(p: Expr, outer: dict[str, Expr], arm: str) -> tuple[Expr, Expr, Expr, 
             hardpoint(p, f"{arm}_rear_pivot"), outer[f"{arm}_rear_outer"])
 
 
+def upright_pose(p: Expr, q: Expr) -> tuple[Expr, Expr, Expr]:
+    """(W, R, W0): the wheel centre and the upright's rotation at the pose ``q[:6]`` (see the
+    module's text), and the design wheel centre they are taken about."""
+    w0 = design_wheel_centre(p)
+    return w0 + POSE_UNIT * ca.vertcat(q[1], q[2], q[0]), pose_rotation(q[3], q[4], q[5]), w0
+
+
 def five_link_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) -> FiveLinkState:
     """The upright at pose ``q`` (see the module's text) and the rack at ``rack``."""
-    w0 = design_wheel_centre(p)
-    rotation = pose_rotation(q[3], q[4], q[5])
-    w = w0 + POSE_UNIT * ca.vertcat(q[1], q[2], q[0])
+    w, rotation, w0 = upright_pose(p, q)
 
     def carried(name: str) -> Expr:
         return w + rotation @ (hardpoint(p, name) - w0)
@@ -175,7 +175,7 @@ def five_link_state(p: Expr, q: Expr, rack: Expr, rocker_state: bool = False) ->
         p, nearest_point(*_pair(p, outer, "lower")), nearest_point(*_pair(p, outer, "upper")),
         carried("tie_rod_outer"), rack_point(p, rack), carried("spindle_point"), w, spindle,
         w + contact_offset(spindle, tire_radius(p)), rotation, outer=outer,
-        carried_rocker=q[6] if rocker_state else None)
+        rocker_state=q[6] if rocker_state else None)
 
 
 def link_length(p: Expr, pivot: str, outer: str) -> Expr:

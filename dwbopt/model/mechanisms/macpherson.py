@@ -54,8 +54,8 @@ from ..kinematics import (
 from ..points import LOWER_LINKS, MACPHERSON_POINTS
 from . import Closure, Mechanism
 from .double_wishbone import TIE_ROD_LOOP, lower_arm_circle, tie_rod_length
-from .five_link import POSE_UNIT, link_length, nearest_point, pose_rotation
 from .five_link import STATES as FIVE_LINK_STATES
+from .five_link import link_length, nearest_point, pose_rotation, upright_pose
 from .screw import link_row, zero_pitch_axis
 from .state import UprightState
 
@@ -144,9 +144,7 @@ def strut_state(p: Expr, q: Expr, rack: Expr, lower_links: bool = False) -> Stru
     the five-link's pose) and rack ``rack`` (see the module's text)."""
     if lower_links:
         theta_l = 0 * q[0]      # no arm: the parts ride on the upright
-        rotation = pose_rotation(q[3], q[4], q[5])
-        origin0 = design_wheel_centre(p)
-        origin = origin0 + POSE_UNIT * ca.vertcat(q[1], q[2], q[0])
+        origin, rotation, origin0 = upright_pose(p, q)
     else:
         theta_l = side(p) * q[0]
         origin = point_on_circle(*lower_arm_circle(p), theta_l)

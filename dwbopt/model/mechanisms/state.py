@@ -8,7 +8,7 @@ separate spring, the anti-roll bar's lever — follow from there, the same for e
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 from functools import cached_property
 
 import casadi as ca
@@ -52,16 +52,13 @@ class UprightState:
     spindle: Expr
     contact_point: Expr
     rotation: Expr         # the upright's, from design
+    _: KW_ONLY
+    rocker_state: Expr | None = None   # φ_R when the state carries it (else the closed form)
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
         (``rocker``: the rocker's angle, where it may ride on it)."""
         raise NotImplementedError
-
-    @property
-    def rocker_state(self) -> Expr | None:
-        """φ_R when the state carries it (else the closed form)."""
-        return None
 
     # The five-link's link joints: for the other mechanisms, their ball joints (a double
     # wishbone is the five-link whose link pairs meet there).
