@@ -15,7 +15,7 @@ layouts are overlaid, one line style each (a solve's start and solution).
 from __future__ import annotations
 
 import io
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -49,16 +49,17 @@ ISO = np.array([[np.cos(_AZ), -np.sin(_AZ), 0.0],
 
 #: The parts' members drawn on every corner type, each with its part.
 PART_MEMBERS = (("tie_rod_inner", "tie_rod_outer", "tie rod"),
-           ("damper_body", "damper_arm", "damper and spring"),
-           ("spring_body", "spring_arm", "damper and spring"),
-           ("rod_outboard", "rod_inboard", "pushrod and rocker"),
-           # The rocker as a triangle on its axis, the bar's lever and its drop link.
-           ("rocker_axis_a", "rocker_axis_b", "pushrod and rocker"),
-           ("rocker_axis_a", "rod_inboard", "pushrod and rocker"),
-           ("rod_inboard", "damper_arm", "pushrod and rocker"),
-           ("damper_arm", "rocker_axis_a", "pushrod and rocker"),
-           ("arb_axis_a", "arb_axis_b", "anti-roll bar"), ("arb_axis_b", "arb_lever", "anti-roll bar"),
-           ("arb_lever", "droplink_end", "anti-roll bar"))
+                ("damper_body", "damper_arm", "damper and spring"),
+                ("spring_body", "spring_arm", "damper and spring"),
+                ("rod_outboard", "rod_inboard", "pushrod and rocker"),
+                # The rocker as a triangle on its axis, the bar's lever and its drop link.
+                ("rocker_axis_a", "rocker_axis_b", "pushrod and rocker"),
+                ("rocker_axis_a", "rod_inboard", "pushrod and rocker"),
+                ("rod_inboard", "damper_arm", "pushrod and rocker"),
+                ("damper_arm", "rocker_axis_a", "pushrod and rocker"),
+                ("arb_axis_a", "arb_axis_b", "anti-roll bar"),
+                ("arb_axis_b", "arb_lever", "anti-roll bar"),
+                ("arb_lever", "droplink_end", "anti-roll bar"))
 #: Each corner type's members (its arms or links and its upright), then the parts'.
 MEMBERS = {
     "double_wishbone": (("lower_front_pivot", "lower_ball_joint", "lower arm"),
@@ -111,6 +112,19 @@ class Pose:
     stroke: float
     rack: float
     members: tuple[tuple[str, str, str], ...] = MEMBERS["double_wishbone"]
+    labels: dict[str, str] = field(default_factory=lambda: dict(LABELS))
+
+
+def labels(layout: Layout) -> dict[str, str]:
+    """The point labels of ``layout``'s views: a link pair's virtual joint marked v, a
+    MacPherson's upper end of the steering axis its top mount."""
+    out = dict(LABELS)
+    for arm, tag in (("lower", "LBJ"), ("upper", "UBJ")):
+        if f"{arm}_front_outer" in layout.hardpoints:
+            out[f"{arm}_ball_joint"] = "v" + tag
+    if layout.corner_type == "macpherson":
+        out["upper_ball_joint"] = "top"
+    return out
 
 
 def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = "") -> Pose:
@@ -148,7 +162,8 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
                   np.tan(np.radians(a["caster"][0])), 1.0])
     top = foot + k * (points["upper_ball_joint"][2] - ground)
     return Pose(label or layout.name, points, wheel, np.stack([top, foot], axis=1), ground,
-                stroke, rack, MEMBERS[layout.corner_type + ("_links" if layout.lower_links else "")])
+                stroke, rack, MEMBERS[layout.corner_type + ("_links" if layout.lower_links else "")],
+                labels(layout))
 
 
 def _project(view: str, xyz: np.ndarray) -> np.ndarray:
@@ -221,14 +236,7 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
         ax.plot(j2[0], j2[1], linestyle="none", marker="o", markersize=2.5, color=colour,
                 label=p.label)
         if n == 0:
-            for name, tag in LABELS.items():
-                if name.endswith("ball_joint") and (
-                        p.members is MEMBERS["five_link"]
-                        or (p.members is MEMBERS["macpherson_links"] and name.startswith("lower"))):
-                    tag = "v" + tag           # a link pair's virtual joint
-                if p.members in (MEMBERS["macpherson"], MEMBERS["macpherson_links"]) \
-                        and name == "upper_ball_joint":
-                    tag = "top"               # a strut's top mount
+            for name, tag in p.labels.items():
                 if name in pts:
                     x, y = _project(view, pts[name])
                     ax.annotate(tag, (x, y), xytext=(3, 3), textcoords="offset points",
