@@ -16,7 +16,7 @@ if sys.argv and Path(sys.argv[0]).name == "dwbopt":
 
 
 #: The commands that draw figures unless given ``--no-plots``.
-PLOTTING = ("analyze", "solve", "compare", "study", "explore", "pareto", "tolerance")
+PLOTTING = ("analyze", "solve", "compare", "study", "explore", "pareto", "tolerance", "loads")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -141,6 +141,42 @@ def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
     return 0
 
 
+def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[float],
+              out: str | None, force: bool = False, plots: bool = True) -> int:
+    from ..analysis.analyze import design_values
+    from ..analysis.loads import carriers, loads
+    from ..io.layout_file import read_layout
+    from ..io.load_cases_file import read_load_cases
+    from ..report.loads import write_loads
+
+    layout = read_layout(path)
+    try:
+        carriers(layout)
+    except ValueError as exc:
+        raise InputError(str(path), "corner.hardpoints", str(exc)) from None
+    cases = read_load_cases(cases_path, layout, track=design_values(layout)["track"])
+    grid = _grid(strokes, None, racks)
+    if grid.size * len(cases) > MAX_STATES:
+        raise InputError("command line", "--stroke/--rack", f"{grid.size} states × {len(cases)} "
+                         f"cases is more than {MAX_STATES}")
+    with OutputFolder(_folder(out, f"{layout.name}-loads"), "loads", (path, cases_path),
+                      force) as output:
+        result = loads(layout, grid, cases)
+        with output.writing() as tmp:
+            write_loads(result, tmp, plots)
+    for f in result.analysis.failures:
+        print(f"  cannot assemble: {f.describe()}", file=sys.stderr)
+    worst = max(((abs(float(result.values[c.name][result.row(m, "axial_force")].max(initial=0))),
+                  abs(float(result.values[c.name][result.row(m, "axial_force")].min(initial=0))),
+                  m) for c in result.cases for m in result.members), default=None,
+                key=lambda t: max(t[0], t[1]))
+    if worst:
+        print(f"  largest member force: {worst[2]} {max(worst[0], worst[1]):.0f} N")
+    print(f"wrote {output.given}/ ({len(cases)} cases × {result.analysis.q.shape[1]} states × "
+          f"{len(result.members)} members)")
+    return 1 if result.analysis.failures else 0
+
+
 def _report_failure(source: object, solution) -> None:
     """One line on stderr: why a solve is not a result, and what binds."""
     named = [f"{b.label} ({b.detail})" for b in solution.binding]

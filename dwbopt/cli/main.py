@@ -48,6 +48,12 @@ def _solve(args: argparse.Namespace) -> int:
                               not args.no_plots, args.construction)
 
 
+def _loads(args: argparse.Namespace) -> int:
+    return commands.run_loads(Path(args.file), Path(args.cases), parse_range(args.stroke, "--stroke"),
+                              parse_range(args.rack, "--rack"), args.out, args.force,
+                              not args.no_plots)
+
+
 def _compare(args: argparse.Namespace) -> int:
     strokes = parse_range(args.stroke, "--stroke") if args.stroke is not None else None
     racks = parse_range(args.rack, "--rack") if args.rack is not None else None
@@ -296,6 +302,15 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--quantities", default=None, help="a comma list (default: all)")
     se.set_defaults(func=_sensitivity)
 
+    lo = sub.add_parser("loads", help="the force in every member and pickup under load cases, "
+                        "over the stroke and rack")
+    lo.add_argument("file", help="layout (or solution) YAML file")
+    lo.add_argument("--cases", required=True, help="load-case YAML file (forces on the wheel, or "
+                    "the car's accelerations with a vehicle block)")
+    lo.add_argument("--stroke", default="-50:50:10", help="wheel strokes in mm (default -50:50:10)")
+    lo.add_argument("--rack", default="0", help="rack strokes in mm (default 0)")
+    lo.set_defaults(func=_loads)
+
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")
     b.add_argument("--quick", action="store_true", help="smaller sizes, under a minute")
     b.add_argument("--states", type=int, default=None, help="forward-analysis states (default 10000)")
@@ -308,12 +323,13 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--no-compile", action="store_true",
                        help="keep the NLP's point functions in CasADi's virtual machine (no C "
                        "compiler, no compile cache)")
-    for p in (a, s, c, st, ex, pa, to):   # dwbopt.cli.PLOTTING: a renderer starts for these
+    for p in (a, s, c, st, ex, pa, to, lo):   # dwbopt.cli.PLOTTING: a renderer starts for these
         p.add_argument("--no-plots", action="store_true", help="write no PNG figures")
     for p, default in ((a, "results/<name>/"), (s, "results/<name>/"), (c, "results/comparison/"),
                        (st, "results/<name>/"), (se, "results/<name>-sensitivity/"),
                        (ex, "results/<name>-explore/"), (pa, "results/<name>/"),
                        (to, "results/<name>-tolerance/"), (vw, "results/<name>-view/"),
+                       (lo, "results/<name>-loads/"),
                        (b, "results/bench/")):
         p.add_argument("--out", default=None, help=f"output folder (default {default})")
         p.add_argument("--force", action="store_true", help=FORCE_HELP)

@@ -166,7 +166,7 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
                 labels(layout))
 
 
-def _project(view: str, xyz: np.ndarray) -> np.ndarray:
+def project(view: str, xyz: np.ndarray) -> np.ndarray:
     if view == "iso":
         return ISO @ xyz
     i, j = VIEWS[view]
@@ -201,12 +201,12 @@ def _construction(ax, view: str, p: Pose, colour: str) -> None:
         normal = np.zeros(3)
         normal[i], normal[j] = axis[j], -axis[i]
         lines.append((pts["strut_top"], pts["strut_top"] + normal))
-    (a1, a2), (b1, b2) = [(_project(view, u), _project(view, v)) for u, v in lines]
+    (a1, a2), (b1, b2) = [(project(view, u), project(view, v)) for u, v in lines]
     ic = np.cross(_line_2d(a1, a2), _line_2d(b1, b2))
     if abs(ic[2]) < 1e-12:
         return                                      # parallel: the centre is at infinity
     ic = ic[:2] / ic[2]
-    for start in (a1, b1, _project(view, pts["contact_point"])):
+    for start in (a1, b1, project(view, pts["contact_point"])):
         ax.plot([start[0], ic[0]], [start[1], ic[1]], color=colour, linewidth=0.6, linestyle=":")
     ax.plot([ic[0]], [ic[1]], marker="+", color=colour, markersize=8)
 
@@ -221,24 +221,24 @@ def draw_view(ax, view: str, poses: list[Pose], construction: bool = True) -> No
         pts = p.points
         for a, b, part in p.members:
             if a in pts and b in pts:
-                seg = _project(view, np.stack([pts[a], pts[b]], axis=1))
+                seg = project(view, np.stack([pts[a], pts[b]], axis=1))
                 ax.plot(seg[0], seg[1], color=PART_COLOURS[part], linestyle=style,
                         linewidth=1.8 if "pivot" in a else 1.3, solid_capstyle="round")
-        wheel = _project(view, p.wheel)
+        wheel = project(view, p.wheel)
         for k in range(4):          # the sidewalls, then the rim's flanges
             ring = wheel[:, 73 * k:73 * (k + 1)]
             ax.plot(ring[0], ring[1], color=PART_COLOURS["wheel"], linestyle=style,
                     linewidth=0.9 if k < 2 else 0.6, alpha=0.8)
-        kp = _project(view, p.kingpin)
+        kp = project(view, p.kingpin)
         ax.plot(kp[0], kp[1], color=PART_COLOURS["upright"], linewidth=0.7, linestyle="--")
         joints = np.stack([v for k, v in pts.items() if k != "contact_point"], axis=1)
-        j2 = _project(view, joints)
+        j2 = project(view, joints)
         ax.plot(j2[0], j2[1], linestyle="none", marker="o", markersize=2.5, color=colour,
                 label=p.label)
         if n == 0:
             for name, tag in p.labels.items():
                 if name in pts:
-                    x, y = _project(view, pts[name])
+                    x, y = project(view, pts[name])
                     ax.annotate(tag, (x, y), xytext=(3, 3), textcoords="offset points",
                                 fontsize=6, color="#222222")
         extent.append(np.hstack([j2, wheel]))

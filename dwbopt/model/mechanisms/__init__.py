@@ -13,7 +13,9 @@ knows either by position:
   with each loop's reach (a magnitude above 1: that loop cannot close);
 * the hooks the characteristics need where geometry differs between mechanisms: the moving
   points of a state (:class:`CornerState`), the steering axis, and the front- and side-view
-  lines of the instant centres.
+  lines of the instant centres;
+* its **load path** (:meth:`Mechanism.load_path`): the members and joints that carry a load
+  on the wheel to the body (:mod:`dwbopt.model.statics`).
 
 Everything the NLP, the analysis and the reports know of a mechanism they read from these
 names (:attr:`Mechanism.state_names`, :attr:`Mechanism.closure_names`, :meth:`Mechanism.rows`).
@@ -29,6 +31,7 @@ import casadi as ca
 from ..points import BODIES, Point  # noqa: F401  (the interface's names, declared casadi-free)
 
 if TYPE_CHECKING:
+    from ..statics import Carriers, Connection
     from .state import UprightState as CornerState
 
 Expr = ca.SX | ca.MX
@@ -124,6 +127,11 @@ class Mechanism:
     def side_view_lines(self, state: CornerState) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
         """(a point, a direction) of the lower and upper lines whose side-view crossing is the
         side-view instant centre (ch. 3.5.5)."""
+        raise NotImplementedError
+
+    def load_path(self, state: CornerState, carriers: Carriers) -> tuple[Connection, ...]:
+        """The members, joints and bodies that carry a load on the wheel to the body at
+        ``state``, its parts riding where ``carriers`` says (:mod:`dwbopt.model.statics`)."""
         raise NotImplementedError
 
 

@@ -54,6 +54,7 @@ from ..kinematics import (
     tire_radius,
 )
 from ..points import DOUBLE_WISHBONE_POINTS
+from ..statics import Carriers, Connection, parts, tie_rod, wishbone
 from . import Closure, Mechanism
 from .state import ROD_LOOP, UprightState
 
@@ -228,6 +229,13 @@ class DoubleWishbone(Mechanism):
     def steering_axis(self, state: CornerState) -> tuple[Expr, Expr]:
         """The kingpin: through B_U, along B_U − B_L."""
         return state.upper_ball_joint, state.upper_ball_joint - state.lower_ball_joint
+
+    def load_path(self, state: CornerState, carriers: Carriers) -> tuple[Connection, ...]:
+        """Each A-arm (two two-force legs, or a body when a part rides on it), the tie rod and
+        the actuation's members."""
+        return (wishbone(state, "lower", state.lower_ball_joint, carriers.loaded_arms)
+                + wishbone(state, "upper", state.upper_ball_joint, carriers.loaded_arms)
+                + (tie_rod(state),) + parts(state, carriers))
 
     def front_view_lines(self, state: CornerState) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
         """Each ball joint and its foot on its arm's axis (the arm's plane seen end on)."""

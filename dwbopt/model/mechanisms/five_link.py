@@ -62,6 +62,7 @@ from ..kinematics import (
     tire_radius,
 )
 from ..points import FIVE_LINK_LINKS, FIVE_LINK_POINTS
+from ..statics import BODY, Carriers, Connection, Link, parts, tie_rod
 from . import Closure, Mechanism
 from .screw import link_row, zero_pitch_axis
 from .state import ROD_LOOP, UprightState
@@ -226,6 +227,12 @@ class FiveLink(Mechanism):
 
     def steering_axis(self, state: FiveLinkState) -> tuple[Expr, Expr]:
         return steering_screw(state)
+
+    def load_path(self, state: FiveLinkState, carriers: Carriers) -> tuple[Connection, ...]:
+        """The four links, the tie rod and the actuation's members, every one two-force."""
+        return tuple(Link(_link_name(outer), state.outer[outer], "upright",
+                          hardpoint(state.p, pivot), BODY, (outer, pivot), pivot)
+                     for pivot, outer in FIVE_LINK_LINKS) + (tie_rod(state),) + parts(state, carriers)
 
     def _virtual_arm(self, state: FiveLinkState, arm: str) -> tuple[Expr, Expr, Expr]:
         """(virtual joint, front pivot, pivot line direction)."""

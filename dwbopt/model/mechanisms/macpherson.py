@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from dataclasses import KW_ONLY, dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import casadi as ca
 
@@ -52,6 +53,7 @@ from ..kinematics import (
     tire_radius,
 )
 from ..points import LOWER_LINKS, MACPHERSON_POINTS
+from ..statics import BODY, Carriers, Connection, Joint, Link, parts, tie_rod, wishbone
 from . import Closure, Mechanism
 from .double_wishbone import TIE_ROD_LOOP, lower_arm_circle, tie_rod_length
 from .five_link import STATES as FIVE_LINK_STATES
@@ -94,6 +96,8 @@ class StrutState(UprightState):
     origin: Expr           # where the upright's reference point is (B_L, or W on two links)
     design_origin: Expr    # and where it was at design
     links: dict[str, Expr] | None = None   # two lower links' outer joints, by point name
+    damper_body_name: ClassVar[str] = "strut_top"
+    damper_arm_name: ClassVar[str] = "strut_lower"
 
     @property
     def strut_lower(self) -> Expr:
@@ -234,6 +238,24 @@ class MacPherson(Mechanism):
         u_t = state.tie_rod_outer - state.tie_rod_inner
         rows.append(link_row(w, state.tie_rod_outer, u_t))
         return zero_pitch_axis(rows, 4, ca.dot(u_t, setting(p, "rack_axis")), w)
+
+    def load_path(self, state: StrutState, carriers: Carriers) -> tuple[Connection, ...]:
+        """The lower arm (two legs, a body when a part rides on it, or two links), the tie rod,
+        the top mount (a ball joint the strut slides through: it carries nothing along the
+        strut's axis) and the spring (the strut's coil-over, from the top mount to
+        ``strut_lower``, or a separate spring)."""
+        p = state.p
+        if self.lower_links:
+            lower: tuple[Connection, ...] = tuple(
+                Link(outer.replace("_outer", "_link"), state.links[outer], "upright",
+                     hardpoint(p, outer.replace("_outer", "_pivot")), BODY,
+                     (outer, outer.replace("_outer", "_pivot")), outer.replace("_outer", "_pivot"))
+                for outer in LOWER_LINKS)
+        else:
+            lower = wishbone(state, "lower", state.lower_ball_joint, carriers.loaded_arms)
+        top = Joint("strut_top", state.upper_ball_joint, BODY, "upright",
+                    slide=state.rotation @ strut_normals(p)[0])
+        return lower + (tie_rod(state), top) + parts(state, carriers)
 
     def _lower_foot(self, state: StrutState) -> Expr:
         """The lower joint's foot on the lower pivots' line (the A-arm's circle centre)."""

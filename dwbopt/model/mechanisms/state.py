@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import KW_ONLY, dataclass
 from functools import cached_property
+from typing import ClassVar
 
 import casadi as ca
 
@@ -54,6 +55,9 @@ class UprightState:
     rotation: Expr         # the upright's, from design
     _: KW_ONLY
     rocker_state: Expr | None = None   # φ_R when the state carries it (else the closed form)
+    #: The name of the damper's body mount (a MacPherson's is its strut's top mount).
+    damper_body_name: ClassVar[str] = "damper_body"
+    damper_arm_name: ClassVar[str] = "damper_arm"
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name

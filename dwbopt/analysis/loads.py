@@ -1,0 +1,137 @@
+"""Loads: the force in every member and pickup of a layout, for each load case at every state
+of a stroke × rack grid.
+
+The statics (:mod:`dwbopt.model.statics`) at a state are one linear solve over the mechanism's
+load path; it is written once as a CasADi function of (p, q, rack, the case's forces) and mapped
+over the grid's states.  Beside the members' and joints' forces:
+
+* the **rack force**: the tie rod's pull on the rack along the rack's axis (N; positive pulls
+  the rack towards +rack stroke), what the pinion holds;
+* the **jacking force**: the vertical load on the wheel that the links, not the spring, pass to
+  the body: the wheel's total vertical force less the load the spring supports,
+  ``F_z − (F·dR/ds + F_W·dW/ds + M·ω_s)/(dZ_R/ds)`` (N, positive lifts the body), R the contact
+  point, W the wheel centre and ω_s the upright's turn per unit stroke (rack held).  Under a
+  vertical force at the contact patch alone it is zero; under a lateral force F_x it is the
+  classical −F_x·dX_R/dZ_R (the tangent of the line from the contact patch to the front-view
+  instant centre).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..model import kinematics as km
+from ..model.layout import Layout
+from ..model.mechanisms import Mechanism
+from ..model.statics import Carriers, solve
+from ..problem.grid import Grid
+from ..problem.load_cases import LoadCase
+from .analyze import Analysis, analyze_points
+from .newton import held_rows
+
+N, NMM = "N", "N·mm"
+
+
+def carriers(layout: Layout) -> Carriers:
+    """Where ``layout``'s parts ride, for its load path; a layout without a damper (or spring)
+    has nothing that holds the wheel's stroke, and no loads."""
+    if not layout.has("damper"):
+        raise ValueError("the layout has no damper (damper_body, damper_arm): nothing holds the "
+                         "wheel's stroke, so its member loads are not determined")
+    act = layout.actuation
+    member = "upright" if layout.corner_type == "macpherson" else act.damper_member
+    return Carriers(member, layout.has("spring"), act.type if act.rocker else "",
+                    act.rod_on if act.rocker else "")
+
+
+def _rotation_rate(rotation: ca.SX, q: ca.SX, dq: ca.SX) -> ca.SX:
+    """ω with [ω]× = (dR/dq·dq) Rᵀ."""
+    rate = ca.reshape(ca.jacobian(ca.vec(rotation), q) @ dq, 3, 3)
+    w = rate @ rotation.T
+    return ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
+
+
+@lru_cache(maxsize=8)
+def load_function(mechanism: Mechanism, carried: Carriers
+                  ) -> tuple[tuple[tuple[str, str, str], ...], dict[str, tuple[str, str]],
+                             ca.Function]:
+    """((member, quantity, unit) of each row, each two-force member's ends' point names,
+    (p, q, x_rs, F_R, F_W, M) → the rows)."""
+    p, q, rack = mechanism.symbols()
+    force, centre_force, moment = (ca.SX.sym(n, 3) for n in ("force", "centre_force", "moment"))
+    st = mechanism.state(p, q, rack)
+    statics = solve(mechanism.load_path(st, carried), st.contact_point, st.wheel_centre, force,
+                    centre_force, moment)
+    rows: dict[tuple[str, str, str], ca.SX] = {}
+    for name, t in statics.axial.items():
+        rows[(name, "axial_force", N)] = t
+    for group, unit, what in ((statics.joints, N, "force"), (statics.pickups, N, "force"),
+                              (statics.pickup_moments, NMM, "moment")):
+        for name, v in group.items():
+            for k, axis in enumerate("xyz"):
+                rows[(name, f"{what}_{axis}", unit)] = v[k]
+            rows[(name, what, unit)] = ca.norm_2(v)
+    rows[("rack", "rack_force", N)] = ca.dot(statics.pickups["tie_rod_inner"],
+                                             ca.jacobian(km.rack_point(p, rack), rack))
+    # The jacking force from the motion of the stroke (rack held): see the module's text.
+    h = held_rows(mechanism, p, q, rack, ca.SX.sym("stroke"))
+    n = mechanism.n_states
+    dq = ca.solve(ca.jacobian(h, q), ca.DM.eye(n)[:, n - 1])
+    d_contact = ca.jacobian(st.contact_point, q) @ dq
+    d_centre = ca.jacobian(st.wheel_centre, q) @ dq
+    omega = _rotation_rate(st.rotation, q, dq)
+    supported = (ca.dot(force, d_contact) + ca.dot(centre_force, d_centre)
+                 + ca.dot(moment, omega)) / d_contact[2]
+    rows[("body", "jacking_force", N)] = force[2] + centre_force[2] - supported
+    names = tuple(rows)
+    return names, statics.ends, ca.Function("loads", [p, q, rack, force, centre_force, moment],
+                              [ca.vertcat(*rows.values())],
+                              ["p", "q", "rack", "force", "centre_force", "moment"], ["loads"],
+                              {"cse": True})
+
+
+@dataclass
+class Loads:
+    """Every case's loads at the assembled states of ``analysis``: ``values[case]`` an array of
+    (rows × states), rows named by ``names`` (member, quantity, unit)."""
+
+    layout: Layout
+    analysis: Analysis
+    cases: tuple[LoadCase, ...]
+    names: tuple[tuple[str, str, str], ...]
+    ends: dict[str, tuple[str, str]]
+    values: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def members(self) -> tuple[str, ...]:
+        """The two-force members, in load-path order."""
+        return tuple(m for m, q, _ in self.names if q == "axial_force")
+
+    def row(self, member: str, quantity: str) -> int:
+        return next(i for i, (m, q, _) in enumerate(self.names) if (m, q) == (member, quantity))
+
+
+def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...]) -> Loads:
+    """Every member's and pickup's load for each case at each state of ``grid`` that
+    assembles (the failures are the analysis')."""
+    n = grid.block_size
+    along = "arm_angles_deg" if grid.by == "lower_arm_angle" else "strokes"
+    analysis = analyze_points(layout, grid.point_racks[:n], quantities=("wheel_stroke",),
+                              **{along: grid.point_strokes[:n]})
+    names, ends, f = load_function(layout.mechanism, carriers(layout))
+    m = analysis.q.shape[1]
+    out = Loads(layout, analysis, tuple(cases), names, ends)
+    if m == 0:
+        out.values = {c.name: np.zeros((len(names), 0)) for c in cases}
+        return out
+    mapped = f.map(m)
+    params = layout.params()
+    for case in cases:
+        force, centre, moment = (v[:, None] for v in case.vectors())
+        out.values[case.name] = np.asarray(mapped(params, analysis.q, analysis.rack[None, :],
+                                                  force, centre, moment))
+    return out

@@ -1,0 +1,283 @@
+"""The statics of a corner at one state: the force in every member and joint under a load on
+the wheel, as CasADi expressions (one linear solve).
+
+A mechanism lays out its **load path** (:meth:`dwbopt.model.mechanisms.Mechanism.load_path`):
+the bodies that carry load (the upright always; an arm only when a part rides on it; the
+rocker) and the connections between them and the body (the chassis, ``"body"``; the rack
+counts as the body too: its housing and the pinion hold it):
+
+* :class:`Link`, a two-force member (a wishbone leg, a link, the tie rod, the pushrod, the
+  spring): one unknown, its axial force T, tension positive.  It pulls each end towards the
+  other: T·(b − a)/|b − a| on the body at ``a``.
+* :class:`Joint`, a ball joint: three unknowns, the force its ``outer`` body exerts on its
+  ``inner`` one.  ``slide``: the joint slides freely along that axis (a strut through its top
+  mount), so its force has no component along it.
+* :class:`Pivot`, a body's bearing on the body about an axis (the rocker's): a force and a
+  moment with no component along the axis.
+* :class:`SplitEqually`: the convention that fixes an arm's pivot forces, which statics leaves
+  open in one respect: an arm on two ball-jointed pivots may be squeezed between them along
+  their axis without any other force changing.  The two pivots take equal shares of the force
+  along that axis, which is the smallest pair of pivot forces (the least-squares solution).
+
+Each body's force and moment balance (moments about its first joint, in units of
+:data:`LENGTH_UNIT` so that every row is of the order of a force), with the load acting on the
+upright and the rows of the joints and conventions, make a square linear system
+:func:`solve` returns the solution of, by name.  The load is ``force`` at ``contact`` and
+``centre_force`` at the wheel centre, plus the couple ``moment`` (N, N·mm; what the road and the
+drive line exert on the wheel, all carried by the upright).
+
+Which part is the spring: a separate spring when the corner has one (a damper carries no force
+at rest); otherwise the damper unit (a coil-over, a MacPherson strut).  The anti-roll bar is not
+in the load path: on the states of one corner (both wheels at the same stroke, the bar turned
+without twisting) its drop link carries no force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from .kinematics import hardpoint
+
+Expr = ca.SX | ca.MX
+
+#: The chassis (and the rack, held in its housing).
+BODY = "body"
+#: Moments enter the balance in N·(this many mm), so that their rows are of a force's order.
+LENGTH_UNIT = 100.0
+
+
+@dataclass(frozen=True)
+class Link:
+    """A two-force member from ``a`` on ``a_body`` to ``b`` on ``b_body`` (``ends``: their
+    points' names); ``pickup``: the name of its end's point on the body (when one end is on
+    the body), ``joint``: the name of the joint its other end shares with other links (a
+    wishbone leg's ball joint), if any."""
+
+    name: str
+    a: Expr
+    a_body: str
+    b: Expr
+    b_body: str
+    ends: tuple[str, str]
+    pickup: str = ""
+    joint: str = ""
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A ball joint at ``at`` between ``inner`` and ``outer``; its force is the one ``outer``
+    exerts on ``inner``.  ``slide``: an axis along which the joint carries nothing."""
+
+    name: str
+    at: Expr
+    inner: str
+    outer: str
+    slide: Expr | None = None
+
+
+@dataclass(frozen=True)
+class Pivot:
+    """``body`` turning about ``axis`` through ``at`` on the body: a force and a moment (about
+    ``at``) with none along the axis."""
+
+    name: str
+    at: Expr
+    axis: Expr
+    body: str
+
+
+@dataclass(frozen=True)
+class SplitEqually:
+    """Joints ``first`` and ``second`` (named) take equal shares of the force along ``axis``."""
+
+    first: str
+    second: str
+    axis: Expr
+
+
+Connection = Link | Joint | Pivot | SplitEqually
+
+
+@dataclass
+class Statics:
+    """The solution at one state, as expressions: each link's axial force (N, tension
+    positive), each joint's force (N, the outer body's on the inner one), and each pickup's
+    force and moment on the body (N, N·mm about the pickup)."""
+
+    axial: dict[str, Expr] = field(default_factory=dict)
+    ends: dict[str, tuple[str, str]] = field(default_factory=dict)
+    joints: dict[str, Expr] = field(default_factory=dict)
+    pickups: dict[str, Expr] = field(default_factory=dict)
+    pickup_moments: dict[str, Expr] = field(default_factory=dict)
+    pickup_points: dict[str, Expr] = field(default_factory=dict)
+
+
+def _unit(v: Expr) -> Expr:
+    return v / ca.norm_2(v)
+
+
+def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force: Expr,
+          centre_force: Expr, moment: Expr) -> Statics:
+    """Every member's and joint's force of the load path ``path`` under the load (see the
+    module's text)."""
+    bodies: list[str] = []
+    for c in path:
+        for b in ((c.a_body, c.b_body) if isinstance(c, Link) else (c.inner, c.outer)
+                  if isinstance(c, Joint) else (c.body,) if isinstance(c, Pivot) else ()):
+            if b != BODY and b not in bodies:
+                bodies.append(b)
+    if "upright" not in bodies:
+        raise ValueError("a load path needs the upright")
+    n_unknowns = sum(1 if isinstance(c, Link) else 3 if isinstance(c, Joint) else 6
+                     if isinstance(c, Pivot) else 0 for c in path)
+    x = ca.SX.sym("x", n_unknowns)
+    # Each body's applied forces as (point, force) and couples, in terms of x.
+    loads: dict[str, list[tuple[Expr, Expr]]] = {b: [] for b in bodies}
+    couples: dict[str, list[Expr]] = {b: [] for b in bodies}
+    extra_rows: list[Expr] = []
+    out = Statics()
+    joint_force: dict[str, Expr] = {}
+    shared: dict[str, Expr] = {}
+    k = 0
+
+    def push(body: str, point: Expr, f: Expr) -> None:
+        if body != BODY:
+            loads[body].append((point, f))
+
+    def pickup(name: str, at: Expr, f: Expr, m: Expr | None = None) -> None:
+        out.pickup_points[name] = at
+        out.pickups[name] = out.pickups.get(name, 0) + f
+        if m is not None:
+            out.pickup_moments[name] = out.pickup_moments.get(name, 0) + m
+
+    for c in path:
+        if isinstance(c, Link):
+            t = x[k]
+            k += 1
+            u = _unit(c.b - c.a)
+            push(c.a_body, c.a, t * u)
+            push(c.b_body, c.b, -t * u)
+            out.axial[c.name] = t
+            out.ends[c.name] = c.ends
+            if c.pickup:
+                pickup(c.pickup, c.a if c.a_body == BODY else c.b, t * u if c.a_body == BODY else -t * u)
+            if c.joint:   # the force the outer end's body exerts on the link, summed per joint
+                shared[c.joint] = shared.get(c.joint, 0) + (
+                    -t * u if c.a_body != BODY else t * u)
+        elif isinstance(c, Joint):
+            f = x[k:k + 3]
+            k += 3
+            push(c.inner, c.at, f)
+            push(c.outer, c.at, -f)
+            joint_force[c.name] = f
+            if c.slide is not None:
+                extra_rows.append(ca.dot(f, _unit(c.slide)))
+            if BODY in (c.inner, c.outer):
+                pickup(c.name, c.at, f if c.inner == BODY else -f)
+            else:
+                out.joints[c.name] = f
+        elif isinstance(c, Pivot):
+            f, m = x[k:k + 3], LENGTH_UNIT * x[k + 3:k + 6]
+            k += 6
+            # The body's bearing acts on the rocker with -f, -m (f, m act on the body).
+            push(c.body, c.at, -f)
+            couples[c.body].append(-m)
+            extra_rows.append(ca.dot(x[k - 3:k], _unit(c.axis)))
+            pickup(c.name, c.at, f, m)
+    for c in path:
+        if isinstance(c, SplitEqually):
+            a = _unit(c.axis)
+            extra_rows.append(ca.dot(joint_force[c.first] - joint_force[c.second], a))
+
+    rows = []
+    for b in bodies:
+        applied_f = 0
+        applied_m = 0
+        ref = loads[b][0][0] if loads[b] else wheel_centre
+        if b == "upright":
+            ref = wheel_centre
+            applied_f = force + centre_force
+            applied_m = ca.cross(contact - ref, force) + moment
+        total_f = sum((f for _, f in loads[b]), ca.SX.zeros(3)) + applied_f
+        total_m = (sum((ca.cross(pt - ref, f) for pt, f in loads[b]), ca.SX.zeros(3))
+                   + sum(couples[b], ca.SX.zeros(3)) + applied_m)
+        rows += [total_f, total_m / LENGTH_UNIT]
+    rows += extra_rows
+    residual = ca.vertcat(*rows)
+    if residual.numel() != n_unknowns:
+        raise ValueError(f"the load path is not statically determinate: {residual.numel()} "
+                         f"balance rows for {n_unknowns} unknowns")
+    # The balance is linear in x: residual = A x + r0.
+    a_matrix = ca.jacobian(residual, x)
+    r0 = ca.substitute(residual, x, ca.SX.zeros(n_unknowns))
+    solution = ca.solve(a_matrix, -r0)
+
+    def value(e: Expr) -> Expr:
+        return ca.substitute(e, x, solution)
+
+    out.axial = {n: value(v) for n, v in out.axial.items()}
+    out.joints = {n: value(v) for n, v in out.joints.items()}
+    out.joints.update({n: value(v) for n, v in shared.items()})
+    out.pickups = {n: value(v) for n, v in out.pickups.items()}
+    out.pickup_moments = {n: value(v) for n, v in out.pickup_moments.items()}
+    return out
+
+
+@dataclass(frozen=True)
+class Carriers:
+    """Which members the parts ride on (plain data, from the layout's actuation): the spring's
+    (a separate spring's when ``separate_spring``, else the damper unit's) and, with a rocker,
+    the rod's; ``rod``: the rod's name (``pushrod`` or ``pullrod``), '' for none."""
+
+    spring_member: str
+    separate_spring: bool = False
+    rod: str = ""
+    rod_member: str = ""
+
+    @property
+    def loaded_arms(self) -> frozenset[str]:
+        """The arms a part rides on: bodies of the load path, not pairs of two-force legs."""
+        members = {self.spring_member} | ({self.rod_member} if self.rod else set())
+        return frozenset(m for m in members if m.endswith("_arm"))
+
+
+def tie_rod(state) -> Link:
+    """The tie rod (a rear corner's toe link), from the upright to the rack."""
+    return Link("tie_rod", state.tie_rod_outer, "upright", state.tie_rod_inner, BODY,
+                ("tie_rod_outer", "tie_rod_inner"), "tie_rod_inner")
+
+
+def wishbone(state, arm: str, ball_joint: Expr, loaded: frozenset[str]) -> tuple[Connection, ...]:
+    """An A-arm (``arm``: ``lower`` or ``upper``) from its two body pivots to ``ball_joint`` on
+    the upright: two two-force legs, or, when a part rides on it, a body on two pivots (their
+    shares along the pivot axis split equally)."""
+    front, rear = f"{arm}_front_pivot", f"{arm}_rear_pivot"
+    pf, pr = hardpoint(state.p, front), hardpoint(state.p, rear)
+    joint = f"{arm}_ball_joint"
+    body = f"{arm}_arm"
+    if body in loaded:
+        return (Joint(joint, ball_joint, body, "upright"), Joint(front, pf, BODY, body),
+                Joint(rear, pr, BODY, body), SplitEqually(front, rear, pr - pf))
+    return (Link(f"{arm}_front_leg", ball_joint, "upright", pf, BODY, (joint, front), front, joint),
+            Link(f"{arm}_rear_leg", ball_joint, "upright", pr, BODY, (joint, rear), rear, joint))
+
+
+def parts(state, carriers: Carriers) -> tuple[Connection, ...]:
+    """The actuation's members: the spring (see the module's text) and, with a rocker, the rod
+    and the rocker's pivot (at ``rocker_axis_a``, about the rocker's axis)."""
+    p = state.p
+    out: tuple[Connection, ...] = ()
+    if carriers.rod:
+        a, b = hardpoint(p, "rocker_axis_a"), hardpoint(p, "rocker_axis_b")
+        out += (Link(carriers.rod, state.rod_outboard, carriers.rod_member, state.rod_inboard,
+                     "rocker", ("rod_outboard", "rod_inboard")),
+                Pivot("rocker_pivot", a, b - a, "rocker"))
+    if carriers.separate_spring:
+        return out + (Link("spring", state.spring_arm, carriers.spring_member,
+                           hardpoint(p, "spring_body"), BODY, ("spring_arm", "spring_body"),
+                           "spring_body"),)
+    return out + (Link("spring", state.damper_arm, carriers.spring_member, state.damper_body,
+                       BODY, (state.damper_arm_name, state.damper_body_name),
+                       state.damper_body_name),)

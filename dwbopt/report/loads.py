@@ -1,0 +1,199 @@
+"""What ``dwbopt loads`` writes: ``loads.csv`` (every load of every case at every state, long
+form), ``report.md``/``report.html`` (the cases, the peaks of each member and joint and where
+they occur, the conventions) and ``loads_view.png`` (the linkage with its members coloured by
+their force, for each case at the state nearest design)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.loads import Loads
+from . import render
+from .document import Column, Document, Figure, Paragraph, Table, render_markdown
+from .html import write_html
+
+#: Where each load-path body that is not two-force legs is explained.
+BODY_NOTES = {
+    "lower_arm": "The lower arm carries a part (the spring or the rod rides on it), so it is a "
+                 "body on its two pivots, not two two-force legs: its pivot forces are reported, "
+                 "and its legs' forces are not (they also bend). Statics leaves open how the two "
+                 "pivots share the force along their common axis; they take equal shares (the "
+                 "smallest pivot forces).",
+    "upper_arm": "The upper arm carries a part, so it is a body on its two pivots (see the lower "
+                 "arm's note): its pivot forces are reported, the pivots' shares along their axis "
+                 "equal.",
+}
+
+
+def _states(r: Loads) -> tuple[np.ndarray, np.ndarray]:
+    return r.analysis.values["wheel_stroke"], r.analysis.rack
+
+
+def write_csv(r: Loads, path: Path) -> None:
+    strokes, racks = _states(r)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "wheel_stroke_mm", "rack_stroke_mm", "member", "quantity", "value",
+                    "unit"])
+        for case in r.cases:
+            v = r.values[case.name]
+            for k in range(v.shape[1]):
+                s, x = f"{round(strokes[k], 9) + 0.0:g}", f"{racks[k]:g}"
+                for i, (member, quantity, unit) in enumerate(r.names):
+                    w.writerow([case.name, s, x, member, quantity, f"{v[i, k]:.6f}", unit])
+
+
+def _where(r: Loads, case: str, k: int) -> str:
+    strokes, racks = _states(r)
+    return f"{case}, stroke {round(strokes[k], 6) + 0.0:g} mm, rack {racks[k]:g} mm"
+
+
+def _extreme(r: Loads, row: int, largest: bool) -> tuple[float, str]:
+    """The largest (or smallest) value of one row over every case and state, and where."""
+    best, where = None, ""
+    for case in r.cases:
+        v = r.values[case.name][row]
+        if not v.size:
+            continue
+        k = int(np.argmax(v) if largest else np.argmin(v))
+        if best is None or (v[k] > best if largest else v[k] < best):
+            best, where = float(v[k]), _where(r, case.name, k)
+    return (np.nan if best is None else best), where
+
+
+def loads_document(r: Loads) -> Document:
+    lay = r.layout
+    strokes, racks = _states(r)
+    doc = Document(f"{lay.name}: member loads")
+    doc.blocks.append(Paragraph(
+        f"{len(r.cases)} load case(s) at {strokes.size} state(s) of the "
+        f"{lay.corner_type.replace('_', '-')} corner (wheel strokes "
+        f"{strokes.min() if strokes.size else 0:g} to {strokes.max() if strokes.size else 0:g} mm, "
+        f"rack strokes {', '.join(f'{x:g}' for x in np.unique(racks))} mm). Forces in N, "
+        "moments in N·mm, in dwbopt's frame (X outboard on a left corner, Y rearward, Z up). "
+        "Two-force members: axial force, tension positive. Joints (ball joints): the force the "
+        "upright exerts on the arm. Pickups: the force the suspension exerts on the body at "
+        "that point. Every value at every state is in `loads.csv`."))
+    cases = Table([Column("case"), Column("contact-patch force [N]"),
+                   Column("wheel-centre force [N]"), Column("moment [N·mm]")])
+    for c in r.cases:
+        cases.add(c.name, *(", ".join(f"{x + 0.0:.0f}" for x in np.round(v)) for v in c.vectors()))
+    doc.section("Load cases").blocks.append(cases)
+    members = Table([Column("member"), Column("peak tension [N]", numeric=True), Column("at"),
+                     Column("peak compression [N]", numeric=True), Column("at")])
+    for m in r.members:
+        row = r.row(m, "axial_force")
+        hi, hi_at = _extreme(r, row, True)
+        lo, lo_at = _extreme(r, row, False)
+        members.add(m, f"{max(hi, 0.0):.1f}", hi_at if hi > 0 else "never in tension",
+                    f"{min(lo, 0.0):.1f}", lo_at if lo < 0 else "never in compression")
+    doc.section("Two-force members").blocks.append(members)
+    joints = Table([Column("joint or pickup"), Column("largest |force| [N]", numeric=True),
+                    Column("at")])
+    for m, q, _ in r.names:
+        if q == "force":
+            value, at = _extreme(r, r.row(m, "force"), True)
+            joints.add(m, f"{value:.1f}", at)
+    doc.section("Joints and pickups").blocks.append(joints)
+    other = Table([Column("quantity"), Column("largest [N]", numeric=True), Column("at"),
+                   Column("smallest [N]", numeric=True), Column("at")])
+    for m, q in (("rack", "rack_force"), ("body", "jacking_force")):
+        row = r.row(m, q)
+        hi, hi_at = _extreme(r, row, True)
+        lo, lo_at = _extreme(r, row, False)
+        other.add(q, f"{hi:.1f}", hi_at, f"{lo:.1f}", lo_at)
+    section = doc.section("Rack and jacking forces")
+    section.blocks.append(other)
+    section.blocks.append(Paragraph(
+        "Rack force: the tie rod's pull on the rack along the rack's axis (positive towards "
+        "+rack stroke), what the pinion holds. Jacking force: the wheel's vertical load that the "
+        "links, not the spring, pass to the body (positive lifts the body): the vertical force "
+        "less the load the spring supports, found from the motion of the stroke by virtual "
+        "work."))
+    notes = [BODY_NOTES[b] for b in ("lower_arm", "upper_arm")
+             if any(m == f"{b.split('_')[0]}_front_pivot" for m, q, _ in r.names if q == "force")
+             and not any(m.startswith(f"{b.split('_')[0]}_front_leg") for m in r.members)
+             and lay.corner_type != "five_link" and not (lay.lower_links and b == "lower_arm")]
+    notes.append("The spring is the separate spring where the corner has one (a damper carries "
+                 "no force at rest), else the damper unit (a coil-over; a MacPherson's strut, whose "
+                 "top mount also carries the strut's side load). The anti-roll bar does not twist "
+                 "at these states (both wheels at one stroke), so its drop link carries nothing "
+                 "and is left out.")
+    if r.analysis.failures:
+        notes.append(f"{len(r.analysis.failures)} requested state(s) do not assemble and have "
+                     "no loads: " + "; ".join(f.describe() for f in r.analysis.failures[:5]))
+    conventions = doc.section("Conventions")
+    for n in notes:
+        conventions.blocks.append(Paragraph(n))
+    return doc
+
+
+def view_state(r: Loads) -> int:
+    """The state drawn: the one nearest design (stroke 0, rack 0)."""
+    strokes, racks = _states(r)
+    return int(np.argmin(np.abs(strokes) + np.abs(racks)))
+
+
+def loads_view(pose, forces: dict[str, dict[str, float]], ends: dict[str, tuple[str, str]],
+               path: Path) -> None:
+    """Each case's front and isometric views of ``pose``, every two-force member drawn in a
+    colour of its axial force (``forces[case][member]``; red tension, blue compression, one
+    scale for all)."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    from . import views
+
+    peak = max((abs(v) for f in forces.values() for v in f.values()), default=1.0) or 1.0
+    norm, cmap = Normalize(-peak, peak), colormaps["coolwarm"]
+    n = len(forces)
+    height = 2.7 * n + 1.0
+    fig = render.figure(figsize=(6.4, height), dpi=100)
+    for j, (case, members) in enumerate(forces.items()):
+        for col, view in enumerate(("front", "iso")):
+            ax = fig.add_subplot(n, 2, 2 * j + col + 1)
+            views.draw_view(ax, view, [pose], construction=False)
+            for line in ax.lines:       # the linkage faded behind the members' forces
+                line.set_alpha(0.3)
+            for m, value in members.items():
+                a, b = ends[m]
+                if a in pose.points and b in pose.points:
+                    seg = views.project(view, np.stack([pose.points[a], pose.points[b]], axis=1))
+                    ax.plot(seg[0], seg[1], color=cmap(norm(value)), linewidth=3.2,
+                            solid_capstyle="round", zorder=5)
+                    if view == "front":
+                        ax.annotate(f"{value / 1000:+.2f}", tuple(seg.mean(axis=1)), fontsize=5.5,
+                                    zorder=6, color="#111111", ha="center")
+            ax.set_title(f"{case}: {'front view' if view == 'front' else 'isometric'}", fontsize=8)
+    fig.subplots_adjust(left=0.1, right=0.97, top=1 - 0.75 / height, bottom=0.95 / height,
+                        hspace=0.45, wspace=0.25)
+    bar = fig.colorbar(ScalarMappable(norm, cmap), cax=fig.add_axes(
+        [0.15, 0.35 / height, 0.7, 0.12 / height]), orientation="horizontal")
+    bar.set_label("axial force [N] (tension +); front views labelled in kN", fontsize=7)
+    bar.ax.tick_params(labelsize=6)
+    fig.suptitle(f"{pose.label}: stroke {pose.stroke:.1f} mm, rack {pose.rack:.1f} mm",
+                 fontsize=9)
+    render.save(fig, path)
+
+
+def write_loads(r: Loads, folder: Path, plots: bool = True) -> None:
+    write_csv(r, folder / "loads.csv")
+    doc = loads_document(r)
+    if plots and r.analysis.q.shape[1]:
+        from .views import pose
+
+        k = view_state(r)
+        strokes, racks = _states(r)
+        forces = {c.name: {m: float(r.values[c.name][r.row(m, "axial_force"), k])
+                           for m in r.members} for c in r.cases}
+        doc.blocks.append(Figure("loads_view.png", "Each case at the state nearest design: "
+                                 "the two-force members coloured by their axial force"))
+        with render.in_parallel():
+            render.job(loads_view, pose(r.layout, float(strokes[k]), float(racks[k])), forces,
+                       r.ends, folder / "loads_view.png")
+    (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
+    write_html(doc, folder)

@@ -1,0 +1,17 @@
+# Load cases for a Formula Student car's front corner (dwbopt's own example, not a real car's
+# data): 290 kg with the driver, 47 % on the front axle, the front taking 52 % of the lateral
+# load transfer.  The centre of gravity's height, the wheelbase and the brake and drive split
+# come from the layout's vehicle block (fs_pushrod_corner.yaml); the track from its geometry.
+# Accelerations in g: braking positive, lateral positive with this corner the outer wheel.
+description: Formula Student front-corner load cases (dwbopt example)
+vehicle:
+  mass: 290
+  front_weight: 0.47
+  front_lateral_transfer: 0.52
+cases:
+  bump_3g:      {vertical_g: 3.0}
+  braking_1g6:  {longitudinal_g: 1.6}
+  cornering_1g8: {lateral_g: 1.8}
+  brake_and_turn: {longitudinal_g: 1.2, lateral_g: 1.2}
+  acceleration: {longitudinal_g: -1.0}
+  kerb_strike:  {at: contact_patch, force: [-1500, 0, 4500]}
