@@ -15,3 +15,11 @@ cases:
   brake_and_turn: {longitudinal_g: 1.2, lateral_g: 1.2}
   acceleration: {longitudinal_g: -1.0}
   kerb_strike:  {at: contact_patch, force: [-1500, 0, 4500]}
+# Sections for the margins (a typical FS choice, not a real car's): 4130 steel tubes, rod ends
+# of 28 kN static rating on the pushrod and the tie rod.
+members:
+  default: {outer_diameter: 15.875, wall: 0.889, youngs_modulus: 205000, yield_strength: 460}
+  pushrod: {outer_diameter: 19.05, wall: 1.245, youngs_modulus: 205000, yield_strength: 460,
+            rod_end_rating: 28000}
+  tie_rod: {outer_diameter: 15.875, wall: 1.245, youngs_modulus: 205000, yield_strength: 460,
+            rod_end_rating: 28000}

@@ -14,6 +14,14 @@ over the grid's states.  Beside the members' and joints' forces:
   vertical force at the contact patch alone it is zero; under a lateral force F_x it is the
   classical −F_x·dX_R/dZ_R (the tangent of the line from the contact patch to the front-view
   instant centre).
+
+A member given a **section** (:class:`~dwbopt.problem.load_cases.Section`) has its margins,
+each a utilisation (failure at 1; its factor of safety is the reciprocal):
+
+* ``buckling_utilisation`` = −T/P_E, P_E = π²·E·I/L² (Euler, both ends pinned: rod ends or
+  ball joints; L the member's length at the state), positive in compression;
+* ``yield_utilisation`` = |T|/(σ_y·A);
+* ``rod_end_utilisation`` = |T|/(the rod end's static rating).
 """
 
 from __future__ import annotations
@@ -29,7 +37,7 @@ from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
 from ..model.statics import Carriers, solve
 from ..problem.grid import Grid
-from ..problem.load_cases import LoadCase
+from ..problem.load_cases import LoadCase, Section
 from .analyze import Analysis, analyze_points
 from .newton import held_rows
 
@@ -55,12 +63,19 @@ def _rotation_rate(rotation: ca.SX, q: ca.SX, dq: ca.SX) -> ca.SX:
     return ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
 
 
-@lru_cache(maxsize=8)
-def load_function(mechanism: Mechanism, carried: Carriers
+def member_names(mechanism: Mechanism, carried: Carriers) -> tuple[str, ...]:
+    """The two-force members of the load path, in its order."""
+    return tuple(load_function(mechanism, carried)[1])
+
+
+@lru_cache(maxsize=16)
+def load_function(mechanism: Mechanism, carried: Carriers,
+                  sections: tuple[tuple[str, Section], ...] = ()
                   ) -> tuple[tuple[tuple[str, str, str], ...], dict[str, tuple[str, str]],
                              ca.Function]:
     """((member, quantity, unit) of each row, each two-force member's ends' point names,
-    (p, q, x_rs, F_R, F_W, M) → the rows)."""
+    (p, q, x_rs, F_R, F_W, M) → the rows); ``sections``: (member, its section) for the
+    members whose margins are wanted (see the module's text)."""
     p, q, rack = mechanism.symbols()
     force, centre_force, moment = (ca.SX.sym(n, 3) for n in ("force", "centre_force", "moment"))
     st = mechanism.state(p, q, rack)
@@ -69,6 +84,15 @@ def load_function(mechanism: Mechanism, carried: Carriers
     rows: dict[tuple[str, str, str], ca.SX] = {}
     for name, t in statics.axial.items():
         rows[(name, "axial_force", N)] = t
+    for name, section in sections:
+        t, length = statics.axial[name], statics.lengths[name]
+        if section.has_tube:
+            euler = ca.pi ** 2 * section.youngs_modulus * section.second_moment / length ** 2
+            rows[(name, "buckling_utilisation", "-")] = -t / euler
+            rows[(name, "yield_utilisation", "-")] = ca.fabs(t) / (section.yield_strength
+                                                                   * section.area)
+        if section.rod_end_rating is not None:
+            rows[(name, "rod_end_utilisation", "-")] = ca.fabs(t) / section.rod_end_rating
     for group, unit, what in ((statics.joints, N, "force"), (statics.pickups, N, "force"),
                               (statics.pickup_moments, NMM, "moment")):
         for name, v in group.items():
@@ -104,6 +128,7 @@ class Loads:
     cases: tuple[LoadCase, ...]
     names: tuple[tuple[str, str, str], ...]
     ends: dict[str, tuple[str, str]]
+    sections: dict[str, Section] = field(default_factory=dict)
     values: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
@@ -115,16 +140,24 @@ class Loads:
         return next(i for i, (m, q, _) in enumerate(self.names) if (m, q) == (member, quantity))
 
 
-def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...]) -> Loads:
+def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...],
+          sections: dict[str, Section] | None = None) -> Loads:
     """Every member's and pickup's load for each case at each state of ``grid`` that
-    assembles (the failures are the analysis')."""
+    assembles (the failures are the analysis'); with ``sections`` (member → its section),
+    those members' margins too."""
     n = grid.block_size
     along = "arm_angles_deg" if grid.by == "lower_arm_angle" else "strokes"
     analysis = analyze_points(layout, grid.point_racks[:n], quantities=("wheel_stroke",),
                               **{along: grid.point_strokes[:n]})
-    names, ends, f = load_function(layout.mechanism, carriers(layout))
+    carried = carriers(layout)
+    sized = tuple(sorted((sections or {}).items()))
+    unknown = [m for m, _ in sized if m not in member_names(layout.mechanism, carried)]
+    if unknown:
+        raise ValueError(f"'{unknown[0]}' is not a two-force member of this corner (its members: "
+                         f"{', '.join(member_names(layout.mechanism, carried))})")
+    names, ends, f = load_function(layout.mechanism, carried, sized)
     m = analysis.q.shape[1]
-    out = Loads(layout, analysis, tuple(cases), names, ends)
+    out = Loads(layout, analysis, tuple(cases), names, ends, dict(sized))
     if m == 0:
         out.values = {c.name: np.zeros((len(names), 0)) for c in cases}
         return out

@@ -183,6 +183,45 @@ def bench_mechanisms(n_sweeps: int, repeats: int = 5) -> dict:
     return out
 
 
+#: The corners whose member loads the bench times: the paper's (its damper on the lower arm, a
+#: body), the pushrod corner (a rocker) and the MacPherson (no closed form).
+LOAD_LAYOUTS = (("double_wishbone", LAYOUT), ("pushrod", "fs_pushrod_corner.yaml"),
+                ("macpherson", "macpherson_front.yaml"))
+
+
+def bench_loads(n_states: int, repeats: int = 5) -> dict:
+    """Member loads (every member, joint and pickup, the rack and jacking forces) at
+    ``n_states`` analysed states of random stroke and rack under one combined case: the load
+    function in CasADi's VM (what ``dwbopt loads`` runs) and compiled on two threads, and the
+    largest difference between the two."""
+    from ..analysis.analyze import analyze_points
+    from ..analysis.loads import carriers, load_function
+    from ..compiled import as_is, compiled
+
+    out = {}
+    rng = np.random.default_rng(4)
+    force = np.array([[-1500.0], [800.0], [4000.0]])
+    centre, moment = np.array([[0.0], [-300.0], [0.0]]), np.array([[0.0], [0.0], [2.0e4]])
+    for kind, file in LOAD_LAYOUTS:
+        layout = read_layout(example(file))
+        names, _, f = load_function(layout.mechanism, carriers(layout))
+        a = analyze_points(layout, rng.uniform(-15.0, 15.0, n_states),
+                           strokes=rng.uniform(-25.0, 25.0, n_states))
+        n = a.q.shape[1]
+        args = (layout.params(), a.q, a.rack[None, :], force, centre, moment)
+        vm = f.map(n)
+        t_vm = _median_time(functools.partial(vm, *args), repeats)
+        row = {"states": n, "rows": len(names), "vm_states_per_s": n / t_vm}
+        if compiler():
+            fast = compiled(f, as_is, [f.name()], wait=True)[0].map(n, "thread", 2)
+            t_fast = _median_time(functools.partial(fast, *args), repeats)
+            row |= {"compiled_states_per_s": n / t_fast,
+                    "max_difference_N": float(np.abs(np.asarray(fast(*args))
+                                                     - np.asarray(vm(*args))).max())}
+        out[kind] = row
+    return out
+
+
 #: The design problems the black boxes race IPOPT on: the flagship (6 coordinates) and every
 #: hardpoint coordinate of the paper's corner free within ±5 mm (33).
 DESIGN_PROBLEMS = (("flagship", FLAGSHIP), ("all_free", "mori2014_all_free.yaml"))
@@ -795,6 +834,21 @@ def bench_markdown(data: dict) -> str:
                      f"{_fmt(k['continuation_states_per_s'])} | "
                      f"×{k['sweep_states_per_s'] / k['continuation_states_per_s']:.1f} | "
                      f"{k['max_state_difference']:.2g} |")
+    if "loads" in data:
+        lines += ["", "## Member loads (`dwbopt loads`: every member, joint and pickup at a state)",
+                  "", "One combined case at random analysed states (stroke ±25 mm, rack ±15 mm): "
+                  "the statics of each corner's load path, one linear solve per state, in CasADi's "
+                  "VM (what `dwbopt loads` runs) and compiled on 2 threads.", "",
+                  "| corner | states | rows per state | VM: states/s | compiled: states/s | "
+                  "speed-up | largest difference [N] |", "|---|---:|---:|---:|---:|---:|---:|"]
+        for kind, k in data["loads"].items():
+            fast = k.get("compiled_states_per_s")
+            lines.append(f"| {kind.replace('_', ' ')} | {k['states']} | {k['rows']} | "
+                         f"{_fmt(k['vm_states_per_s'])} | {_fmt(fast) if fast else '—'} | "
+                         f"{'×' + format(fast / k['vm_states_per_s'], '.1f') if fast else '—'} | "
+                         f"{k['max_difference_N']:.2g} |" if fast else
+                         f"| {kind.replace('_', ' ')} | {k['states']} | {k['rows']} | "
+                         f"{_fmt(k['vm_states_per_s'])} | — | — | — |")
     lines += design_markdown(d)
     if "pareto" in data:
         lines += pareto_markdown(data["pareto"])
@@ -906,6 +960,10 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         mechanisms = bench_mechanisms(50 if quick else 400)
         print("  " + "; ".join(f"{k}: {v['kernel_states_per_s']:,.0f} states/s (sweep kernel)"
                                for k, v in mechanisms.items()), flush=True)
+        print("dwbopt bench: member loads ...", flush=True)
+        member_loads = bench_loads(2000 if quick else 20000)
+        print("  " + "; ".join(f"{k}: {v.get('compiled_states_per_s', v['vm_states_per_s']):,.0f} "
+                               "states/s" for k, v in member_loads.items()), flush=True)
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
         design = bench_design(budget, compiled=not quick)
         print("dwbopt bench: dwbopt pareto against NSGA-II ...", flush=True)
@@ -926,8 +984,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "mechanisms": mechanisms, "design": design, "pareto": pareto, "scaling": scaling,
-                "multistart": multistart,
+                "mechanisms": mechanisms, "loads": member_loads, "design": design,
+                "pareto": pareto, "scaling": scaling, "multistart": multistart,
                 "explore": explored, "tolerance": tolerance, "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -20,7 +20,8 @@ class Quantity:
     @property
     def column(self) -> str:
         suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": "", "%": "_pct",
-                  "deg/deg": "_deg_per_deg", "1/mm": "_per_mm", "N/mm": "_N_per_mm"}[self.unit]
+                  "deg/deg": "_deg_per_deg", "1/mm": "_per_mm", "N/mm": "_N_per_mm", "N": "_N",
+                  "N·mm": "_Nmm"}[self.unit]
         return self.name + suffix
 
     @property
@@ -176,6 +177,44 @@ EVERY_STATE_AXLE_QUANTITIES: tuple[str, ...] = (
     "axle_roll_centre_x", "axle_roll_centre_height", "wheel_stroke_left", "wheel_stroke_right",
     "ground_camber_left", "ground_camber_right")
 BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
+
+#: The load quantities of a member, joint or pickup under a load case (``dwbopt loads``' rows,
+#: :mod:`dwbopt.analysis.loads`), with their units and typical deviations.
+LOAD_KINDS: dict[str, tuple[str, float]] = {
+    "axial_force": ("N", 100.0), "force_x": ("N", 100.0), "force_y": ("N", 100.0),
+    "force_z": ("N", 100.0), "force": ("N", 100.0), "moment_x": ("N·mm", 1.0e4),
+    "moment_y": ("N·mm", 1.0e4), "moment_z": ("N·mm", 1.0e4), "moment": ("N·mm", 1.0e4),
+    "rack_force": ("N", 100.0), "jacking_force": ("N", 100.0),
+    "buckling_utilisation": ("-", 0.05), "yield_utilisation": ("-", 0.05),
+    "rod_end_utilisation": ("-", 0.05)}
+
+
+def load_name(member: str, kind: str, case: str) -> str:
+    """A load quantity's name in a problem: ``MEMBER.KIND@CASE`` (``pushrod.axial_force@braking``;
+    the rack's force is ``rack.rack_force@CASE``, the jacking force ``body.jacking_force@CASE``)."""
+    return f"{member}.{kind}@{case}"
+
+
+def parse_load_name(name: str) -> tuple[str, str, str] | None:
+    """(member, kind, case) of a load quantity's name, or None when ``name`` is none."""
+    head, at, case = name.partition("@")
+    member, dot, kind = head.rpartition(".")
+    if not (at and dot and member and case) or kind not in LOAD_KINDS:
+        return None
+    return member, kind, case
+
+
+def quantity_info(name: str) -> Quantity:
+    """The catalogue's entry of ``name``, or a load quantity's."""
+    if name in BY_NAME:
+        return BY_NAME[name]
+    parsed = parse_load_name(name)
+    if parsed is None:
+        raise KeyError(name)
+    member, kind, case = parsed
+    unit, typical = LOAD_KINDS[kind]
+    return Quantity(name, unit, f"{kind.replace('_', ' ')} of {member} under {case}", "loads",
+                    typical)
 
 #: Moving points reported with each state (CSV columns ``<point>_x_mm`` ...).
 STATE_POINTS = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "tie_rod_inner",

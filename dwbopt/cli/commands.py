@@ -144,24 +144,26 @@ def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
 def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[float],
               out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..analysis.analyze import design_values
-    from ..analysis.loads import carriers, loads
+    from ..analysis.loads import carriers, loads, member_names
     from ..io.layout_file import read_layout
     from ..io.load_cases_file import read_load_cases
     from ..report.loads import write_loads
 
     layout = read_layout(path)
     try:
-        carriers(layout)
+        carried = carriers(layout)
     except ValueError as exc:
         raise InputError(str(path), "corner.hardpoints", str(exc)) from None
-    cases = read_load_cases(cases_path, layout, track=design_values(layout)["track"])
+    load_set = read_load_cases(cases_path, layout, design_values(layout)["track"],
+                               member_names(layout.mechanism, carried))
+    cases, sections = load_set.cases, dict(load_set.sections)
     grid = _grid(strokes, None, racks)
     if grid.size * len(cases) > MAX_STATES:
         raise InputError("command line", "--stroke/--rack", f"{grid.size} states × {len(cases)} "
                          f"cases is more than {MAX_STATES}")
     with OutputFolder(_folder(out, f"{layout.name}-loads"), "loads", (path, cases_path),
                       force) as output:
-        result = loads(layout, grid, cases)
+        result = loads(layout, grid, cases, sections)
         with output.writing() as tmp:
             write_loads(result, tmp, plots)
     for f in result.analysis.failures:

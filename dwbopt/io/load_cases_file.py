@@ -6,6 +6,10 @@
       front_lateral_transfer: 0.55 # the front axle's share of the lateral load transfer
       # cg_height, wheelbase, front_brake, front_drive, brakes and axle default to the layout's
       # vehicle block; track to the layout's own at design
+    members:                       # optional: sections, for each member's margins
+      default: {outer_diameter: 19.05, wall: 1.25, youngs_modulus: 205000, yield_strength: 360}
+      pushrod: {outer_diameter: 22.2, wall: 1.6, youngs_modulus: 205000, yield_strength: 360,
+                rod_end_rating: 28000}
     cases:
       bump_3g:     {vertical_g: 3}
       braking:     {longitudinal_g: 1.5}            # deceleration; negative: acceleration
@@ -14,7 +18,9 @@
 
 A direct case is a force ``at`` the contact patch or the wheel centre (N, dwbopt's frame,
 acting on the wheel) and an optional couple ``moment`` (N·mm); a vehicle case is turned into the
-corner's forces as :mod:`dwbopt.problem.load_cases` says.
+corner's forces as :mod:`dwbopt.problem.load_cases` says.  ``members:`` gives sections (a round
+tube: mm and N/mm²; a rod end's static rating: N) by member name; ``default`` every two-force
+member not named but the spring (a coil-over is no tube).
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ import math
 from pathlib import Path
 
 from ..model.layout import Layout
-from ..problem.load_cases import AT, CarLoads, LoadCase
+from ..problem.load_cases import AT, CarLoads, LoadCase, LoadSet, Section
 from . import schema
 from .yamlio import Document, load_yaml
 
@@ -36,11 +42,11 @@ FRACTIONS = ("front_weight", "front_lateral_transfer", "front_brake", "front_dri
 CHOICES = {"brakes": ("outboard", "inboard"), "axle": ("front", "rear")}
 
 
-def _car(doc: Document, block: object, layout: Layout, track: float) -> CarLoads:
-    block = schema.check_keys(doc, ("vehicle",), block, (), tuple(VEHICLE))
+def _car(doc: Document, at: tuple, block: object, layout: Layout, track: float) -> CarLoads:
+    block = schema.check_keys(doc, at + ("vehicle",), block, (), tuple(VEHICLE))
     values: dict[str, object] = {}
     for key, default in VEHICLE.items():
-        where = ("vehicle", key)
+        where = at + ("vehicle", key)
         if key in block:
             if key in CHOICES:
                 if block[key] not in CHOICES[key]:
@@ -58,13 +64,13 @@ def _car(doc: Document, block: object, layout: Layout, track: float) -> CarLoads
             values[key] = getattr(layout.vehicle, default)
         else:
             also = f" (or the layout's vehicle.{default})" if default else ""
-            raise doc.error(("vehicle",), f"missing key '{key}'{also}: a case given as "
+            raise doc.error(at + ("vehicle",), f"missing key '{key}'{also}: a case given as "
                             "accelerations needs it")
     return CarLoads(**values)
 
 
-def _case(doc: Document, name: str, block: object, car) -> LoadCase:
-    where = ("cases", name)
+def _case(doc: Document, at: tuple, name: str, block: object, car: _LazyCar) -> LoadCase:
+    where = at + ("cases", name)
     if not isinstance(block, dict):
         raise doc.error(where, f"expected a mapping, got {schema.describe(block)}")
     if any(k in block for k in ACCELERATIONS):
@@ -90,35 +96,70 @@ def _case(doc: Document, name: str, block: object, car) -> LoadCase:
 class _LazyCar:
     """The vehicle block, read when the first vehicle case asks for it."""
 
-    def __init__(self, doc: Document, data: dict, layout: Layout, track: float):
-        self.doc, self.data, self.layout, self.track = doc, data, layout, track
+    def __init__(self, doc: Document, at: tuple, data: dict, layout: Layout, track: float):
+        self.doc, self.at, self.data, self.layout, self.track = doc, at, data, layout, track
         self.side = layout.sign
         self._car: CarLoads | None = None
 
     def __call__(self) -> CarLoads:
         if self._car is None:
             if "vehicle" not in self.data:
-                raise self.doc.error(("cases",), "a case given as accelerations needs a "
-                                     "'vehicle:' block (mass, front_weight, ...)")
-            self._car = _car(self.doc, self.data["vehicle"], self.layout, self.track)
+                raise self.doc.error(self.at + ("cases",), "a case given as accelerations "
+                                     "needs a 'vehicle:' block (mass, front_weight, ...)")
+            self._car = _car(self.doc, self.at, self.data["vehicle"], self.layout, self.track)
         return self._car
 
 
-def read_load_cases(path: str | Path, layout: Layout, track: float) -> tuple[LoadCase, ...]:
-    """The cases of ``path`` for ``layout``'s corner (``track``: its axle's at design, mm)."""
-    doc = load_yaml(path)
-    data = schema.check_keys(doc, (), doc.data, ("cases",), ("vehicle", "description"))
+SECTION_KEYS = ("outer_diameter", "wall", "youngs_modulus", "yield_strength", "rod_end_rating")
+
+
+def _sections(doc: Document, at: tuple, block: object,
+              members: tuple[str, ...]) -> dict[str, Section]:
+    """Each member's section (``default``: every member not named but the spring); with no
+    ``members``, the names are not checked here (:func:`dwbopt.analysis.loads.loads` does)."""
+    names = ("default", *members) if members else tuple(block) if isinstance(block, dict) else ()
+    block = schema.check_keys(doc, at + ("members",), block, (), names)
+    given: dict[str, Section] = {}
+    for name, entry in block.items():
+        where = at + ("members", name)
+        entry = schema.check_keys(doc, where, entry, (), SECTION_KEYS)
+        values = {k: schema.number(doc, where + (k,), v, positive=True) for k, v in entry.items()}
+        try:
+            given[name] = Section(**values)
+        except ValueError as exc:
+            raise doc.error(where, str(exc)) from None
+    out = {m: s for m, s in given.items() if m != "default"}
+    if "default" in given:
+        out |= {m: given["default"] for m in members if m not in given and m != "spring"}
+    return out
+
+
+def parse_load_set(doc: Document, at: tuple, data: object, layout: Layout, track: float,
+                   members: tuple[str, ...] = ()) -> LoadSet:
+    """A load-case mapping at ``at`` of ``doc`` (``cases``, ``vehicle``, ``members``; see the
+    module's text) for ``layout``'s corner (``track``: its axle's at design, mm), with the
+    sections of its two-force ``members`` that it gives."""
+    data = schema.check_keys(doc, at, data, ("cases",), ("vehicle", "description", "members"))
     cases = data["cases"]
     if not isinstance(cases, dict) or not cases:
-        raise doc.error(("cases",), f"expected a mapping of named cases, got "
+        raise doc.error(at + ("cases",), f"expected a mapping of named cases, got "
                         f"{schema.describe(cases)}")
-    car = _LazyCar(doc, data, layout, track)
+    car = _LazyCar(doc, at, data, layout, track)
     out = []
     for name, block in cases.items():
-        if not isinstance(name, str) or not name.strip() or "," in name:
-            raise doc.error(("cases",), f"a case's name must be text without commas, got {name!r}")
-        case = _case(doc, name, block, car)
+        if not isinstance(name, str) or not name.strip() or any(c in name for c in ",@"):
+            raise doc.error(at + ("cases",), f"a case's name must be text without commas or "
+                            f"'@', got {name!r}")
+        case = _case(doc, at, name, block, car)
         if not all(math.isfinite(v) for v in case.force + case.centre_force + case.moment):
-            raise doc.error(("cases", name), "the case's forces are not finite")
+            raise doc.error(at + ("cases", name), "the case's forces are not finite")
         out.append(case)
-    return tuple(out)
+    sections = _sections(doc, at, data["members"], members) if "members" in data else {}
+    return LoadSet(tuple(out), tuple(sections.items()))
+
+
+def read_load_cases(path: str | Path, layout: Layout, track: float,
+                    members: tuple[str, ...] = ()) -> LoadSet:
+    """The load-case file ``path`` (:func:`parse_load_set`)."""
+    doc = load_yaml(path)
+    return parse_load_set(doc, (), doc.data, layout, track, members)

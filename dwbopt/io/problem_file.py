@@ -13,9 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, ProblemError, shorten
+from ..characteristics.catalogue import LOAD_KINDS, load_name
+from ..errors import InputError, ProblemError, did_you_mean, shorten
 from ..model.parameters import AXES, POINT_NAMES
 from ..problem.grid import Grid
+from ..problem.load_cases import LoadSet
 from ..problem.problem import (
     SOLVER_OPTIONS,
     Constraint,
@@ -35,7 +37,7 @@ from .tolerance_file import parse_tolerances, read_tolerances
 from .yamlio import Document, load_yaml
 
 TOP_REQUIRED = ("name", "design", "grid")
-TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description",
+TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description", "loads",
                 "normalise", "vehicle", "conventions", "pareto", "tolerances", "robust",
                 "minimise_movement")
 MAX_GRID = 5000
@@ -200,6 +202,72 @@ def _target(doc: Document, keypath: tuple, value: object):
 MOVEMENT_WEIGHT = 1e-4
 
 
+def _loads(doc: Document, value: object, start) -> LoadSet:
+    """``loads: FILE`` (a load-case file) or inline, ``{cases: …, vehicle: …, members: …}``,
+    for the start layout's corner."""
+    from ..analysis.analyze import design_values
+    from ..analysis.loads import carriers, member_names
+    from .load_cases_file import parse_load_set
+
+    try:
+        members = member_names(start.mechanism, carriers(start))
+    except ValueError as exc:
+        raise doc.error(("loads",), str(exc)) from None
+    track = design_values(start)["track"]
+    if isinstance(value, str):
+        ref = resolve(doc, ("loads",), value)
+        sub = load_yaml(ref)
+        return parse_load_set(sub, (), sub.data, start, track, members)
+    return parse_load_set(doc, ("loads",), value, start, track, members)
+
+
+LOAD_KEYS = ("load", "member", "case")
+
+
+def _names(doc: Document, keypath: tuple, value: object, every: tuple[str, ...],
+           what: str) -> list[str]:
+    """A name, a list of names, or ``all`` (each of ``every``)."""
+    if value == "all":
+        return list(every)
+    items = value if isinstance(value, list) else [value]
+    for i, v in enumerate(items):
+        where = keypath + ((i,) if isinstance(value, list) else ())
+        if not isinstance(v, str) or v not in every:
+            raise doc.error(where, f"'{v}' is not {what} (one of {', '.join(every)}, or all)"
+                            f"{did_you_mean(str(v), every)}")
+    return list(items)
+
+
+def _quantities(doc: Document, kp: tuple, item: dict, load_set: LoadSet | None,
+                start) -> list[str]:
+    """The quantity of a target or constraint, or with ``load: KIND`` the load quantities of
+    its ``member`` (a name, a list, or all) under its ``case`` (likewise)."""
+    if "load" not in item:
+        if any(k in item for k in LOAD_KEYS[1:]):
+            raise doc.error(kp, "'member' and 'case' go with 'load: KIND'")
+        if "quantity" not in item:
+            raise doc.error(kp, "missing key 'quantity' (or 'load')")
+        return [str(item["quantity"])]
+    if "quantity" in item:
+        raise doc.error(kp, "give 'quantity' or 'load', not both")
+    if load_set is None:
+        raise doc.error(kp + ("load",), "a load needs the problem's 'loads:' block (its cases)")
+    kind = item["load"]
+    if kind not in LOAD_KINDS:
+        raise doc.error(kp + ("load",), f"'{kind}' is not a load (one of {', '.join(LOAD_KINDS)})"
+                        f"{did_you_mean(str(kind), tuple(LOAD_KINDS))}")
+    from ..analysis.loads import carriers, load_function
+
+    rows = load_function(start.mechanism, carriers(start), load_set.sections)[0]
+    owners = tuple(dict.fromkeys(m for m, q, _ in rows if q == kind))
+    for key in LOAD_KEYS[1:]:
+        if key not in item:
+            raise doc.error(kp, f"missing key '{key}' (a name, a list or all)")
+    members = _names(doc, kp + ("member",), item["member"], owners, f"a member with a {kind}")
+    cases = _names(doc, kp + ("case",), item["case"], load_set.case_names, "a load case")
+    return [load_name(m, kind, c) for m in members for c in cases]
+
+
 def _movement(doc: Document, value: object) -> float:
     """``minimise_movement``: true (:data:`MOVEMENT_WEIGHT`), false, or a weight ≥ 0."""
     if isinstance(value, bool):
@@ -319,24 +387,33 @@ def _read_problem(path: Path) -> Problem:
         raise doc.error(("grid",), f"{len(strokes) * len(racks) + len(rolls)} grid points; at most "
                         f"{MAX_GRID}")
 
+    load_set = _loads(doc, data["loads"], start) if "loads" in data else None
+    # A file's target or constraint on loads of several members or cases is one item each in
+    # the problem: ``origin`` takes a problem's index back to the file's.
+    origin: dict[str, list[int]] = {"targets": [], "constraints": []}
     targets = []
     for i, item in enumerate(_list(doc, ("targets",), data.get("targets"))):
         kp = ("targets", i)
-        schema.check_keys(doc, kp, item, ("quantity", "target"),
-                          ("stroke", "rack", "roll", "weight", "normalise", "group"))
+        schema.check_keys(doc, kp, item, ("target",), ("quantity", *LOAD_KEYS, "stroke", "rack",
+                          "roll", "weight", "normalise", "group"))
         weight = schema.number(doc, kp + ("weight",), item.get("weight", 1.0))
         normalise = schema.text(doc, kp + ("normalise",), item["normalise"]) if "normalise" in item else None
         group = schema.text(doc, kp + ("group",), item["group"]) if "group" in item else "main"
-        targets.append(Target(str(item["quantity"]), _target(doc, kp + ("target",), item["target"]),
-                              _selection(doc, kp, item), weight, normalise, group))
+        for quantity in _quantities(doc, kp, item, load_set, start):
+            targets.append(Target(quantity, _target(doc, kp + ("target",), item["target"]),
+                                  _selection(doc, kp, item), weight, normalise, group))
+            origin["targets"].append(i)
 
     constraints = []
     for i, item in enumerate(_list(doc, ("constraints",), data.get("constraints"))):
         kp = ("constraints", i)
-        schema.check_keys(doc, kp, item, ("quantity",), ("stroke", "rack", "roll", "min", "max"))
+        schema.check_keys(doc, kp, item, (), ("quantity", *LOAD_KEYS, "stroke", "rack", "roll",
+                                              "min", "max"))
         lo = schema.number(doc, kp + ("min",), item["min"]) if "min" in item else None
         hi = schema.number(doc, kp + ("max",), item["max"]) if "max" in item else None
-        constraints.append(Constraint(str(item["quantity"]), _selection(doc, kp, item), lo, hi))
+        for quantity in _quantities(doc, kp, item, load_set, start):
+            constraints.append(Constraint(quantity, _selection(doc, kp, item), lo, hi))
+            origin["constraints"].append(i)
 
     pareto = _pareto(doc, data["pareto"]) if "pareto" in data else None
     tolerances = _tolerances(doc, data["tolerances"], start) if "tolerances" in data else None
@@ -349,8 +426,11 @@ def _read_problem(path: Path) -> Problem:
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
                        str(data.get("description", "")), str(path), normalise, pareto,
                        tolerances, str(data.get("robust", "worst_case")),
-                       _movement(doc, data.get("minimise_movement", False)))
+                       _movement(doc, data.get("minimise_movement", False)), load_set)
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None
-        raise doc.error(aliases.get(exc.keypath, exc.keypath), exc.message) from None
+        where = exc.keypath
+        if len(where) > 1 and where[0] in origin and isinstance(where[1], int):
+            where = (where[0], origin[where[0]][where[1]], *where[2:])
+        raise doc.error(aliases.get(where, where), exc.message) from None

@@ -108,6 +108,7 @@ class Statics:
 
     axial: dict[str, Expr] = field(default_factory=dict)
     ends: dict[str, tuple[str, str]] = field(default_factory=dict)
+    lengths: dict[str, Expr] = field(default_factory=dict)
     joints: dict[str, Expr] = field(default_factory=dict)
     pickups: dict[str, Expr] = field(default_factory=dict)
     pickup_moments: dict[str, Expr] = field(default_factory=dict)
@@ -161,6 +162,7 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
             push(c.b_body, c.b, -t * u)
             out.axial[c.name] = t
             out.ends[c.name] = c.ends
+            out.lengths[c.name] = ca.norm_2(c.b - c.a)
             if c.pickup:
                 pickup(c.pickup, c.a if c.a_body == BODY else c.b, t * u if c.a_body == BODY else -t * u)
             if c.joint:   # the force the outer end's body exerts on the link, summed per joint

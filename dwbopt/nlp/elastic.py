@@ -17,10 +17,11 @@ import numpy as np
 from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
-from ..characteristics.catalogue import BY_NAME
+from ..characteristics.catalogue import quantity_info
 from ..model.layout import Layout
 from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options, nlpsol_options
 from .limits import classify
+from .loads import with_load_values
 from .robust import row_values
 from .transcription import Transcription
 
@@ -126,7 +127,8 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
     problem = tr.problem
     layout = problem.start.with_params(np.asarray(tr.params(x)).ravel(), problem.name).replace(
         description="closest layout to the hard constraints (dwbopt's elastic mode)", source="")
-    reanalysis = analyze_with_axle(layout, problem.grid, bool(problem.axle_points.size))
+    reanalysis = with_load_values(problem, layout, analyze_with_axle(
+        layout, problem.grid, bool(problem.axle_points.size)))
     result = ElasticResult(status, STATUS_TEXT.get(status, status), status in SUCCESS,
                            float(sol["f"]), layout, reanalysis)
     if reanalysis.failures:
@@ -137,5 +139,5 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
         if state == "violated":
             limit = row.side.lower if side == "min" else row.side.upper
             result.misses.append(Miss(tr.rows[first + r].label, side, limit, row.value,
-                                      BY_NAME[row.side.quantity].unit_text))
+                                      quantity_info(row.side.quantity).unit_text))
     return result

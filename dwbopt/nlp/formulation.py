@@ -28,10 +28,12 @@ import casadi as ca
 import numpy as np
 
 from ..characteristics.axle import AXLE_INPUTS
+from ..characteristics.catalogue import parse_load_name
 from ..characteristics.corner import characteristic_exprs
 from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
+from .loads import check_loads, load_exprs
 from .robust import robust_exprs
 from .transcription import (
     POSITION,
@@ -69,6 +71,7 @@ def points(problem: Problem, targets: list[np.ndarray],
     """Every point's rows of g (in the shared row layout) and its targets (``targets``: each
     target's values, :func:`~dwbopt.nlp.transcription.target_values`); with ``between``, the
     targets of its second group marked as the ε share."""
+    check_loads(problem)
     layout = row_layout(problem)
     grid = problem.grid
     n, blocks = grid.size, len(loops(problem))
@@ -133,9 +136,11 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
     # Only what this point's rows and targets need (a robust row's key names its quantity).
     at_name = "roll_angle" if roll else "wheel_stroke"
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {at_name}
+    loads = {n for n in needed if parse_load_name(n) is not None}
     axle_inputs = set(AXLE_INPUTS) if mirror else set()
     mine = q[:ns]
-    exprs = characteristic_exprs(mech, p, mine, rack, needed | axle_inputs)
+    exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads) | axle_inputs)
+    exprs |= load_exprs(problem, mech, p, mine, rack, sorted(loads))
     g_parts = _state_rows(mech, mech.residuals(p, mine, rack), exprs[at_name] - position)
     if mirror:
         p_mirror = p * ca.DM(mirror_signs())

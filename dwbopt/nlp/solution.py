@@ -19,12 +19,13 @@ import numpy as np
 from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, quantity_info
 from ..model.layout import Layout
 from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, limit_size, objective_scale, ranked
+from .loads import load_names, load_values, with_load_values
 from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import PointRows, Transcription
@@ -157,9 +158,13 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
         packaging={f.name: (f.lower, f.upper) for f in problem.free})
     out = np.asarray(tr.values(x))
     axle = problem.axle_points
-    reanalysis = analyze_with_axle(layout, problem.grid, bool(axle.size))
+    reanalysis = with_load_values(problem, layout,
+                                  analyze_with_axle(layout, problem.grid, bool(axle.size)))
     row = PointRows.of(tr.mechanism)
     nlp_values = {name: out[row[name]] for name in reanalysis.quantities}
+    if load_names(problem):     # the loads on the NLP's own states
+        nlp_q = tr.split(x)[1][:, :problem.grid.size]
+        nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks)
     if axle.size:
         axle_out = np.asarray(tr.axle_values(x))
         for i, name in enumerate(AXLE_QUANTITY_NAMES):
@@ -196,7 +201,7 @@ def limits(solution: Solution) -> list[Limit]:
            for j, b in enumerate(problem.free)]
     first = tr.blocks["constraints.0"].start if problem.constraints else 0
     for k, r in enumerate(solution.constraint_rows):
-        unit = BY_NAME[r.side.quantity].unit_text
+        unit = quantity_info(r.side.quantity).unit_text
         out.append(limit(tr.rows[first + k].label, "constraint", r.value, r.side.lower,
                          r.side.upper, solution.lam_g[first + k], f, unit))
     return out

@@ -62,6 +62,49 @@ class LoadCase:
 
 
 @dataclass(frozen=True)
+class Section:
+    """A two-force member's section and material, for its margins: a round tube
+    (``outer_diameter`` and ``wall``, mm; Young's modulus and yield strength, N/mm² = MPa) and/or
+    the static rating of its rod ends (N).  Either part may be missing (None)."""
+
+    outer_diameter: float | None = None
+    wall: float | None = None
+    youngs_modulus: float | None = None
+    yield_strength: float | None = None
+    rod_end_rating: float | None = None
+
+    def __post_init__(self) -> None:
+        for key in ("outer_diameter", "wall", "youngs_modulus", "yield_strength", "rod_end_rating"):
+            v = getattr(self, key)
+            if v is not None and not (math.isfinite(v) and v > 0):
+                raise ValueError(f"{key}: must be a positive number, got {v}")
+        tube = (self.outer_diameter, self.wall, self.youngs_modulus, self.yield_strength)
+        if any(v is not None for v in tube) and any(v is None for v in tube):
+            raise ValueError("a tube needs outer_diameter, wall, youngs_modulus and yield_strength")
+        if self.has_tube and 2 * self.wall > self.outer_diameter:
+            raise ValueError(f"wall: {self.wall:g} mm is more than the tube's radius")
+        if not self.has_tube and self.rod_end_rating is None:
+            raise ValueError("a section needs a tube (outer_diameter, wall, youngs_modulus, "
+                             "yield_strength) or a rod_end_rating")
+
+    @property
+    def has_tube(self) -> bool:
+        return self.outer_diameter is not None
+
+    @property
+    def area(self) -> float:
+        """A = π/4 (D² − d²)."""
+        d = self.outer_diameter - 2 * self.wall
+        return math.pi / 4 * (self.outer_diameter ** 2 - d ** 2)
+
+    @property
+    def second_moment(self) -> float:
+        """I = π/64 (D⁴ − d⁴)."""
+        d = self.outer_diameter - 2 * self.wall
+        return math.pi / 64 * (self.outer_diameter ** 4 - d ** 4)
+
+
+@dataclass(frozen=True)
 class CarLoads:
     """The car data a vehicle case needs (kg, mm, fractions): ``mass``, ``front_weight`` (the
     front axle's share of the weight), ``cg_height``, ``wheelbase``, ``track`` (this axle's),
@@ -116,3 +159,27 @@ class CarLoads:
         elif longitudinal_g < 0:
             centre[1] -= weight * -longitudinal_g * self._share(self.front_drive) / 2
         return LoadCase(name, tuple(contact), tuple(centre))
+
+
+@dataclass(frozen=True)
+class LoadSet:
+    """A problem's loads: its cases and the sections of the members whose margins it asks for
+    ((member, section) pairs)."""
+
+    cases: tuple[LoadCase, ...]
+    sections: tuple[tuple[str, Section], ...] = ()
+
+    def __post_init__(self) -> None:
+        names = [c.name for c in self.cases]
+        if not names:
+            raise ValueError("cases: needs at least one load case")
+        if len(set(names)) != len(names):
+            raise ValueError("cases: two cases have one name")
+        object.__setattr__(self, "sections", tuple(sorted(dict(self.sections).items())))
+
+    def case(self, name: str) -> LoadCase:
+        return next(c for c in self.cases if c.name == name)
+
+    @property
+    def case_names(self) -> tuple[str, ...]:
+        return tuple(c.name for c in self.cases)

@@ -21,6 +21,7 @@ import numpy as np
 from ..characteristics.catalogue import (
     AXLE_QUANTITY_NAMES,
     QUANTITY_NAMES,
+    parse_load_name,
     unavailable,
     wrong_states,
 )
@@ -30,6 +31,7 @@ from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER, POINT_NAMES
 from ..model.points import allowed_points
 from .grid import Grid, SelectionError
+from .load_cases import LoadSet
 from .tolerances import STACKS, Tolerances
 
 #: How a target's squared deviations are summed over its points (see Target).
@@ -256,6 +258,9 @@ class Problem:
     #: ``minimise_movement × (the start's objective, or 1 without one) × the mean over the free
     #: coordinates of (move / box width)²`` (:func:`dwbopt.nlp.transcription.movement_term`).
     minimise_movement: float = 0.0
+    #: The load cases (and members' sections) that load quantities
+    #: (``MEMBER.KIND@CASE``, :func:`dwbopt.characteristics.catalogue.parse_load_name`) refer to.
+    loads: LoadSet | None = None
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
@@ -370,7 +375,29 @@ class Problem:
                 where += (given.index(exc.value),)
             raise ProblemError(where, str(exc)) from None
 
+    def _check_load_quantity(self, keypath: tuple, name: str, selection: Selection) -> None:
+        member, kind, case = parse_load_name(name)
+        where = keypath + ("quantity",)
+        if self.loads is None:
+            raise ProblemError(where, f"{name} is a load: the problem needs a 'loads:' block "
+                               "with its cases")
+        if case not in self.loads.case_names:
+            raise ProblemError(where, f"'{case}' is not a load case of the problem"
+                               f"{did_you_mean(case, self.loads.case_names)}")
+        if kind.endswith("_utilisation") and member not in dict(self.loads.sections):
+            raise ProblemError(where, f"{kind} needs a section for {member} (the loads' "
+                               "'members:' block)")
+        if selection.roll is not None:
+            raise ProblemError(keypath + ("roll",), "loads are computed at stroke and rack "
+                               "points, not at roll points")
+        if self.tolerances is not None:
+            raise ProblemError(where, "a robust (toleranced) limit on a load is not built: "
+                               "loads take nominal limits only")
+
     def _check_quantity(self, keypath: tuple, name: str, selection: Selection) -> None:
+        if parse_load_name(name) is not None:
+            self._check_load_quantity(keypath, name, selection)
+            return
         names = QUANTITY_NAMES + AXLE_QUANTITY_NAMES
         if name not in names:
             raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
@@ -385,6 +412,9 @@ class Problem:
 
     def _check_target(self, kp: tuple, t: Target) -> None:
         self._check_quantity(kp, t.quantity, t.selection)
+        if parse_load_name(t.quantity) is not None and isinstance(t.target, LayoutReference):
+            raise ProblemError(kp + ("target",), "a load's target is a number (or one per "
+                               "point), not another layout's loads")
         if t.normalise is not None and t.normalise not in NORMALISE:
             raise ProblemError(kp + ("normalise",), f"'{t.normalise}' is not one of {', '.join(NORMALISE)}")
         n = len(self._indices(kp, t.selection))

@@ -91,6 +91,8 @@ def loads_document(r: Loads) -> Document:
         members.add(m, f"{max(hi, 0.0):.1f}", hi_at if hi > 0 else "never in tension",
                     f"{min(lo, 0.0):.1f}", lo_at if lo < 0 else "never in compression")
     doc.section("Two-force members").blocks.append(members)
+    if r.sections:
+        doc.blocks.append(_margins(r))
     joints = Table([Column("joint or pickup"), Column("largest |force| [N]", numeric=True),
                     Column("at")])
     for m, q, _ in r.names:
@@ -129,6 +131,43 @@ def loads_document(r: Loads) -> Document:
     for n in notes:
         conventions.blocks.append(Paragraph(n))
     return doc
+
+
+MARGINS = (("buckling_utilisation", "buckling", "never in compression"),
+           ("yield_utilisation", "yield", ""), ("rod_end_utilisation", "rod end", ""))
+
+
+def _section_text(section) -> str:
+    parts = []
+    if section.has_tube:
+        parts.append(f"tube {section.outer_diameter:g}×{section.wall:g} mm, E {section.youngs_modulus:g}, "
+                     f"σ_y {section.yield_strength:g} N/mm²")
+    if section.rod_end_rating is not None:
+        parts.append(f"rod ends {section.rod_end_rating:g} N")
+    return "; ".join(parts)
+
+
+def _margins(r: Loads):
+    """Each sized member's least factor of safety (1 / its largest utilisation) per margin."""
+    from .document import Section as DocSection
+
+    table = Table([Column("member"), Column("section"), Column("margin"),
+                   Column("least factor of safety", numeric=True), Column("at")])
+    for member, section in r.sections.items():
+        for quantity, label, never in MARGINS:
+            if not any((member, quantity) == (m, q) for m, q, _ in r.names):
+                continue
+            worst, at = _extreme(r, r.row(member, quantity), True)
+            fos = f"{1 / worst:.2f}" if worst > 0 else "∞"
+            table.add(member, _section_text(section), label, fos, at if worst > 0 else never)
+    out = DocSection("Margins")
+    out.blocks += [Paragraph(
+        "Factors of safety of the members given a section: Euler buckling P_E = π²·E·I/L² "
+        "(both ends pinned, L the member's length at the state) over the compression; yield "
+        "σ_y·A over |T|; the rod ends' static rating over |T|. Their reciprocals, the "
+        "utilisations, are in `loads.csv` (`buckling_utilisation` is negative in tension)."),
+        table]
+    return out
 
 
 def view_state(r: Loads) -> int:

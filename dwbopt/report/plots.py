@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..characteristics.catalogue import BY_NAME
+from ..characteristics.catalogue import quantity_info
 from . import render
 
 if TYPE_CHECKING:
@@ -50,7 +50,10 @@ class Mark:
 
 
 def axis_label(name: str) -> str:
-    q = BY_NAME.get(name)
+    try:
+        q = quantity_info(name)
+    except KeyError:
+        q = None
     unit = "" if q is None or q.unit == "-" else f" [{q.unit}]"
     hint = f" ({SIGN_HINTS[name]})" if name in SIGN_HINTS else ""
     return name.replace("_", " ") + unit + hint

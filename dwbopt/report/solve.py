@@ -11,11 +11,12 @@ import numpy as np
 from ..analysis.analyze import Analysis, steering_racks, steering_sweep
 from ..analysis.axle import analyze_at, analyze_with_axle, steer_axle
 from ..analysis.compare import changes
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME, ROLL_AXLE_QUANTITIES
+from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIES, quantity_info
 from ..io import tables
 from ..io.layout_file import layout_yaml
 from ..model.axle import axle_of
 from ..nlp.limits import AT_LIMIT, NEAR
+from ..nlp.loads import with_load_values
 from ..nlp.solution import RECHECK_TOL, RELAX, Solution
 from ..problem.grid import Grid
 from ..studies.tolerance import Robustness
@@ -26,7 +27,7 @@ STEERING_AXIS = "rack stroke [mm] (both inner tie-rod joints towards +X, the lef
 
 
 def _unit(quantity: str) -> str:
-    return BY_NAME[quantity].unit_text
+    return quantity_info(quantity).unit_text
 
 
 def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
@@ -276,7 +277,8 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
     from .render import in_parallel
 
     problem = solution.problem
-    start = analyze_with_axle(problem.start, problem.grid, bool(problem.axle_points.size))
+    start = with_load_values(problem, problem.start, analyze_with_axle(
+        problem.start, problem.grid, bool(problem.axle_points.size)))
     solved = solution.reanalysis
     with in_parallel():   # the figures first: a renderer draws them while the rest is written
         if plots_too:

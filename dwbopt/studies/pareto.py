@@ -21,10 +21,11 @@ import numpy as np
 
 from .. import compiled
 from ..analysis.axle import analyze_with_axle
-from ..characteristics.catalogue import BY_NAME
+from ..characteristics.catalogue import quantity_info
 from ..errors import GeometryError
 from ..model.layout import Layout
 from ..nlp.ipopt import make_solver
+from ..nlp.loads import with_load_values
 from ..nlp.solution import Solution, solve, solve_transcription
 from ..nlp.structured import transcribe
 from ..problem.problem import LayoutReference, Problem
@@ -53,7 +54,7 @@ def goal(problem: Problem, values: dict[str, np.ndarray], target_values: list[np
 
 def goal_unit(problem: Problem, group: str) -> str | None:
     """The one unit of the targets of ``group``, or None when they mix units."""
-    units = {BY_NAME[t.quantity].unit for t in problem.targets if t.group == group}
+    units = {quantity_info(t.quantity).unit for t in problem.targets if t.group == group}
     return units.pop() if len(units) == 1 else None
 
 
@@ -193,7 +194,8 @@ def _beats(a: tuple[float, float], b: tuple[float, float]) -> bool:
 
 def _mark_layout(problem: Problem, layout: Layout, label: str, target_values, between,
                  front: list[FrontPoint]) -> Mark:
-    analysis = analyze_with_axle(layout, problem.grid, bool(problem.axle_points.size))
+    analysis = with_load_values(problem, layout, analyze_with_axle(
+        layout, problem.grid, bool(problem.axle_points.size)))
     if analysis.failures:
         return Mark(label, np.nan, np.nan, None, f"cannot assemble at {analysis.failures[0].describe()}")
     a = goal(problem, analysis.values, target_values, between[0])

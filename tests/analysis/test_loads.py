@@ -332,3 +332,43 @@ def test_inboard_brakes_and_drive_act_at_the_wheel_centre():
     assert outboard.force[1] == pytest.approx(inboard.centre_force[1]) and inboard.force[1] == 0
     drive = CarLoads(**car).case("d", -0.4)
     assert drive.force[1] == 0 and drive.centre_force[1] == pytest.approx(-1500 * 9.80665 * 0.4 / 2)
+
+
+def test_margins_are_the_textbook_formulas():
+    """Euler buckling of a pinned tube, yield and the rod ends, from the member's force and its
+    length between the analysed points."""
+    from dwbopt.problem.load_cases import Section
+
+    layout = read_layout(PUSHROD)
+    tube = Section(19.05, 1.245, 205000.0, 460.0, 28000.0)
+    r = loads(layout, Grid(np.array([-20.0, 25.0]), np.array([0.0])),
+              (LoadCase("kerb", force=(-1500.0, 0.0, 4500.0)),), {"pushrod": tube})
+    a = analyze_points(layout, r.analysis.rack, strokes=r.analysis.values["wheel_stroke"])
+    d_in = 19.05 - 2 * 1.245
+    area = np.pi / 4 * (19.05 ** 2 - d_in ** 2)
+    inertia = np.pi / 64 * (19.05 ** 4 - d_in ** 4)
+    v = r.values["kerb"]
+    for k in range(2):
+        ends = [np.array([a[f"{n}_{c}"][k] for c in "xyz"]) for n in ("rod_outboard", "rod_inboard")]
+        length = np.linalg.norm(ends[1] - ends[0])
+        t = v[r.row("pushrod", "axial_force"), k]
+        assert t < 0
+        euler = np.pi ** 2 * 205000.0 * inertia / length ** 2
+        assert v[r.row("pushrod", "buckling_utilisation"), k] == pytest.approx(-t / euler, rel=1e-12)
+        assert v[r.row("pushrod", "yield_utilisation"), k] == pytest.approx(-t / (460.0 * area),
+                                                                           rel=1e-12)
+        assert v[r.row("pushrod", "rod_end_utilisation"), k] == pytest.approx(-t / 28000.0, rel=1e-12)
+
+
+def test_a_section_needs_a_whole_tube_or_a_rating():
+    from dwbopt.problem.load_cases import Section
+
+    with pytest.raises(ValueError, match="outer_diameter, wall"):
+        Section(19.05, 1.2)
+    with pytest.raises(ValueError, match="more than the tube's radius"):
+        Section(10.0, 6.0, 2e5, 400.0)
+    with pytest.raises(ValueError, match="tube .* or a rod_end_rating"):
+        Section()
+    with pytest.raises(ValueError, match="not a two-force member"):
+        loads(read_layout(PUSHROD), Grid(np.array([0.0]), np.array([0.0])),
+              (LoadCase("a", force=(0, 0, 1000.0)),), {"lower_arm": Section(rod_end_rating=1e4)})

@@ -48,7 +48,7 @@ def test_the_shipped_cases_match_the_hand_conversion():
     """The file's vehicle cases as forces: 290 kg, 47 % front, from the layout's CG height
     (280 mm), wheelbase (1530 mm) and brake split (0.65)."""
     layout = read_layout(PUSHROD)
-    cases = {c.name: c for c in read_load_cases(CASES, layout, track=1200.0)}
+    cases = {c.name: c for c in read_load_cases(CASES, layout, track=1200.0).cases}
     w = 290 * 9.80665
     assert cases["bump_3g"].force == pytest.approx((0, 0, 3 * w * 0.47 / 2))
     braking = cases["braking_1g6"]
@@ -109,3 +109,25 @@ def test_loads_scale_with_the_load():
     keep = [i for i, (_, q, _) in enumerate(r.names) if q not in ("force", "moment")]
     np.testing.assert_allclose(r.values["two"][keep], 2 * r.values["one"][keep], rtol=1e-12,
                                atol=1e-9)
+
+
+@pytest.mark.parametrize(("members", "field", "words"), [
+    ("{nope: {rod_end_rating: 1000}}", "members.nope", "unknown key"),
+    ("{pushrod: {outer_diameter: 19, wall: 1}}", "members.pushrod", "needs outer_diameter, wall"),
+    ("{pushrod: {rod_end_rating: -5}}", "members.pushrod.rod_end_rating", "greater than zero"),
+])
+def test_bad_member_sections_name_the_field(tmp_path, members, field, words):
+    path = write_file(tmp_path, "cases: {a: {at: contact_patch, force: [0, 0, 1000]}}\n"
+                      f"members: {members}\n", "cases.yaml")
+    code, _, err = run_cli(["loads", PUSHROD, "--cases", str(path), "--out", str(tmp_path / "o")])
+    assert code == 2 and field in err and words in err and err.count("\n") == 1, err
+
+
+def test_default_sections_cover_every_member_but_the_spring():
+    layout = read_layout(PUSHROD)
+    from dwbopt.analysis.loads import carriers, member_names
+
+    members = member_names(layout.mechanism, carriers(layout))
+    sections = dict(read_load_cases(CASES, layout, 1200.0, members).sections)
+    assert set(sections) == set(members) - {"spring"}
+    assert sections["pushrod"].rod_end_rating == 28000 and sections["upper_front_leg"].wall == 0.889
