@@ -16,6 +16,13 @@ def compiler_available() -> bool:
     return shutil.which("gcc") is not None
 
 
+def jit_options(jit: bool = True) -> dict:
+    """CasADi's options for a function JIT-compiled at -O3 (none without a C compiler)."""
+    if jit and compiler_available():
+        return {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O3"], "verbose": False}}
+    return {}
+
+
 def forward_function(layout: Layout, n: int, jit: bool = True, threads: int = 2) -> ca.Function:
     """The closed-form path for one layout: (θ_L, x_rs) rows → the moving points.
 
@@ -31,8 +38,5 @@ def forward_function(layout: Layout, n: int, jit: bool = True, threads: int = 2)
     st = mech.state(p, q, rack)
     points = ca.vertcat(*[getattr(st, name) for name in FORWARD_POINTS])
     folded = ca.substitute(points, p, ca.DM(layout.params()))
-    opts = {}
-    if jit and compiler_available():
-        opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O3"], "verbose": False}}
-    base = ca.Function("forward", [theta_l, rack], [folded], opts)
+    base = ca.Function("forward", [theta_l, rack], [folded], jit_options(jit))
     return base.map(n, "thread", threads) if threads > 1 else base.map(n)

@@ -9,11 +9,15 @@ over the grid's states.  Beside the members' and joints' forces:
   the rack towards +rack stroke), what the pinion holds;
 * the **jacking force**: the vertical load on the wheel that the links, not the spring, pass to
   the body: the wheel's total vertical force less the load the spring supports,
-  ``F_z − (F·dR/ds + F_W·dW/ds + M·ω_s)/(dZ_R/ds)`` (N, positive lifts the body), R the contact
-  point, W the wheel centre and ω_s the upright's turn per unit stroke (rack held).  Under a
-  vertical force at the contact patch alone it is zero; under a lateral force F_x it is the
-  classical −F_x·dX_R/dZ_R (the tangent of the line from the contact patch to the front-view
-  instant centre).
+  ``F_z − (F·v_R + F_W·dW/ds + M·ω_s)/v_Rz`` (N, positive lifts the body), W the wheel centre,
+  ω_s the upright's turn per unit stroke (rack held) and v_R = dW/ds + ω_s × (R − W) the
+  velocity of the wheel's point at the contact patch R (not the rate of the geometric contact
+  point, which slides round the tyre as the wheel cambers; the two differ in X and Y only).
+  Under a vertical force at the contact patch alone it is zero; under a lateral force F_x it
+  is the classical −F_x·v_Rx/v_Rz (the tangent of the line from the contact patch to the
+  front-view instant centre).  By virtual work the spring's share is T/T_1 — the spring's
+  force T over its force T_1 under a unit vertical force at the contact patch — which the
+  statics gives from the same factorisation, with no derivative of the motion.
 
 A member given a **section** (:class:`~dwbopt.problem.load_cases.Section`) has its margins,
 each a utilisation (failure at 1; its factor of safety is the reciprocal):
@@ -39,7 +43,7 @@ from ..model.statics import Carriers, solve
 from ..problem.grid import Grid
 from ..problem.load_cases import LoadCase, Section
 from .analyze import Analysis, analyze_points
-from .newton import held_rows
+from .forward import jit_options
 
 N, NMM = "N", "N·mm"
 
@@ -54,13 +58,6 @@ def carriers(layout: Layout) -> Carriers:
     member = "upright" if layout.corner_type == "macpherson" else act.damper_member
     return Carriers(member, layout.has("spring"), act.type if act.rocker else "",
                     act.rod_on if act.rocker else "")
-
-
-def _rotation_rate(rotation: ca.SX, q: ca.SX, dq: ca.SX) -> ca.SX:
-    """ω with [ω]× = (dR/dq·dq) Rᵀ."""
-    rate = ca.reshape(ca.jacobian(ca.vec(rotation), q) @ dq, 3, 3)
-    w = rate @ rotation.T
-    return ca.vertcat(w[2, 1], w[0, 2], w[1, 0])
 
 
 def member_names(mechanism: Mechanism, carried: Carriers) -> tuple[str, ...]:
@@ -101,21 +98,29 @@ def load_function(mechanism: Mechanism, carried: Carriers,
             rows[(name, what, unit)] = ca.norm_2(v)
     rows[("rack", "rack_force", N)] = ca.dot(statics.pickups["tie_rod_inner"],
                                              ca.jacobian(km.rack_point(p, rack), rack))
-    # The jacking force from the motion of the stroke (rack held): see the module's text.
-    h = held_rows(mechanism, p, q, rack, ca.SX.sym("stroke"))
-    n = mechanism.n_states
-    dq = ca.solve(ca.jacobian(h, q), ca.DM.eye(n)[:, n - 1])
-    d_contact = ca.jacobian(st.contact_point, q) @ dq
-    d_centre = ca.jacobian(st.wheel_centre, q) @ dq
-    omega = _rotation_rate(st.rotation, q, dq)
-    supported = (ca.dot(force, d_contact) + ca.dot(centre_force, d_centre)
-                 + ca.dot(moment, omega)) / d_contact[2]
-    rows[("body", "jacking_force", N)] = force[2] + centre_force[2] - supported
+    # The jacking force: the vertical load less the spring's share, T/T_1 by virtual work (see
+    # the module's text), T_1 the spring's force under a unit vertical contact-patch force.
+    rows[("body", "jacking_force", N)] = (force[2] + centre_force[2]
+                                         - statics.axial["spring"] / statics.spring_per_vertical_load)
     names = tuple(rows)
     return names, statics.ends, ca.Function("loads", [p, q, rack, force, centre_force, moment],
                               [ca.vertcat(*rows.values())],
                               ["p", "q", "rack", "force", "centre_force", "moment"], ["loads"],
                               {"cse": True})
+
+
+def folded_load_function(layout: Layout, case: LoadCase, n: int, jit: bool = True,
+                         threads: int = 2) -> ca.Function:
+    """:func:`load_function` in its fastest form, for many states of one layout under one case:
+    the layout's numbers and the case's forces folded into the expressions, JIT-compiled where a
+    C compiler is present (:func:`~dwbopt.analysis.forward.jit_options`), mapped over ``n``
+    states on ``threads`` threads: (q, x_rs) rows → the rows."""
+    mech = layout.mechanism
+    _, _, f = load_function(mech, carriers(layout))
+    q, rack = ca.SX.sym("q", mech.n_states), ca.SX.sym("rack")
+    rows = f(ca.DM(layout.params()), q, rack, *(ca.DM(v) for v in case.vectors()))
+    base = ca.Function("loads_folded", [q, rack], [rows], {"cse": True} | jit_options(jit))
+    return base.map(n, "thread", threads) if threads > 1 else base.map(n)
 
 
 @dataclass

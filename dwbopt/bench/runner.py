@@ -192,16 +192,18 @@ LOAD_LAYOUTS = (("double_wishbone", LAYOUT), ("pushrod", "fs_pushrod_corner.yaml
 def bench_loads(n_states: int, repeats: int = 5) -> dict:
     """Member loads (every member, joint and pickup, the rack and jacking forces) at
     ``n_states`` analysed states of random stroke and rack under one combined case: the load
-    function in CasADi's VM (what ``dwbopt loads`` runs) and compiled on two threads, and the
-    largest difference between the two."""
+    function in CasADi's VM (what ``dwbopt loads`` runs), and folded and JIT-compiled on two
+    threads (:func:`~dwbopt.analysis.loads.folded_load_function`), and the largest difference
+    between the two."""
     from ..analysis.analyze import analyze_points
-    from ..analysis.loads import carriers, load_function
-    from ..compiled import as_is, compiled
+    from ..analysis.loads import carriers, folded_load_function, load_function
+    from ..problem.load_cases import LoadCase
 
     out = {}
     rng = np.random.default_rng(4)
-    force = np.array([[-1500.0], [800.0], [4000.0]])
-    centre, moment = np.array([[0.0], [-300.0], [0.0]]), np.array([[0.0], [0.0], [2.0e4]])
+    case = LoadCase("combined", force=(-1500.0, 800.0, 4000.0), centre_force=(0.0, -300.0, 0.0),
+                    moment=(0.0, 0.0, 2.0e4))
+    force, centre, moment = (v[:, None] for v in case.vectors())
     for kind, file in LOAD_LAYOUTS:
         layout = read_layout(example(file))
         names, _, f = load_function(layout.mechanism, carriers(layout))
@@ -212,11 +214,11 @@ def bench_loads(n_states: int, repeats: int = 5) -> dict:
         vm = f.map(n)
         t_vm = _median_time(functools.partial(vm, *args), repeats)
         row = {"states": n, "rows": len(names), "vm_states_per_s": n / t_vm}
-        if compiler():
-            fast = compiled(f, as_is, [f.name()], wait=True)[0].map(n, "thread", 2)
-            t_fast = _median_time(functools.partial(fast, *args), repeats)
+        if compiler_available():
+            fast = folded_load_function(layout, case, n)
+            t_fast = _median_time(functools.partial(fast, a.q, a.rack[None, :]), repeats)
             row |= {"compiled_states_per_s": n / t_fast,
-                    "max_difference_N": float(np.abs(np.asarray(fast(*args))
+                    "max_difference_N": float(np.abs(np.asarray(fast(a.q, a.rack[None, :]))
                                                      - np.asarray(vm(*args))).max())}
         out[kind] = row
     return out
@@ -838,7 +840,8 @@ def bench_markdown(data: dict) -> str:
         lines += ["", "## Member loads (`dwbopt loads`: every member, joint and pickup at a state)",
                   "", "One combined case at random analysed states (stroke ±25 mm, rack ±15 mm): "
                   "the statics of each corner's load path, one linear solve per state, in CasADi's "
-                  "VM (what `dwbopt loads` runs) and compiled on 2 threads.", "",
+                  "VM (what `dwbopt loads` runs) and with the layout and the case folded in, "
+                  "JIT-compiled (-O3) on 2 threads.", "",
                   "| corner | states | rows per state | VM: states/s | compiled: states/s | "
                   "speed-up | largest difference [N] |", "|---|---:|---:|---:|---:|---:|---:|"]
         for kind, k in data["loads"].items():

@@ -113,26 +113,74 @@ class Statics:
     pickups: dict[str, Expr] = field(default_factory=dict)
     pickup_moments: dict[str, Expr] = field(default_factory=dict)
     pickup_points: dict[str, Expr] = field(default_factory=dict)
+    #: The spring's axial force per N of vertical force at the contact patch (alone): by
+    #: virtual work (dZ_R/ds)/(dL/ds), what the spring's share of any load is measured by.
+    spring_per_vertical_load: Expr | None = None
 
 
 def _unit(v: Expr) -> Expr:
     return v / ca.norm_2(v)
 
 
-def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force: Expr,
-          centre_force: Expr, moment: Expr) -> Statics:
-    """Every member's and joint's force of the load path ``path`` under the load (see the
-    module's text)."""
-    bodies: list[str] = []
+def _bodies(path: tuple[Connection, ...]) -> list[str]:
+    out: list[str] = []
     for c in path:
         for b in ((c.a_body, c.b_body) if isinstance(c, Link) else (c.inner, c.outer)
                   if isinstance(c, Joint) else (c.body,) if isinstance(c, Pivot) else ()):
-            if b != BODY and b not in bodies:
-                bodies.append(b)
+            if b != BODY and b not in out:
+                out.append(b)
+    return out
+
+
+@dataclass
+class _Axis:
+    """A body that turns about an axis on the body: its pivot (a :class:`Pivot`) or its two
+    pivots (ball :class:`Joint` s with a :class:`SplitEqually`), whose reactions follow from
+    the others' loads on the body once they are known."""
+
+    at: Expr
+    axis: Expr
+    pivot: Pivot | None = None
+    pair: tuple[Joint, Joint] | None = None
+
+
+def _axes(path: tuple[Connection, ...], bodies: list[str]) -> dict[str, _Axis]:
+    """The bodies (not the upright) held to the body by one pivot, or by two pivots that split
+    their axis' force equally, and by nothing else but two-force members."""
+    out = {}
+    for b in bodies:
+        if b == "upright":
+            continue
+        held = [c for c in path if (isinstance(c, Pivot) and c.body == b)
+                or (isinstance(c, Joint) and {c.inner, c.outer} == {b, BODY})]
+        if len(held) == 1 and isinstance(held[0], Pivot):
+            out[b] = _Axis(held[0].at, held[0].axis, pivot=held[0])
+        elif len(held) == 2 and all(isinstance(c, Joint) and c.slide is None for c in held):
+            names = {held[0].name, held[1].name}
+            if any(isinstance(c, SplitEqually) and {c.first, c.second} == names for c in path):
+                out[b] = _Axis(held[0].at, held[1].at - held[0].at, pair=(held[0], held[1]))
+    return out
+
+
+def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force: Expr,
+          centre_force: Expr, moment: Expr) -> Statics:
+    """Every member's and joint's force of the load path ``path`` under the load (see the
+    module's text).
+
+    A body on a pivot axis (:func:`_axes`: an arm on its two pivots, the rocker) enters the
+    linear system with one row, its balance of moments about that axis, in which its pivots'
+    reactions do not appear; they follow afterwards from its balance of forces and of moments
+    about its (first) pivot — the two pivots' shares along their axis equal.  So the system's
+    unknowns are those of the upright's connections and of the members between bodies (7 for
+    the paper's corner, not 13), and its solve is several times cheaper."""
+    bodies = _bodies(path)
     if "upright" not in bodies:
         raise ValueError("a load path needs the upright")
+    axes = _axes(path, bodies)
+    held = {id(a.pivot) for a in axes.values() if a.pivot} | {
+        id(j) for a in axes.values() if a.pair for j in a.pair}
     n_unknowns = sum(1 if isinstance(c, Link) else 3 if isinstance(c, Joint) else 6
-                     if isinstance(c, Pivot) else 0 for c in path)
+                     if isinstance(c, Pivot) else 0 for c in path if id(c) not in held)
     x = ca.SX.sym("x", n_unknowns)
     # Each body's applied forces as (point, force) and couples, in terms of x.
     loads: dict[str, list[tuple[Expr, Expr]]] = {b: [] for b in bodies}
@@ -154,6 +202,8 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
             out.pickup_moments[name] = out.pickup_moments.get(name, 0) + m
 
     for c in path:
+        if id(c) in held:
+            continue
         if isinstance(c, Link):
             t = x[k]
             k += 1
@@ -189,24 +239,35 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
             extra_rows.append(ca.dot(x[k - 3:k], _unit(c.axis)))
             pickup(c.name, c.at, f, m)
     for c in path:
-        if isinstance(c, SplitEqually):
+        if isinstance(c, SplitEqually) and c.first in joint_force:
             a = _unit(c.axis)
             extra_rows.append(ca.dot(joint_force[c.first] - joint_force[c.second], a))
 
     rows = []
+    unit_rows = []   # the same rows' load terms under a unit vertical force at the contact patch
+    others: dict[str, tuple[Expr, Expr]] = {}
     for b in bodies:
         applied_f = 0
         applied_m = 0
-        ref = loads[b][0][0] if loads[b] else wheel_centre
+        ref = axes[b].at if b in axes else loads[b][0][0] if loads[b] else wheel_centre
+        unit = ca.SX.zeros(1 if b in axes else 6)
         if b == "upright":
             ref = wheel_centre
             applied_f = force + centre_force
             applied_m = ca.cross(contact - ref, force) + moment
+            e_z = ca.SX([0.0, 0.0, 1.0])
+            unit = ca.vertcat(e_z, ca.cross(contact - ref, e_z) / LENGTH_UNIT)
+        unit_rows.append(unit)
         total_f = sum((f for _, f in loads[b]), ca.SX.zeros(3)) + applied_f
         total_m = (sum((ca.cross(pt - ref, f) for pt, f in loads[b]), ca.SX.zeros(3))
                    + sum(couples[b], ca.SX.zeros(3)) + applied_m)
-        rows += [total_f, total_m / LENGTH_UNIT]
+        if b in axes:    # the loads other than its pivots', about its first pivot
+            others[b] = (total_f, total_m)
+            rows.append(ca.dot(total_m, _unit(axes[b].axis)) / LENGTH_UNIT)
+        else:
+            rows += [total_f, total_m / LENGTH_UNIT]
     rows += extra_rows
+    unit_rows.append(ca.SX.zeros(len(extra_rows)))
     residual = ca.vertcat(*rows)
     if residual.numel() != n_unknowns:
         raise ValueError(f"the load path is not statically determinate: {residual.numel()} "
@@ -214,12 +275,27 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
     # The balance is linear in x: residual = A x + r0.
     a_matrix = ca.jacobian(residual, x)
     r0 = ca.substitute(residual, x, ca.SX.zeros(n_unknowns))
-    solution = ca.solve(a_matrix, -r0)
+    both = ca.solve(a_matrix, -ca.horzcat(r0, ca.vertcat(*unit_rows)))    # one factorisation
+    solution = both[:, 0]
 
     def value(e: Expr) -> Expr:
         return ca.substitute(e, x, solution)
 
+    for b, ax in axes.items():
+        f_o, m_o = (value(v) for v in others[b])
+        if ax.pivot:    # the body's bearing balances the rest: f = F_o, m = M_o on the body
+            pickup(ax.pivot.name, ax.at, f_o, m_o)
+            continue
+        # j_f + j_r = F_o, d × j_r = M_o (d = b − a, M_o ⟂ d), equal shares along d.
+        first, second = ax.pair
+        d = ax.axis
+        j_r = (ca.cross(m_o, d) + 0.5 * ca.dot(f_o, d) * d) / ca.dot(d, d)
+        for joint, j in ((first, f_o - j_r), (second, j_r)):
+            pickup(joint.name, joint.at, j if joint.inner == BODY else -j)
+    if "spring" in out.axial:
+        out.spring_per_vertical_load = ca.substitute(out.axial["spring"], x, both[:, 1])
     out.axial = {n: value(v) for n, v in out.axial.items()}
+    out.lengths = {n: value(v) for n, v in out.lengths.items()}
     out.joints = {n: value(v) for n, v in out.joints.items()}
     out.joints.update({n: value(v) for n, v in shared.items()})
     out.pickups = {n: value(v) for n, v in out.pickups.items()}

@@ -265,13 +265,52 @@ def test_legs_meet_in_the_ball_joint_force():
                                atol=1e-9)
 
 
-def test_jacking_force_is_lateral_force_times_the_contact_point_slope():
-    """Under a lateral force alone, the jacking force is −F_x·dX_R/dZ_R."""
-    layout = read_layout(PAPER)
-    v = one_state(layout, 0.0, 0.0, LoadCase("lat", force=(-3000.0, 0.0, 0.0)))
-    slope = (rate(lambda s: column(layout, "contact_point_x", s), 0.0)
-             / rate(lambda s: column(layout, "contact_point_z", s), 0.0))
-    assert v[("body", "jacking_force")] == pytest.approx(3000.0 * slope, rel=1e-7)
+def wheel_rates(layout, stroke: float, rack: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(the velocity of the wheel's point at the contact patch, the wheel centre's) per mm of
+    stroke, rack held: dW/ds + ω_s × (R − W), ω_s from three upright points' velocities.  (The
+    geometric contact point slides round the tyre as the wheel cambers: its rate differs in X
+    and Y, not in Z.)"""
+    names = ("wheel_centre", "spindle_point", "tie_rod_outer")
+
+    def points(s: float) -> np.ndarray:
+        a = analyze_points(layout, np.array([rack]), strokes=np.array([s]))
+        return np.array([[a[f"{n}_{c}"][0] for c in "xyz"] for n in names + ("contact_point",)])
+
+    p = points(stroke)
+    v = np.array([[rate(lambda s, i=i, c=c: points(s)[i, c], stroke) for c in range(3)]
+                  for i in range(3)])
+    rows, rhs = [], []
+    for i in (1, 2):
+        r = p[i] - p[0]
+        rows.append(np.array([[0, r[2], -r[1]], [-r[2], 0, r[0]], [r[1], -r[0], 0]]))
+        rhs.append(v[i] - v[0])
+    omega = np.linalg.lstsq(np.vstack(rows), np.concatenate(rhs), rcond=None)[0]
+    return v[0] + np.cross(omega, p[3] - p[0]), v[0]
+
+
+@pytest.mark.parametrize("which", LAYOUTS)
+def test_spring_force_by_virtual_work_under_any_force(which):
+    """Under any force on the wheel, T·dL/ds = F·v_R + F_W·v_W (v_R the velocity of the wheel's
+    point at the contact patch)."""
+    layout = LAYOUTS[which]()
+    force, centre = np.array([-3000.0, 500.0, 2000.0]), np.array([0.0, -400.0, 0.0])
+    for stroke in (-30.0, 20.0):
+        t = one_state(layout, stroke, 0.0, LoadCase("any", force=tuple(force),
+                                                    centre_force=tuple(centre)))[("spring", "axial_force")]
+        v_r, v_w = wheel_rates(layout, stroke)
+        d_length = rate(lambda s: column(layout, "spring_length", s), stroke)
+        assert t == pytest.approx((force @ v_r + centre @ v_w) / d_length, rel=1e-7)
+
+
+@pytest.mark.parametrize("which", ["paper", "pushrod", "macpherson"])
+def test_jacking_force_is_lateral_force_times_the_contact_patch_slope(which):
+    """Under a lateral force alone, the jacking force is −F_x·v_Rx/v_Rz (the slope of the
+    wheel's motion at the contact patch: the line to the front-view instant centre)."""
+    layout = LAYOUTS[which]()
+    for stroke in (-25.0, 0.0):
+        v = one_state(layout, stroke, 0.0, LoadCase("lat", force=(-3000.0, 0.0, 0.0)))
+        v_r, _ = wheel_rates(layout, stroke)
+        assert v[("body", "jacking_force")] == pytest.approx(3000.0 * v_r[0] / v_r[2], rel=1e-7)
     bump = one_state(layout, 0.0, 0.0, LoadCase("bump", force=(0.0, 0.0, 3000.0)))
     assert abs(bump[("body", "jacking_force")]) < 1e-9 * 3000
 
