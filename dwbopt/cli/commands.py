@@ -142,7 +142,8 @@ def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
 
 
 def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[float],
-              out: str | None, force: bool = False, plots: bool = True) -> int:
+              out: str | None, force: bool = False, plots: bool = True,
+              frame: str = "dwbopt") -> int:
     from ..analysis.analyze import design_values
     from ..analysis.loads import carriers, loads, member_names
     from ..io.layout_file import read_layout
@@ -165,7 +166,7 @@ def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[fl
                       force) as output:
         result = loads(layout, grid, cases, sections)
         with output.writing() as tmp:
-            write_loads(result, tmp, plots)
+            write_loads(result, tmp, plots, frame)
     for f in result.analysis.failures:
         print(f"  cannot assemble: {f.describe()}", file=sys.stderr)
     worst = max(((abs(float(result.values[c.name][result.row(m, "axial_force")].max(initial=0))),

@@ -51,7 +51,7 @@ def _solve(args: argparse.Namespace) -> int:
 def _loads(args: argparse.Namespace) -> int:
     return commands.run_loads(Path(args.file), Path(args.cases), parse_range(args.stroke, "--stroke"),
                               parse_range(args.rack, "--rack"), args.out, args.force,
-                              not args.no_plots)
+                              not args.no_plots, args.frame)
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -309,6 +309,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "the car's accelerations with a vehicle block)")
     lo.add_argument("--stroke", default="-50:50:10", help="wheel strokes in mm (default -50:50:10)")
     lo.add_argument("--rack", default="0", help="rack strokes in mm (default 0)")
+    lo.add_argument("--frame", choices=frames, default="dwbopt",
+                    help="the frame of loads.csv's vector components (default dwbopt's)")
     lo.set_defaults(func=_loads)
 
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")

@@ -32,14 +32,29 @@ def _states(r: Loads) -> tuple[np.ndarray, np.ndarray]:
     return r.analysis.values["wheel_stroke"], r.analysis.rack
 
 
-def write_csv(r: Loads, path: Path) -> None:
+def in_frame(r: Loads, values: np.ndarray, frame: str) -> np.ndarray:
+    """``values`` (rows × states) with every vector's components (``force_x`` …, ``moment_x`` …)
+    in the team's ``frame`` (:data:`dwbopt.io.hardpoint_table.FRAMES`, proper rotations: forces
+    and moments alike turn by it)."""
+    from ..io.hardpoint_table import FRAMES
+
+    matrix = FRAMES[frame]
+    out = values.copy()
+    for member, quantity, _ in r.names:
+        if quantity.endswith("_x"):
+            rows = [r.row(member, quantity[:-1] + c) for c in "xyz"]
+            out[rows] = matrix @ values[rows]
+    return out
+
+
+def write_csv(r: Loads, path: Path, frame: str = "dwbopt") -> None:
     strokes, racks = _states(r)
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["case", "wheel_stroke_mm", "rack_stroke_mm", "member", "quantity", "value",
                     "unit"])
         for case in r.cases:
-            v = r.values[case.name]
+            v = in_frame(r, r.values[case.name], frame)
             for k in range(v.shape[1]):
                 s, x = f"{round(strokes[k], 9) + 0.0:g}", f"{racks[k]:g}"
                 for i, (member, quantity, unit) in enumerate(r.names):
@@ -64,7 +79,7 @@ def _extreme(r: Loads, row: int, largest: bool) -> tuple[float, str]:
     return (np.nan if best is None else best), where
 
 
-def loads_document(r: Loads) -> Document:
+def loads_document(r: Loads, frame: str = "dwbopt") -> Document:
     lay = r.layout
     strokes, racks = _states(r)
     doc = Document(f"{lay.name}: member loads")
@@ -76,7 +91,10 @@ def loads_document(r: Loads) -> Document:
         "moments in N·mm, in dwbopt's frame (X outboard on a left corner, Y rearward, Z up). "
         "Two-force members: axial force, tension positive. Joints (ball joints): the force the "
         "upright exerts on the arm. Pickups: the force the suspension exerts on the body at "
-        "that point. Every value at every state is in `loads.csv`."))
+        "that point. Every value at every state is in `loads.csv`"
+        + ("." if frame == "dwbopt" else f", its vectors' components in the {frame} frame "
+           "(magnitudes, axial forces and the rack and jacking forces are the same in any "
+           "frame).")))
     cases = Table([Column("case"), Column("contact-patch force [N]"),
                    Column("wheel-centre force [N]"), Column("moment [N·mm]")])
     for c in r.cases:
@@ -219,9 +237,9 @@ def loads_view(pose, forces: dict[str, dict[str, float]], ends: dict[str, tuple[
     render.save(fig, path)
 
 
-def write_loads(r: Loads, folder: Path, plots: bool = True) -> None:
-    write_csv(r, folder / "loads.csv")
-    doc = loads_document(r)
+def write_loads(r: Loads, folder: Path, plots: bool = True, frame: str = "dwbopt") -> None:
+    write_csv(r, folder / "loads.csv", frame)
+    doc = loads_document(r, frame)
     if plots and r.analysis.q.shape[1]:
         from .views import pose
 

@@ -131,3 +131,28 @@ def test_default_sections_cover_every_member_but_the_spring():
     sections = dict(read_load_cases(CASES, layout, 1200.0, members).sections)
     assert set(sections) == set(members) - {"spring"}
     assert sections["pushrod"].rod_end_rating == 28000 and sections["upper_front_leg"].wall == 0.889
+
+
+def test_vectors_in_a_teams_frame(tmp_path):
+    """With --frame iso8855 (X forward, Y left, Z up) each vector is turned, and the rest is
+    as in dwbopt's frame."""
+    cases = write_file(tmp_path, "cases: {a: {at: contact_patch, force: [-1000, 400, 3000], "
+                       "moment: [0, 0, 20000]}}", "c.yaml")
+    tables = {}
+    for frame in ("dwbopt", "iso8855"):
+        code, _, err = run_cli(["loads", PUSHROD, "--cases", str(cases), "--stroke", "0,10",
+                                "--frame", frame, "--out", str(tmp_path / frame), "--no-plots"])
+        assert code == 0, err
+        with open(tmp_path / frame / "loads.csv", newline="", encoding="utf-8") as fh:
+            tables[frame] = {(r["wheel_stroke_mm"], r["member"], r["quantity"]): float(r["value"])
+                             for r in csv.DictReader(fh)}
+    ours, iso = tables["dwbopt"], tables["iso8855"]
+    for (s, m, q), v in ours.items():
+        if q in ("force_x", "moment_x"):
+            kind = q[:-2]
+            assert iso[(s, m, f"{kind}_x")] == pytest.approx(-ours[(s, m, f"{kind}_y")], abs=1e-6)
+            assert iso[(s, m, f"{kind}_y")] == pytest.approx(ours[(s, m, f"{kind}_x")], abs=1e-6)
+            assert iso[(s, m, f"{kind}_z")] == pytest.approx(ours[(s, m, f"{kind}_z")], abs=1e-6)
+        elif q[-2:] not in ("_y", "_z"):
+            assert iso[(s, m, q)] == pytest.approx(v, abs=1e-6)
+    assert "iso8855 frame" in (tmp_path / "iso8855" / "report.md").read_text()
