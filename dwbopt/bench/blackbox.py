@@ -33,6 +33,7 @@ class BlackBoxObjective:
         self.quantities = tuple(dict.fromkeys(
             [t.quantity for t in problem.targets] + [c.quantity for c in problem.constraints]))
         self.log: list[tuple[float, float, float]] = []
+        self.points: list[np.ndarray] = []    # each call's free coordinates, in log order
         self.t0 = time.perf_counter()
 
     def _analysis(self, x: np.ndarray):
@@ -81,6 +82,7 @@ class BlackBoxObjective:
     def __call__(self, x: np.ndarray) -> float:
         objective, violation = self.evaluate(np.asarray(x, float))
         self.log.append((time.perf_counter() - self.t0, objective, violation))
+        self.points.append(np.array(x, float))
         if not np.isfinite(objective):
             return 1e12
         return objective + self.penalty * violation**2

@@ -660,6 +660,86 @@ def bench_explore(n_starts: int, workers: int = 2) -> dict:
             "converged": sum(o.success for o in e.outcomes)}
 
 
+#: The problem with two optima that ``explore`` and the genetic algorithm race to find.
+TWO_OPTIMA = "fs_fvsa_two_ways.yaml"
+
+
+def bench_two_optima(n_starts: int, budget_s: float, generations: int = 20) -> dict:
+    """Time to find both optima of :data:`TWO_OPTIMA`: ``dwbopt explore`` (the problem's start
+    and ``n_starts`` Sobol starts on a local 2-worker Dask cluster, its wall time from the call
+    to the verified optima, the cluster's start included) against pymoo's genetic algorithm
+    (population 50, restarted with a new seed every ``generations`` generations until
+    ``budget_s``), given the same penalised model.  The GA has found an optimum when one of its
+    evaluations lies in that optimum's basin (nearer it than any other optimum, in units of the
+    box) with an objective within 1 % of it."""
+    import dataclasses
+
+    from pymoo.algorithms.soo.nonconvex.ga import GA
+    from pymoo.core.problem import ElementwiseProblem
+    from pymoo.optimize import minimize as pymoo_minimize
+
+    from ..studies.explore import explore, sobol_starts, solve_start
+
+    problem = read_problem(example(TWO_OPTIMA))
+    t0 = time.perf_counter()
+    e = explore(problem, n_starts, seed=0, workers=2, progress=False)
+    wall = time.perf_counter() - t0
+    optima = [o for o in e.optima if o.verified]
+    lower = np.array([f.lower for f in problem.free])
+    upper = np.array([f.upper for f in problem.free])
+    centres = np.array([(o.solution - lower) / (upper - lower) for o in optima])
+
+    def basin(x: np.ndarray) -> int:
+        return int(np.argmin(np.linalg.norm(centres - (x - lower) / (upper - lower), axis=1)))
+
+    # The same starts in one process, in order, until both optima are reached: a copy of the
+    # problem, so that its solver is built (once) inside the timing.
+    own = dataclasses.replace(problem, name=f"{problem.name}-in-process")
+    t0 = time.perf_counter()
+    in_process: list[float | None] = [None] * len(optima)
+    for start in sobol_starts(own, n_starts, 0):
+        solution, _ = solve_start(own, start)
+        if solution is not None and solution.verified:
+            k = basin(solution.x[:len(lower)])
+            if in_process[k] is None and solution.objective <= optima[k].objective * 1.01:
+                in_process[k] = time.perf_counter() - t0
+        if all(f is not None for f in in_process):
+            break
+    box = BlackBoxObjective(problem)
+
+    class Wrapped(ElementwiseProblem):
+        def __init__(self):
+            super().__init__(n_var=len(lower), n_obj=1, xl=lower, xu=upper)
+
+        def _evaluate(self, x, out, *args, **kwargs):
+            if box.log and box.log[-1][0] > budget_s:
+                raise _Budget()
+            out["F"] = box(np.asarray(x))
+
+    restarts = 0
+    try:
+        while not box.log or box.log[-1][0] <= budget_s:
+            pymoo_minimize(Wrapped(), GA(pop_size=50), ("n_gen", generations), seed=restarts,
+                           verbose=False)
+            restarts += 1
+    except _Budget:
+        pass
+    found: list[float | None] = [None] * len(optima)
+    for (t, objective, violation), x in zip(box.log, box.points, strict=True):
+        if violation > 1e-4:
+            continue
+        k = basin(x)
+        if found[k] is None and objective <= optima[k].objective * 1.01:
+            found[k] = t
+    return {"starts": len(e.outcomes), "optima": [o.objective for o in optima],
+            "coordinates": [o.solution.tolist() for o in optima], "explore_s": wall,
+            "explore_cluster_s": e.startup_seconds, "in_process_found_s": in_process,
+            "in_process_both_s": (None if any(f is None for f in in_process)
+                                  else max(in_process)), "ga_budget_s": budget_s,
+            "ga_restarts": restarts, "ga_evaluations": len(box.log), "ga_found_s": found,
+            "ga_both_s": None if any(f is None for f in found) else max(found)}
+
+
 def bench_tolerance(samples: int, repeats: int = 3) -> dict:
     """Monte Carlo throughput of ``dwbopt tolerance``: the paper's offset layout with the shipped
     tolerances over 13 wheel strokes, compiled where a compiler is installed; the median of
@@ -793,6 +873,41 @@ def pareto_markdown(p: dict) -> list[str]:
             f"{outcome}."]
 
 
+def two_optima_markdown(t: dict) -> list[str]:
+    """The two-optimum race's table (:func:`bench_two_optima`), each time against dwbopt's
+    multistart in one process."""
+    def cell(v: float | None) -> str:
+        return "never" if v is None else f"{v:.2f}"
+
+    base = t["in_process_both_s"]
+
+    def ratio(v: float | None, budget: float) -> str:
+        if base is None:
+            return "—"
+        return f"{v / base:.0f}" if v is not None else f"never (> {budget / base:.0f})"
+
+    coords = ", ".join(f"{c[0]:.2f} mm" for c in t["coordinates"])
+    return ["", f"## Both optima of a two-optimum problem (problems/{TWO_OPTIMA})", "",
+            f"The problem has {len(t['optima'])} verified optima (objectives "
+            f"{', '.join(_fmt(o, 6) for o in t['optima'])}; its free coordinate at {coords}). "
+            "An optimum is found when a solve or an evaluation lies in its basin within 1 % of its "
+            "objective. dwbopt's multistart: explore's Sobol starts solved one after another in "
+            "one process (its solver built once, inside the timing) until both are found; "
+            f"`dwbopt explore` on a local 2-worker Dask cluster ({t['starts']} starts), from the "
+            "call to its verified optima, the cluster's start and the workers' builds included; "
+            "pymoo's genetic algorithm (population 50, restarted with a new seed every 20 "
+            f"generations, {t['ga_restarts']} runs, {t['ga_evaluations']} evaluations) on the "
+            f"same penalised model for up to {t['ga_budget_s']:.0f} s.", "",
+            "| method | optimum 1 [s] | optimum 2 [s] | both [s] | ratio to the multistart |",
+            "|---|---:|---:|---:|---:|",
+            f"| dwbopt multistart, one process | {' | '.join(map(cell, t['in_process_found_s']))} | "
+            f"{cell(base)} | 1 |",
+            f"| dwbopt explore, 2 Dask workers | — | — | {t['explore_s']:.2f} | "
+            f"{ratio(t['explore_s'], t['explore_s'])} |",
+            f"| genetic algorithm | {' | '.join(map(cell, t['ga_found_s']))} | "
+            f"{cell(t['ga_both_s'])} | {ratio(t['ga_both_s'], t['ga_budget_s'])} |"]
+
+
 def bench_markdown(data: dict) -> str:
     m, f, d, s, o = (data[k] for k in ("machine", "forward", "design", "scaling", "options"))
     lines = ["# dwbopt benchmark", "",
@@ -899,6 +1014,8 @@ def bench_markdown(data: dict) -> str:
                   f"{ex['converged']} converged, {ex['optima']} distinct optim"
                   f"{'um' if ex['optima'] == 1 else 'a'}, the best {_fmt(ex['best_objective'], 9)}.",
                   ""]
+    if "two_optima" in data:
+        lines += two_optima_markdown(data["two_optima"])
     tl = data.get("tolerance")
     if tl:
         lines += ["## Tolerance Monte Carlo (`dwbopt tolerance`, the paper's offset layout)", "",
@@ -980,6 +1097,9 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         tolerance = bench_tolerance(1000 if quick else 10_000, repeats=5)
         print("dwbopt bench: explore on a local Dask cluster ...", flush=True)
         explored = bench_explore(31 if quick else 255)
+        print("dwbopt bench: both optima of a two-optimum problem, explore against the GA ...",
+              flush=True)
+        two_optima = bench_two_optima(16 if quick else 32, budget if quick else 60.0)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3, quick)
         print("dwbopt bench: peak memory ...", flush=True)
@@ -989,7 +1109,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
                 "mechanisms": mechanisms, "loads": member_loads, "design": design,
                 "pareto": pareto, "scaling": scaling, "multistart": multistart,
-                "explore": explored, "tolerance": tolerance, "process": process,
+                "explore": explored, "two_optima": two_optima, "tolerance": tolerance,
+                "process": process,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")

@@ -49,3 +49,10 @@ def test_quick_bench_on_a_tiny_size(tmp_path):
     # The first solve of a new problem is timed beside the same solve uncompiled.
     from dwbopt.bench.runner import FIRST_SOLVE
     assert FIRST_SOLVE in data["process"] and "structured, --no-compile" in data["process"]
+    # Both optima of the two-optimum problem, and the GA's record of them; member loads.
+    two = data["two_optima"]
+    assert len(two["optima"]) == 2 and two["explore_s"] > 0 and two["ga_evaluations"] > 0
+    assert all(f is None or 0 <= f <= two["ga_budget_s"] + 5 for f in two["ga_found_s"])
+    assert "two-optimum problem" in (out / "bench.md").read_text()
+    for row in data["loads"].values():
+        assert row["vm_states_per_s"] > 0 and row.get("max_difference_N", 0.0) <= 1e-6
