@@ -60,6 +60,11 @@ def carriers(layout: Layout) -> Carriers:
                     act.rod_on if act.rocker else "")
 
 
+def row_index(names: tuple[tuple[str, str, str], ...]) -> dict[tuple[str, str], int]:
+    """(member, quantity) → its row of :func:`load_function`."""
+    return {(m, q): i for i, (m, q, _) in enumerate(names)}
+
+
 def member_names(mechanism: Mechanism, carried: Carriers) -> tuple[str, ...]:
     """The two-force members of the load path, in its order."""
     return tuple(load_function(mechanism, carried)[1])
@@ -142,7 +147,7 @@ class Loads:
         return tuple(m for m, q, _ in self.names if q == "axial_force")
 
     def row(self, member: str, quantity: str) -> int:
-        return next(i for i, (m, q, _) in enumerate(self.names) if (m, q) == (member, quantity))
+        return row_index(self.names)[(member, quantity)]
 
 
 def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...],

@@ -169,12 +169,10 @@ def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[fl
             write_loads(result, tmp, plots, frame)
     for f in result.analysis.failures:
         print(f"  cannot assemble: {f.describe()}", file=sys.stderr)
-    worst = max(((abs(float(result.values[c.name][result.row(m, "axial_force")].max(initial=0))),
-                  abs(float(result.values[c.name][result.row(m, "axial_force")].min(initial=0))),
-                  m) for c in result.cases for m in result.members), default=None,
-                key=lambda t: max(t[0], t[1]))
-    if worst:
-        print(f"  largest member force: {worst[2]} {max(worst[0], worst[1]):.0f} N")
+    peak = max(((float(abs(result.values[c.name][result.row(m, "axial_force")]).max(initial=0.0)), m)
+                for c in result.cases for m in result.members), default=None)
+    if peak:
+        print(f"  largest member force: {peak[1]} {peak[0]:.0f} N")
     print(f"wrote {output.given}/ ({len(cases)} cases × {result.analysis.q.shape[1]} states × "
           f"{len(result.members)} members)")
     return 1 if result.analysis.failures else 0

@@ -4,7 +4,10 @@ bounds, the grid, targets, hard constraints and IPOPT options, read into a
 
 Reading checks the file's form here (types, keys, lists, ranges) and the problem's
 consistency in the Problem itself; either way a fault names the file, the field and its line.
-Reading does no numerics: a ``{layout: FILE}`` target is read as a layout, not evaluated.
+Reading does no numerics: a ``{layout: FILE}`` target is read as a layout, not evaluated.  The
+one exception is a ``loads:`` block: its acceleration cases take the corner's design track, and
+its members (``member: all``, the sections' names) are those of the corner's load path, whose
+statics are built to name them.
 """
 
 from __future__ import annotations

@@ -163,7 +163,7 @@ def _axes(path: tuple[Connection, ...], bodies: list[str]) -> dict[str, _Axis]:
 
 
 def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force: Expr,
-          centre_force: Expr, moment: Expr) -> Statics:
+          centre_force: Expr, moment: Expr, condense: bool = True) -> Statics:
     """Every member's and joint's force of the load path ``path`` under the load (see the
     module's text).
 
@@ -172,11 +172,13 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
     reactions do not appear; they follow afterwards from its balance of forces and of moments
     about its (first) pivot — the two pivots' shares along their axis equal.  So the system's
     unknowns are those of the upright's connections and of the members between bodies (7 for
-    the paper's corner, not 13), and its solve is several times cheaper."""
+    the paper's corner, not 13), and its solve is several times cheaper.  ``condense=False``:
+    every body's six rows with its pivots' unknowns (the reference system, and what a body held
+    in any other way gets)."""
     bodies = _bodies(path)
     if "upright" not in bodies:
         raise ValueError("a load path needs the upright")
-    axes = _axes(path, bodies)
+    axes = _axes(path, bodies) if condense else {}
     held = {id(a.pivot) for a in axes.values() if a.pivot} | {
         id(j) for a in axes.values() if a.pair for j in a.pair}
     n_unknowns = sum(1 if isinstance(c, Link) else 3 if isinstance(c, Joint) else 6

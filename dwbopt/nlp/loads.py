@@ -14,7 +14,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.analyze import Analysis
-from ..analysis.loads import carriers, load_function, member_names
+from ..analysis.loads import carriers, load_function, member_names, row_index
 from ..characteristics.catalogue import parse_load_name
 from ..errors import ProblemError
 from ..model.layout import Layout
@@ -57,7 +57,7 @@ def load_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names) -> dic
     if not names:
         return {}
     rows, _, f = _function(problem, mechanism)
-    index = {(m, k): i for i, (m, k, _) in enumerate(rows)}
+    index = row_index(rows)
     out, by_case = {}, {}
     for n in names:
         member, kind, case = parse_load_name(n)
@@ -77,7 +77,7 @@ def load_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: n
     if not names or q.shape[1] == 0:
         return {n: np.zeros(q.shape[1]) for n in names}
     rows, _, f = _function(problem, mechanism)
-    index = {(m, k): i for i, (m, k, _) in enumerate(rows)}
+    index = row_index(rows)
     mapped = f.map(q.shape[1])
     out: dict[str, np.ndarray] = {}
     for case in dict.fromkeys(parse_load_name(n)[2] for n in names):

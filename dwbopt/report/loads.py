@@ -10,22 +10,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.loads import Loads
+from ..analysis.loads import Loads, carriers
 from . import render
 from .document import Column, Document, Figure, Paragraph, Table, render_markdown
 from .html import write_html
 
-#: Where each load-path body that is not two-force legs is explained.
-BODY_NOTES = {
-    "lower_arm": "The lower arm carries a part (the spring or the rod rides on it), so it is a "
-                 "body on its two pivots, not two two-force legs: its pivot forces are reported, "
-                 "and its legs' forces are not (they also bend). Statics leaves open how the two "
-                 "pivots share the force along their common axis; they take equal shares (the "
-                 "smallest pivot forces).",
-    "upper_arm": "The upper arm carries a part, so it is a body on its two pivots (see the lower "
-                 "arm's note): its pivot forces are reported, the pivots' shares along their axis "
-                 "equal.",
-}
+
+def body_note(arm: str) -> str:
+    """The convention of an arm (``lower``, ``upper``) that is a body of the load path."""
+    return (f"The {arm} arm carries a part (the spring or the rod rides on it), so it is a body "
+            "on its two pivots, not two two-force legs: its pivot forces are reported, and its "
+            "legs' forces are not (they also bend). Statics leaves open how the two pivots share "
+            "the force along their common axis; they take equal shares (the smallest pivot "
+            "forces).")
 
 
 def _states(r: Loads) -> tuple[np.ndarray, np.ndarray]:
@@ -133,10 +130,8 @@ def loads_document(r: Loads, frame: str = "dwbopt") -> Document:
         "links, not the spring, pass to the body (positive lifts the body): the vertical force "
         "less the load the spring supports, found from the motion of the stroke by virtual "
         "work."))
-    notes = [BODY_NOTES[b] for b in ("lower_arm", "upper_arm")
-             if any(m == f"{b.split('_')[0]}_front_pivot" for m, q, _ in r.names if q == "force")
-             and not any(m.startswith(f"{b.split('_')[0]}_front_leg") for m in r.members)
-             and lay.corner_type != "five_link" and not (lay.lower_links and b == "lower_arm")]
+    bodies = carriers(lay).loaded_arms
+    notes = [body_note(arm) for arm in ("lower", "upper") if f"{arm}_arm" in bodies]
     notes.append("The spring is the separate spring where the corner has one (a damper carries "
                  "no force at rest), else the damper unit (a coil-over; a MacPherson's strut, whose "
                  "top mount also carries the strut's side load). The anti-roll bar does not twist "

@@ -411,3 +411,30 @@ def test_a_section_needs_a_whole_tube_or_a_rating():
     with pytest.raises(ValueError, match="not a two-force member"):
         loads(read_layout(PUSHROD), Grid(np.array([0.0]), np.array([0.0])),
               (LoadCase("a", force=(0, 0, 1000.0)),), {"lower_arm": Section(rod_end_rating=1e4)})
+
+
+@pytest.mark.parametrize("which", ["paper", "pushrod", "macpherson"])
+def test_condensed_bodies_give_the_full_systems_forces(which):
+    """The arm on its two pivots and the rocker condensed to one row each (the default) give
+    every force of the whole system, each body's six rows with its pivots' unknowns."""
+    import casadi as ca
+
+    from dwbopt.model.statics import solve
+
+    layout = LAYOUTS[which]()
+    mech = layout.mechanism
+    a = analyze_points(layout, np.array([10.0]), strokes=np.array([15.0]))
+    p, q, rack = mech.symbols()
+    st = mech.state(p, q, rack)
+    path = mech.load_path(st, carriers(layout))
+    load = (ca.DM([-1800.0, 700.0, 3500.0]), ca.DM([0.0, -250.0, 0.0]), ca.DM([0.0, 0.0, 3.0e4]))
+    values = []
+    for condense in (True, False):
+        s = solve(path, st.contact_point, st.wheel_centre, *load, condense=condense)
+        exprs = ([s.axial[k] for k in sorted(s.axial)] + [s.joints[k] for k in sorted(s.joints)]
+                 + [s.pickups[k] for k in sorted(s.pickups)]
+                 + [s.pickup_moments[k] for k in sorted(s.pickup_moments)]
+                 + [s.spring_per_vertical_load])
+        f = ca.Function("f", [p, q, rack], [ca.vertcat(*exprs)])
+        values.append(np.asarray(f(layout.params(), a.q[:, 0], 10.0)).ravel())
+    np.testing.assert_allclose(values[0], values[1], rtol=1e-10, atol=1e-7)
