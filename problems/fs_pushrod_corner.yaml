@@ -31,7 +31,9 @@ corner:
   tire_radius: 250
   tire_diameter: 520
   actuation: {type: pushrod, rod_on: lower_arm, spring_rate: 35}
-  anti_roll_bar: {droplink_on: rocker}
+  # The bar's torsional rate, N·mm per degree of twist: it twists about 5.3° per degree of body
+  # roll, so it adds about 8000 × 5.3² N·mm ≈ 225 N·m per degree of roll (dwbopt loads --roll).
+  anti_roll_bar: {droplink_on: rocker, rate: 8000}
 vehicle:
   wheelbase: 1530
   cg_height: 280

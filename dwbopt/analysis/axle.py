@@ -150,6 +150,29 @@ def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):
             if name in values}, []
 
 
+def bar_twist_in_roll(layout: Layout, rolls: np.ndarray) -> tuple[Analysis, np.ndarray]:
+    """``layout`` at the roll points ``rolls`` (deg towards it, :func:`analyze_rolls`) and the
+    anti-roll bar's twist there about this corner's bar axis (deg, its lever's turn less the
+    other's, the opposite wheel at the opposite roll; NaN where either corner fails to
+    assemble).  Without a bar the twist is zero."""
+    rolls = np.asarray(rolls, dtype=float)
+    mine = analyze_rolls(layout, rolls)
+    twist = np.full(len(rolls), np.nan)
+    if not layout.has("anti_roll_bar"):
+        twist[mine.assembled] = 0.0
+        return mine, twist
+    axle, other = _axle_and_other(layout)
+    theirs = analyze_rolls(other, -rolls)
+    both = mine.assembled & theirs.assembled
+    psi_mine = np.full(len(rolls), np.nan)
+    psi_theirs = np.full(len(rolls), np.nan)
+    psi_mine[mine.assembled] = mine["arb_lever_angle"]
+    psi_theirs[theirs.assembled] = theirs["arb_lever_angle"]
+    twist[both] = psi_mine[both] - bar_axes(axle) * psi_theirs[both]
+    mine.failures = mine.failures + [_opposite(f) for f in theirs.failures]
+    return mine, twist
+
+
 def analyze_with_axle(layout: Layout, grid: Grid, axle: bool) -> Analysis:
     """:func:`analyze` on ``grid``, with the axle quantities among the values when ``axle``
     (those of steering at the stroke × rack points, those of roll at the roll points, NaN

@@ -11,6 +11,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import casadi as ca
+import numpy as np
 
 from ..characteristics import corner as ch
 from ..model import kinematics as km
@@ -108,3 +109,25 @@ def mapped(mechanism: Mechanism, which: str | tuple[str, ...] | None, n: int) ->
     base = (closed_form_function(mechanism)[1] if which == "closed_form"
             else state_function(mechanism, which)[1])
     return base.map(n)
+
+
+def on_numpy(fn: ca.Function, *args: np.ndarray) -> np.ndarray:
+    """``fn``'s one output at ``args`` (each an array of its input's shape, rows × columns),
+    evaluated on numpy's own memory: converting a million values to and from CasADi's matrices
+    takes longer than the statics or kinematics of as many states.  CasADi's memory is column
+    by column, so each argument goes in as its transpose, and the result comes back as one.  A
+    vector or a number is broadcast over the columns like CasADi's own call does."""
+    out = np.empty((fn.size2_out(0), fn.size1_out(0)))
+    held = []
+    for i, a in enumerate(args):
+        a = np.asarray(a, dtype=float)
+        a = a[:, None] if a.ndim == 1 else a
+        held.append(np.ascontiguousarray(np.broadcast_to(a, (fn.size1_in(i), fn.size2_in(i))).T))
+    buffer, evaluate = fn.buffer()
+    for i, a in enumerate(held):
+        buffer.set_arg(i, memoryview(a.ravel()))
+    buffer.set_res(0, memoryview(out.ravel()))
+    evaluate()
+    if buffer.ret() != 0:
+        raise RuntimeError(f"the evaluation of {fn.name()} failed")
+    return out.T

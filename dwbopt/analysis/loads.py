@@ -39,11 +39,13 @@ import numpy as np
 from ..model import kinematics as km
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
-from ..model.statics import Carriers, solve
+from ..model.statics import Carriers, drop_link_force, solve
 from ..problem.grid import Grid
 from ..problem.load_cases import LoadCase, Section
 from .analyze import Analysis, analyze_points
+from .axle import bar_twist_in_roll
 from .forward import jit_options
+from .functions import on_numpy
 
 N, NMM = "N", "N·mm"
 
@@ -57,7 +59,8 @@ def carriers(layout: Layout) -> Carriers:
     act = layout.actuation
     member = "upright" if layout.corner_type == "macpherson" else act.damper_member
     return Carriers(member, layout.has("spring"), act.type if act.rocker else "",
-                    act.rod_on if act.rocker else "")
+                    act.rod_on if act.rocker else "",
+                    act.droplink_on if layout.has("anti_roll_bar") else "")
 
 
 def row_index(names: tuple[tuple[str, str, str], ...]) -> dict[tuple[str, str], int]:
@@ -76,13 +79,17 @@ def load_function(mechanism: Mechanism, carried: Carriers,
                   ) -> tuple[tuple[tuple[str, str, str], ...], dict[str, tuple[str, str]],
                              ca.Function]:
     """((member, quantity, unit) of each row, each two-force member's ends' point names,
-    (p, q, x_rs, F_R, F_W, M) → the rows); ``sections``: (member, its section) for the
-    members whose margins are wanted (see the module's text)."""
+    (p, q, x_rs, F_R, F_W, M, bar_torque) → the rows); ``sections``: (member, its section) for
+    the members whose margins are wanted (see the module's text).  ``bar_torque`` (N·mm): the
+    anti-roll bar's torque against its twist (:func:`~dwbopt.model.statics.drop_link_force`),
+    zero on the states of one corner (no twist); it does nothing without a bar."""
     p, q, rack = mechanism.symbols()
     force, centre_force, moment = (ca.SX.sym(n, 3) for n in ("force", "centre_force", "moment"))
+    bar_torque = ca.SX.sym("bar_torque")
     st = mechanism.state(p, q, rack)
+    given = {"drop_link": drop_link_force(st, bar_torque)} if carried.droplink_member else {}
     statics = solve(mechanism.load_path(st, carried), st.contact_point, st.wheel_centre, force,
-                    centre_force, moment)
+                    centre_force, moment, given=given)
     rows: dict[tuple[str, str, str], ca.SX] = {}
     for name, t in statics.axial.items():
         rows[(name, "axial_force", N)] = t
@@ -103,15 +110,18 @@ def load_function(mechanism: Mechanism, carried: Carriers,
             rows[(name, what, unit)] = ca.norm_2(v)
     rows[("rack", "rack_force", N)] = ca.dot(statics.pickups["tie_rod_inner"],
                                              ca.jacobian(km.rack_point(p, rack), rack))
-    # The jacking force: the vertical load less the spring's share, T/T_1 by virtual work (see
-    # the module's text), T_1 the spring's force under a unit vertical contact-patch force.
+    # The jacking force: the vertical load less the springs' share, T/T_1 by virtual work (see
+    # the module's text), T_1 the spring's force under a unit vertical contact-patch force; the
+    # bar's share is the spring force its drop link relieves.
+    spring = statics.axial["spring"] - sum(
+        (statics.spring_per_given[n] * statics.axial[n] for n in given), ca.SX(0))
     rows[("body", "jacking_force", N)] = (force[2] + centre_force[2]
-                                         - statics.axial["spring"] / statics.spring_per_vertical_load)
+                                         - spring / statics.spring_per_vertical_load)
     names = tuple(rows)
-    return names, statics.ends, ca.Function("loads", [p, q, rack, force, centre_force, moment],
-                              [ca.vertcat(*rows.values())],
-                              ["p", "q", "rack", "force", "centre_force", "moment"], ["loads"],
-                              {"cse": True})
+    return names, statics.ends, ca.Function(
+        "loads", [p, q, rack, force, centre_force, moment, bar_torque], [ca.vertcat(*rows.values())],
+        ["p", "q", "rack", "force", "centre_force", "moment", "bar_torque"], ["loads"],
+        {"cse": True})
 
 
 def folded_load_function(layout: Layout, case: LoadCase, n: int, jit: bool = True,
@@ -123,7 +133,7 @@ def folded_load_function(layout: Layout, case: LoadCase, n: int, jit: bool = Tru
     mech = layout.mechanism
     _, _, f = load_function(mech, carriers(layout))
     q, rack = ca.SX.sym("q", mech.n_states), ca.SX.sym("rack")
-    rows = f(ca.DM(layout.params()), q, rack, *(ca.DM(v) for v in case.vectors()))
+    rows = f(ca.DM(layout.params()), q, rack, *(ca.DM(v) for v in case.vectors()), 0.0)
     base = ca.Function("loads_folded", [q, rack], [rows], {"cse": True} | jit_options(jit))
     return base.map(n, "thread", threads) if threads > 1 else base.map(n)
 
@@ -131,7 +141,8 @@ def folded_load_function(layout: Layout, case: LoadCase, n: int, jit: bool = Tru
 @dataclass
 class Loads:
     """Every case's loads at the assembled states of ``analysis``: ``values[case]`` an array of
-    (rows × states), rows named by ``names`` (member, quantity, unit)."""
+    (rows × states), rows named by ``names`` (member, quantity, unit); ``rolls``: each state's
+    body roll (deg towards the corner; NaN at the stroke × rack states)."""
 
     layout: Layout
     analysis: Analysis
@@ -140,25 +151,57 @@ class Loads:
     ends: dict[str, tuple[str, str]]
     sections: dict[str, Section] = field(default_factory=dict)
     values: dict[str, np.ndarray] = field(default_factory=dict)
+    rolls: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def members(self) -> tuple[str, ...]:
         """The two-force members, in load-path order."""
         return tuple(m for m, q, _ in self.names if q == "axial_force")
 
+    @property
+    def has_rolls(self) -> bool:
+        return bool(np.isfinite(self.rolls).any())
+
     def row(self, member: str, quantity: str) -> int:
         return row_index(self.names)[(member, quantity)]
+
+
+def _roll_states(layout: Layout, rolls: np.ndarray) -> tuple[Analysis, np.ndarray, np.ndarray]:
+    """The corner at each roll point whose two wheels assemble: (its analysis there, the rolls,
+    the bar's torque against its twist, N·mm)."""
+    bar = layout.has("anti_roll_bar")
+    rate = layout.actuation.bar_rate
+    if bar and rate is None:
+        raise ValueError("the anti-roll bar has no rate (anti_roll_bar.rate, N·mm/deg): in roll "
+                         "it carries load, and its drop link's force is not determined")
+    mine, twist = bar_twist_in_roll(layout, rolls)
+    at = twist[mine.assembled]
+    keep = np.isfinite(at)
+    analysis = Analysis(layout, {k: v[keep] for k, v in mine.values.items()}, mine.q[:, keep],
+                        mine.rack[keep], mine.failures)
+    return analysis, np.asarray(rolls, float)[mine.assembled][keep], (rate or 0.0) * at[keep]
 
 
 def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...],
           sections: dict[str, Section] | None = None) -> Loads:
     """Every member's and pickup's load for each case at each state of ``grid`` that
-    assembles (the failures are the analysis'); with ``sections`` (member → its section),
-    those members' margins too."""
+    assembles (the failures are the analysis'): its stroke × rack points, then its roll points
+    (the opposite wheel at the opposite roll, the anti-roll bar twisted between them, its drop
+    link's force from ``anti_roll_bar.rate``); with ``sections`` (member → its section), those
+    members' margins too."""
     n = grid.block_size
     along = "arm_angles_deg" if grid.by == "lower_arm_angle" else "strokes"
     analysis = analyze_points(layout, grid.point_racks[:n], quantities=("wheel_stroke",),
                               **{along: grid.point_strokes[:n]})
+    rolls = np.full(analysis.q.shape[1], np.nan)
+    torque = np.zeros(analysis.q.shape[1])
+    if len(grid.rolls):
+        rolled, at, bar = _roll_states(layout, grid.rolls)
+        analysis = Analysis(layout, {"wheel_stroke": np.concatenate(
+            [analysis["wheel_stroke"], rolled["wheel_stroke"]])},
+            np.hstack([analysis.q, rolled.q]), np.concatenate([analysis.rack, rolled.rack]),
+            analysis.failures + rolled.failures)
+        rolls, torque = np.concatenate([rolls, at]), np.concatenate([torque, bar])
     carried = carriers(layout)
     sized = tuple(sorted((sections or {}).items()))
     unknown = [m for m, _ in sized if m not in member_names(layout.mechanism, carried)]
@@ -167,14 +210,13 @@ def loads(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...],
                          f"{', '.join(member_names(layout.mechanism, carried))})")
     names, ends, f = load_function(layout.mechanism, carried, sized)
     m = analysis.q.shape[1]
-    out = Loads(layout, analysis, tuple(cases), names, ends, dict(sized))
+    out = Loads(layout, analysis, tuple(cases), names, ends, dict(sized), rolls=rolls)
     if m == 0:
         out.values = {c.name: np.zeros((len(names), 0)) for c in cases}
         return out
     mapped = f.map(m)
     params = layout.params()
     for case in cases:
-        force, centre, moment = (v[:, None] for v in case.vectors())
-        out.values[case.name] = np.asarray(mapped(params, analysis.q, analysis.rack[None, :],
-                                                  force, centre, moment))
+        out.values[case.name] = on_numpy(mapped, params, analysis.q, analysis.rack[None, :],
+                                         *case.vectors(), torque[None, :])
     return out

@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.forward import FORWARD_POINTS, compiler_available, forward_function
-from ..analysis.functions import mapped
+from ..analysis.functions import mapped, on_numpy
 from ..compiled import wait_for_background
 from ..compiled import wanted as compiler
 from ..io.examples import example
@@ -194,7 +194,8 @@ def bench_loads(n_states: int, repeats: int = 5) -> dict:
     ``n_states`` analysed states of random stroke and rack under one combined case: the load
     function in CasADi's VM (what ``dwbopt loads`` runs), and folded and JIT-compiled on two
     threads (:func:`~dwbopt.analysis.loads.folded_load_function`), and the largest difference
-    between the two."""
+    between the two; each called on numpy's memory (:func:`~dwbopt.analysis.functions.on_numpy`),
+    as ``dwbopt loads`` calls it."""
     from ..analysis.analyze import analyze_points
     from ..analysis.loads import carriers, folded_load_function, load_function
     from ..problem.load_cases import LoadCase
@@ -210,16 +211,16 @@ def bench_loads(n_states: int, repeats: int = 5) -> dict:
         a = analyze_points(layout, rng.uniform(-15.0, 15.0, n_states),
                            strokes=rng.uniform(-25.0, 25.0, n_states))
         n = a.q.shape[1]
-        args = (layout.params(), a.q, a.rack[None, :], force, centre, moment)
+        args = (layout.params(), a.q, a.rack[None, :], force, centre, moment, 0.0)
         vm = f.map(n)
-        t_vm = _median_time(functools.partial(vm, *args), repeats)
+        t_vm = _median_time(functools.partial(on_numpy, vm, *args), repeats)
         row = {"states": n, "rows": len(names), "vm_states_per_s": n / t_vm}
         if compiler_available():
             fast = folded_load_function(layout, case, n)
-            t_fast = _median_time(functools.partial(fast, a.q, a.rack[None, :]), repeats)
+            t_fast = _median_time(functools.partial(on_numpy, fast, a.q, a.rack[None, :]), repeats)
             row |= {"compiled_states_per_s": n / t_fast,
-                    "max_difference_N": float(np.abs(np.asarray(fast(a.q, a.rack[None, :]))
-                                                     - np.asarray(vm(*args))).max())}
+                    "max_difference_N": float(np.abs(on_numpy(fast, a.q, a.rack[None, :])
+                                                     - on_numpy(vm, *args)).max())}
         out[kind] = row
     return out
 

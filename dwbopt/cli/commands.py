@@ -143,7 +143,7 @@ def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
 
 def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[float],
               out: str | None, force: bool = False, plots: bool = True,
-              frame: str = "dwbopt") -> int:
+              frame: str = "dwbopt", rolls: list[float] | None = None) -> int:
     from ..analysis.analyze import design_values
     from ..analysis.loads import carriers, loads, member_names
     from ..io.layout_file import read_layout
@@ -159,6 +159,17 @@ def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[fl
                                member_names(layout.mechanism, carried))
     cases, sections = load_set.cases, dict(load_set.sections)
     grid = _grid(strokes, None, racks)
+    if rolls:
+        if layout.has("anti_roll_bar") and layout.actuation.bar_rate is None:
+            raise InputError(str(path), "corner.anti_roll_bar.rate", "needed for loads in roll "
+                             "(--roll): the bar's torsional rate in N·mm/deg, which sets its "
+                             "drop link's force")
+        from ..problem.grid import Grid
+
+        try:
+            grid = Grid(grid.strokes, grid.racks, rolls=rolls)
+        except ValueError as exc:
+            raise InputError("command line", "--roll", str(exc)) from None
     if grid.size * len(cases) > MAX_STATES:
         raise InputError("command line", "--stroke/--rack", f"{grid.size} states × {len(cases)} "
                          f"cases is more than {MAX_STATES}")

@@ -25,6 +25,17 @@ from . import commands
 from .commands import MAX_STATES, parse_range
 
 
+def _rolls(args: argparse.Namespace) -> list[float] | None:
+    """``--roll``'s angles (degrees of body roll), checked; None when not given."""
+    rolls = parse_range(args.roll, "--roll") if args.roll is not None else None
+    if rolls is not None and not rolls:
+        raise InputError("command line", "--roll", "needs at least one roll angle")
+    if rolls is not None and max(abs(r) for r in rolls) >= 30:
+        raise InputError("command line", "--roll", "roll angles are degrees of body roll, "
+                         f"|roll| < 30; got {max(abs(r) for r in rolls):g}")
+    return rolls
+
+
 def _analyze(args: argparse.Namespace) -> int:
     strokes = parse_range(args.stroke, "--stroke") if args.arm_angle is None else None
     arm = parse_range(args.arm_angle, "--arm-angle") if args.arm_angle is not None else None
@@ -33,12 +44,7 @@ def _analyze(args: argparse.Namespace) -> int:
         raise InputError("command line", "--rack", "needs at least one rack stroke")
     if args.max_states < 1:
         raise InputError("command line", "--max-states", f"must be at least 1, got {args.max_states}")
-    rolls = parse_range(args.roll, "--roll") if args.roll is not None else None
-    if rolls is not None and not rolls:
-        raise InputError("command line", "--roll", "needs at least one roll angle")
-    if rolls is not None and max(abs(r) for r in rolls) >= 30:
-        raise InputError("command line", "--roll", "roll angles are degrees of body roll, "
-                         f"|roll| < 30; got {max(abs(r) for r in rolls):g}")
+    rolls = _rolls(args)
     return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out, args.force,
                                 args.max_states, not args.no_plots, rolls)
 
@@ -51,7 +57,7 @@ def _solve(args: argparse.Namespace) -> int:
 def _loads(args: argparse.Namespace) -> int:
     return commands.run_loads(Path(args.file), Path(args.cases), parse_range(args.stroke, "--stroke"),
                               parse_range(args.rack, "--rack"), args.out, args.force,
-                              not args.no_plots, args.frame)
+                              not args.no_plots, args.frame, _rolls(args))
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -311,6 +317,10 @@ def build_parser() -> argparse.ArgumentParser:
     lo.add_argument("--rack", default="0", help="rack strokes in mm (default 0)")
     lo.add_argument("--frame", choices=frames, default="dwbopt",
                     help="the frame of loads.csv's vector components (default dwbopt's)")
+    lo.add_argument("--roll", default=None,
+                    help="body roll angles in degrees towards this corner, START:STOP:STEP or a "
+                    "list: the corner on the rolled ground, the opposite wheel at the opposite "
+                    "roll, the anti-roll bar twisted between them (needs anti_roll_bar.rate)")
     lo.set_defaults(func=_loads)
 
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")

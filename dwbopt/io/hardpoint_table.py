@@ -87,7 +87,7 @@ META_KEYS = ("name", "type", "side", "frame", "origin", "rack_axis", "rocker_axi
 CAR_BLOCKS = ("vehicle", "conventions")
 #: The actuation's settings a table carries with its points (the ``actuation:`` and
 #: ``anti_roll_bar:`` blocks' keys).
-ACTUATION_KEYS = ("actuation", "damper_on", "rod_on", "spring_rate", "droplink_on")
+ACTUATION_KEYS = ("actuation", "damper_on", "rod_on", "spring_rate", "droplink_on", "bar_rate")
 
 
 def _key(name: object) -> str:
@@ -150,6 +150,8 @@ def table(layout: Layout, frame: str = "dwbopt", origin: tuple[float, float, flo
         meta["spring_rate"] = act.spring_rate
     if layout.has("anti_roll_bar"):
         meta["droplink_on"] = act.droplink_on
+        if act.bar_rate is not None:
+            meta["bar_rate"] = act.bar_rate
     out = {"meta": meta, "points": points, "wheel": wheel}
     # The car's blocks as a layout file writes them, so that an import gives them back.
     return out | {k: v for k, v in layout_dict(layout).items() if k in CAR_BLOCKS}
@@ -391,7 +393,8 @@ def read_table(path: str | Path, frame: str | None = None,
     if block:
         corner["actuation"] = block
     if "droplink_on" in info:
-        corner["anti_roll_bar"] = {"droplink_on": info["droplink_on"]}
+        corner["anti_roll_bar"] = {"droplink_on": info["droplink_on"]} | (
+            {"rate": number("bar_rate")} if str(info.get("bar_rate", "")).strip() else {})
     name = str(info.get("name") or path.stem)
     data = {"corner": corner} | blocks
     doc = Document(path, data, {})

@@ -144,7 +144,7 @@ def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
 def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,
                     corner_type: str = "double_wishbone") -> Actuation:
     """The corner's ``actuation:`` block (``type``: direct, pushrod or pullrod; ``damper_on``,
-    ``rod_on``, ``spring_rate``) and its ``anti_roll_bar:`` block (``droplink_on``), each
+    ``rod_on``, ``spring_rate``) and its ``anti_roll_bar:`` block (``droplink_on``, ``rate``), each
     checked against the points the corner gives.  A corner type with one member to carry the
     parts (a five-link's upright) has it by default."""
     block = schema.check_keys(doc, keypath + ("actuation",), corner.get("actuation") or {}, (),
@@ -173,13 +173,15 @@ def parse_actuation(doc: Document, keypath: tuple, corner: dict, hp: dict,
     bar = corner.get("anti_roll_bar")
     if bar is not None:
         bk = keypath + ("anti_roll_bar",)
-        bar = schema.check_keys(doc, bk, bar, (), ("droplink_on",))
+        bar = schema.check_keys(doc, bk, bar, (), ("droplink_on", "rate"))
         if "arb_axis_a" not in hp:
             raise doc.error(bk, "needs the bar's points in hardpoints: arb_axis_a, arb_axis_b, "
                             "arb_lever, droplink_end")
         if "droplink_on" in bar:
             values["droplink_on"] = _choice(doc, bk + ("droplink_on",), bar["droplink_on"],
                                             bar_members)
+        if "rate" in bar:
+            values["bar_rate"] = schema.number(doc, bk + ("rate",), bar["rate"], positive=True)
     return Actuation(**values)      # every value checked above
 
 
@@ -325,7 +327,8 @@ def corner_dict(layout: Layout) -> dict:
     if block:
         corner["actuation"] = block
     if layout.has("anti_roll_bar"):
-        corner["anti_roll_bar"] = {"droplink_on": act.droplink_on}
+        corner["anti_roll_bar"] = {"droplink_on": act.droplink_on} | (
+            {"rate": _clean(act.bar_rate)} if act.bar_rate is not None else {})
     return corner
 
 

@@ -9,7 +9,8 @@
 * A separate spring (``spring_body``, ``spring_arm``) rides on the damper's member.
 * An anti-roll bar: a U-bar turning about ``arb_axis_a`` → ``arb_axis_b`` with a lever to
   ``arb_lever`` on each side, and a drop link from there to ``droplink_end`` on
-  ``droplink_on`` (lower arm, upper arm, upright or rocker).
+  ``droplink_on`` (lower arm, upper arm, upright or rocker); ``bar_rate``, its torsional rate
+  (N·mm per degree of twist), for the loads in roll.
 
 The members enter the parameter vector as 0/1 flags (:meth:`Actuation.settings`), so that one
 model serves every arrangement.
@@ -32,6 +33,7 @@ class Actuation:
     rod_on: str = "lower_arm"          # pushrod/pullrod: the rod's outboard member
     droplink_on: str = "lower_arm"     # the anti-roll bar's drop link, when there is a bar
     spring_rate: float | None = None   # N/mm, for the wheel rate
+    bar_rate: float | None = None      # N·mm/deg of twist, for the drop link's force in roll
 
     def __post_init__(self) -> None:
         if self.type not in TYPES:
@@ -46,6 +48,9 @@ class Actuation:
         if self.spring_rate is not None and not (math.isfinite(self.spring_rate)
                                                  and self.spring_rate > 0):
             raise ValueError(f"spring_rate: must be a positive number of N/mm, got {self.spring_rate}")
+        if self.bar_rate is not None and not (math.isfinite(self.bar_rate) and self.bar_rate > 0):
+            raise ValueError(f"anti_roll_bar.rate: must be a positive number of N·mm/deg, got "
+                             f"{self.bar_rate}")
 
     @property
     def rocker(self) -> bool:

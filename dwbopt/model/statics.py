@@ -27,9 +27,15 @@ upright and the rows of the joints and conventions, make a square linear system
 drive line exert on the wheel, all carried by the upright).
 
 Which part is the spring: a separate spring when the corner has one (a damper carries no force
-at rest); otherwise the damper unit (a coil-over, a MacPherson strut).  The anti-roll bar is not
-in the load path: on the states of one corner (both wheels at the same stroke, the bar turned
-without twisting) its drop link carries no force.
+at rest); otherwise the damper unit (a coil-over, a MacPherson strut).
+
+The anti-roll bar's **drop link** is a two-force member whose force is *given*, not solved for:
+the force the bar's twist puts on it (:func:`drop_link_force`; zero when both wheels are at the
+same stroke, the bar turned without twisting).  The corner's stroke is then held by the spring
+and the bar together, and statics alone cannot split the load between two springs; the bar's
+share follows from its twist and rate, the spring takes the rest.  The bar and its bearings
+count as the body: the drop link's pull on the bar's lever is reported as a pickup force at
+``arb_lever``.
 """
 
 from __future__ import annotations
@@ -63,6 +69,8 @@ class Link:
     ends: tuple[str, str]
     pickup: str = ""
     joint: str = ""
+    #: Its axial force is given (``solve``'s ``given``), not an unknown of the balance.
+    given: bool = False
 
 
 @dataclass(frozen=True)
@@ -116,6 +124,9 @@ class Statics:
     #: The spring's axial force per N of vertical force at the contact patch (alone): by
     #: virtual work (dZ_R/ds)/(dL/ds), what the spring's share of any load is measured by.
     spring_per_vertical_load: Expr | None = None
+    #: The spring's axial force per N of each given link's force (alone), by virtual work
+    #: −(dℓ/ds)/(dL/ds), ℓ the given link's length with its far end held.
+    spring_per_given: dict[str, Expr] = field(default_factory=dict)
 
 
 def _unit(v: Expr) -> Expr:
@@ -163,7 +174,8 @@ def _axes(path: tuple[Connection, ...], bodies: list[str]) -> dict[str, _Axis]:
 
 
 def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force: Expr,
-          centre_force: Expr, moment: Expr, condense: bool = True) -> Statics:
+          centre_force: Expr, moment: Expr, condense: bool = True,
+          given: dict[str, Expr] | None = None) -> Statics:
     """Every member's and joint's force of the load path ``path`` under the load (see the
     module's text).
 
@@ -174,16 +186,24 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
     unknowns are those of the upright's connections and of the members between bodies (7 for
     the paper's corner, not 13), and its solve is several times cheaper.  ``condense=False``:
     every body's six rows with its pivots' unknowns (the reference system, and what a body held
-    in any other way gets)."""
+    in any other way gets).  ``given``: the axial force of each link marked ``given``, by
+    name."""
+    given = given or {}
+    missing = [c.name for c in path if isinstance(c, Link) and c.given and c.name not in given]
+    if missing:
+        raise ValueError(f"the load path's {missing[0]} needs its force given")
     bodies = _bodies(path)
     if "upright" not in bodies:
         raise ValueError("a load path needs the upright")
     axes = _axes(path, bodies) if condense else {}
     held = {id(a.pivot) for a in axes.values() if a.pivot} | {
         id(j) for a in axes.values() if a.pair for j in a.pair}
-    n_unknowns = sum(1 if isinstance(c, Link) else 3 if isinstance(c, Joint) else 6
-                     if isinstance(c, Pivot) else 0 for c in path if id(c) not in held)
+    n_unknowns = sum(1 if isinstance(c, Link) and not c.given else 3 if isinstance(c, Joint)
+                     else 6 if isinstance(c, Pivot) else 0 for c in path if id(c) not in held)
     x = ca.SX.sym("x", n_unknowns)
+    # A given link's force as a symbol while the system is built: its column of the right-hand
+    # side gives the spring's share of it; its value goes in at the end.
+    g = {c.name: ca.SX.sym(c.name) for c in path if isinstance(c, Link) and c.given}
     # Each body's applied forces as (point, force) and couples, in terms of x.
     loads: dict[str, list[tuple[Expr, Expr]]] = {b: [] for b in bodies}
     couples: dict[str, list[Expr]] = {b: [] for b in bodies}
@@ -207,8 +227,11 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
         if id(c) in held:
             continue
         if isinstance(c, Link):
-            t = x[k]
-            k += 1
+            if c.given:
+                t = g[c.name]
+            else:
+                t = x[k]
+                k += 1
             u = _unit(c.b - c.a)
             push(c.a_body, c.a, t * u)
             push(c.b_body, c.b, -t * u)
@@ -277,11 +300,16 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
     # The balance is linear in x: residual = A x + r0.
     a_matrix = ca.jacobian(residual, x)
     r0 = ca.substitute(residual, x, ca.SX.zeros(n_unknowns))
-    both = ca.solve(a_matrix, -ca.horzcat(r0, ca.vertcat(*unit_rows)))    # one factorisation
-    solution = both[:, 0]
+    g_names = list(g)
+    g_sym = ca.vertcat(*g.values()) if g else ca.SX.zeros(0)
+    g_columns = [ca.jacobian(r0, g[n]) for n in g_names]
+    # One factorisation for the load, the unit vertical force and each given link's unit force.
+    every = ca.solve(a_matrix, -ca.horzcat(r0, ca.vertcat(*unit_rows), *g_columns))
+    g_values = ca.vertcat(*(given[n] for n in g_names)) if g else ca.SX.zeros(0)
+    solution = ca.substitute(every[:, 0], g_sym, g_values)
 
     def value(e: Expr) -> Expr:
-        return ca.substitute(e, x, solution)
+        return ca.substitute(ca.substitute(e, x, solution), g_sym, g_values)
 
     for b, ax in axes.items():
         f_o, m_o = (value(v) for v in others[b])
@@ -295,7 +323,9 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
         for joint, j in ((first, f_o - j_r), (second, j_r)):
             pickup(joint.name, joint.at, j if joint.inner == BODY else -j)
     if "spring" in out.axial:
-        out.spring_per_vertical_load = ca.substitute(out.axial["spring"], x, both[:, 1])
+        out.spring_per_vertical_load = ca.substitute(out.axial["spring"], x, every[:, 1])
+        out.spring_per_given = {n: ca.substitute(out.axial["spring"], x, every[:, 2 + i])
+                                for i, n in enumerate(g_names)}
     out.axial = {n: value(v) for n, v in out.axial.items()}
     out.lengths = {n: value(v) for n, v in out.lengths.items()}
     out.joints = {n: value(v) for n, v in out.joints.items()}
@@ -309,17 +339,20 @@ def solve(path: tuple[Connection, ...], contact: Expr, wheel_centre: Expr, force
 class Carriers:
     """Which members the parts ride on (plain data, from the layout's actuation): the spring's
     (a separate spring's when ``separate_spring``, else the damper unit's) and, with a rocker,
-    the rod's; ``rod``: the rod's name (``pushrod`` or ``pullrod``), '' for none."""
+    the rod's; ``rod``: the rod's name (``pushrod`` or ``pullrod``), '' for none;
+    ``droplink_member``: the anti-roll bar's drop link's, '' without a bar."""
 
     spring_member: str
     separate_spring: bool = False
     rod: str = ""
     rod_member: str = ""
+    droplink_member: str = ""
 
     @property
     def loaded_arms(self) -> frozenset[str]:
         """The arms a part rides on: bodies of the load path, not pairs of two-force legs."""
-        members = {self.spring_member} | ({self.rod_member} if self.rod else set())
+        members = ({self.spring_member} | ({self.rod_member} if self.rod else set())
+                   | ({self.droplink_member} if self.droplink_member else set()))
         return frozenset(m for m in members if m.endswith("_arm"))
 
 
@@ -344,9 +377,25 @@ def wishbone(state, arm: str, ball_joint: Expr, loaded: frozenset[str]) -> tuple
             Link(f"{arm}_rear_leg", ball_joint, "upright", pr, BODY, (joint, rear), rear, joint))
 
 
+def drop_link_force(state, bar_torque: Expr) -> Expr:
+    """The drop link's axial force (N, tension positive) when the bar resists its twist with
+    ``bar_torque`` (N·mm; its rate times its twist, positive when this side's lever has turned
+    right-handed about ``arb_axis_a`` → ``arb_axis_b`` past the other side's).
+
+    The lever's balance about the bar's axis â: the link pulls the lever's end ``arb_lever``
+    towards ``droplink_end`` (unit u), T·((arb_lever − arb_axis_a) × u)·â, against the bar's
+    −bar_torque."""
+    p = state.p
+    a = hardpoint(p, "arb_axis_a")
+    axis = _unit(hardpoint(p, "arb_axis_b") - a)
+    u = _unit(state.droplink_end - state.arb_lever)
+    return bar_torque / ca.dot(ca.cross(state.arb_lever - a, u), axis)
+
+
 def parts(state, carriers: Carriers) -> tuple[Connection, ...]:
-    """The actuation's members: the spring (see the module's text) and, with a rocker, the rod
-    and the rocker's pivot (at ``rocker_axis_a``, about the rocker's axis)."""
+    """The actuation's members: the spring (see the module's text), with a rocker the rod and
+    the rocker's pivot (at ``rocker_axis_a``, about the rocker's axis), and with an anti-roll bar
+    its drop link (its force given: :func:`drop_link_force`)."""
     p = state.p
     out: tuple[Connection, ...] = ()
     if carriers.rod:
@@ -355,9 +404,14 @@ def parts(state, carriers: Carriers) -> tuple[Connection, ...]:
                      "rocker", ("rod_outboard", "rod_inboard")),
                 Pivot("rocker_pivot", a, b - a, "rocker"))
     if carriers.separate_spring:
-        return out + (Link("spring", state.spring_arm, carriers.spring_member,
-                           hardpoint(p, "spring_body"), BODY, ("spring_arm", "spring_body"),
-                           "spring_body"),)
-    return out + (Link("spring", state.damper_arm, carriers.spring_member, state.damper_body,
-                       BODY, (state.damper_arm_name, state.damper_body_name),
-                       state.damper_body_name),)
+        out += (Link("spring", state.spring_arm, carriers.spring_member,
+                     hardpoint(p, "spring_body"), BODY, ("spring_arm", "spring_body"),
+                     "spring_body"),)
+    else:
+        out += (Link("spring", state.damper_arm, carriers.spring_member, state.damper_body,
+                     BODY, (state.damper_arm_name, state.damper_body_name),
+                     state.damper_body_name),)
+    if carriers.droplink_member:
+        out += (Link("drop_link", state.droplink_end, carriers.droplink_member, state.arb_lever,
+                     BODY, ("droplink_end", "arb_lever"), "arb_lever", given=True),)
+    return out

@@ -64,7 +64,7 @@ def load_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names) -> dic
         by_case.setdefault(case, []).append((n, index[(member, kind)]))
     for case, items in by_case.items():
         force, centre, moment = (ca.DM(v) for v in problem.loads.case(case).vectors())
-        values = f(p, q, rack, force, centre, moment)
+        values = f(p, q, rack, force, centre, moment, 0.0)   # no roll: no bar twist
         out |= {n: values[i] for n, i in items}
     return out
 
@@ -82,7 +82,7 @@ def load_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: n
     out: dict[str, np.ndarray] = {}
     for case in dict.fromkeys(parse_load_name(n)[2] for n in names):
         vectors = [v[:, None] for v in problem.loads.case(case).vectors()]
-        values = np.asarray(mapped(params, q, np.asarray(racks, float)[None, :], *vectors))
+        values = np.asarray(mapped(params, q, np.asarray(racks, float)[None, :], *vectors, 0.0))
         for n in names:
             member, kind, c = parse_load_name(n)
             if c == case:

@@ -45,21 +45,28 @@ def in_frame(r: Loads, values: np.ndarray, frame: str) -> np.ndarray:
 
 
 def write_csv(r: Loads, path: Path, frame: str = "dwbopt") -> None:
+    """The long form; with roll points, a ``roll_deg`` column after the rack's (empty at the
+    stroke × rack states)."""
     strokes, racks = _states(r)
+    rolled = r.has_rolls
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
-        w.writerow(["case", "wheel_stroke_mm", "rack_stroke_mm", "member", "quantity", "value",
-                    "unit"])
+        w.writerow(["case", "wheel_stroke_mm", "rack_stroke_mm", *(["roll_deg"] if rolled else []),
+                    "member", "quantity", "value", "unit"])
         for case in r.cases:
             v = in_frame(r, r.values[case.name], frame)
             for k in range(v.shape[1]):
-                s, x = f"{round(strokes[k], 9) + 0.0:g}", f"{racks[k]:g}"
+                state = [f"{round(strokes[k], 9) + 0.0:g}", f"{racks[k]:g}"]
+                if rolled:
+                    state.append(f"{r.rolls[k]:g}" if np.isfinite(r.rolls[k]) else "")
                 for i, (member, quantity, unit) in enumerate(r.names):
-                    w.writerow([case.name, s, x, member, quantity, f"{v[i, k]:.6f}", unit])
+                    w.writerow([case.name, *state, member, quantity, f"{v[i, k]:.6f}", unit])
 
 
 def _where(r: Loads, case: str, k: int) -> str:
     strokes, racks = _states(r)
+    if np.isfinite(r.rolls[k]):
+        return f"{case}, roll {r.rolls[k]:g}° (stroke {round(strokes[k], 2) + 0.0:g} mm)"
     return f"{case}, stroke {round(strokes[k], 6) + 0.0:g} mm, rack {racks[k]:g} mm"
 
 
@@ -79,12 +86,17 @@ def _extreme(r: Loads, row: int, largest: bool) -> tuple[float, str]:
 def loads_document(r: Loads, frame: str = "dwbopt") -> Document:
     lay = r.layout
     strokes, racks = _states(r)
+    block = ~np.isfinite(r.rolls)
+    rolls = r.rolls[~block]
     doc = Document(f"{lay.name}: member loads")
     doc.blocks.append(Paragraph(
         f"{len(r.cases)} load case(s) at {strokes.size} state(s) of the "
         f"{lay.corner_type.replace('_', '-')} corner (wheel strokes "
-        f"{strokes.min() if strokes.size else 0:g} to {strokes.max() if strokes.size else 0:g} mm, "
-        f"rack strokes {', '.join(f'{x:g}' for x in np.unique(racks))} mm). Forces in N, "
+        f"{strokes[block].min() if block.any() else 0:g} to "
+        f"{strokes[block].max() if block.any() else 0:g} mm, rack strokes "
+        f"{', '.join(f'{x:g}' for x in np.unique(racks[block]))} mm"
+        + (f"; body roll {rolls.min():g} to {rolls.max():g}° towards this corner, the opposite "
+           "wheel at the opposite roll" if rolls.size else "") + "). Forces in N, "
         "moments in N·mm, in dwbopt's frame (X outboard on a left corner, Y rearward, Z up). "
         "Two-force members: axial force, tension positive. Joints (ball joints): the force the "
         "upright exerts on the arm. Pickups: the force the suspension exerts on the body at "
@@ -134,9 +146,19 @@ def loads_document(r: Loads, frame: str = "dwbopt") -> Document:
     notes = [body_note(arm) for arm in ("lower", "upper") if f"{arm}_arm" in bodies]
     notes.append("The spring is the separate spring where the corner has one (a damper carries "
                  "no force at rest), else the damper unit (a coil-over; a MacPherson's strut, whose "
-                 "top mount also carries the strut's side load). The anti-roll bar does not twist "
-                 "at these states (both wheels at one stroke), so its drop link carries nothing "
-                 "and is left out.")
+                 "top mount also carries the strut's side load).")
+    if lay.has("anti_roll_bar"):
+        rate = lay.actuation.bar_rate
+        notes.append(
+            "The anti-roll bar and the spring hold the stroke together, and statics alone cannot "
+            "split the load between them: the drop link's force is the bar's, its rate times its "
+            "twist over the lever's arm about the bar's axis, and the spring takes the rest. At "
+            "the stroke × rack states both wheels are at one stroke, the bar does not twist and "
+            "its drop link carries nothing"
+            + (f"; at the roll points the bar twists between the two wheels, its rate "
+               f"{rate:g} N·mm/deg" if rolls.size else "")
+            + ". The bar with its bearings counts as the body: the drop link's pull on its lever "
+            "is the `arb_lever` pickup's force.")
     if r.analysis.failures:
         notes.append(f"{len(r.analysis.failures)} requested state(s) do not assemble and have "
                      "no loads: " + "; ".join(f.describe() for f in r.analysis.failures[:5]))
@@ -184,9 +206,9 @@ def _margins(r: Loads):
 
 
 def view_state(r: Loads) -> int:
-    """The state drawn: the one nearest design (stroke 0, rack 0)."""
+    """The state drawn: the stroke × rack state nearest design (stroke 0, rack 0)."""
     strokes, racks = _states(r)
-    return int(np.argmin(np.abs(strokes) + np.abs(racks)))
+    return int(np.argmin(np.abs(strokes) + np.abs(racks) + np.where(np.isfinite(r.rolls), np.inf, 0)))
 
 
 def loads_view(pose, forces: dict[str, dict[str, float]], ends: dict[str, tuple[str, str]],
@@ -232,9 +254,41 @@ def loads_view(pose, forces: dict[str, dict[str, float]], ends: dict[str, tuple[
     render.save(fig, path)
 
 
+def roll_figure(rolls: np.ndarray, forces: dict[str, dict[str, np.ndarray]], title: str,
+                path: Path) -> None:
+    """Each case's two-force members' axial forces over the body roll (one panel a case)."""
+    n = len(forces)
+    cols = 2 if n > 1 else 1
+    rows = -(-n // cols)
+    fig = render.figure(figsize=(6.4, 2.4 * rows + 0.8), dpi=100)
+    order = np.argsort(rolls)
+    for j, (case, members) in enumerate(forces.items()):
+        ax = fig.add_subplot(rows, cols, j + 1)
+        for m, v in members.items():
+            ax.plot(rolls[order], v[order] / 1000, marker=".", markersize=3, linewidth=1, label=m)
+        ax.axhline(0, color="#888888", linewidth=0.6)
+        ax.set_title(case, fontsize=8)
+        ax.set_xlabel("body roll towards this corner [deg]", fontsize=7)
+        ax.set_ylabel("axial force [kN]", fontsize=7)
+        ax.tick_params(labelsize=6)
+        ax.grid(True, linewidth=0.3)
+    fig.axes[0].legend(fontsize=5.5, ncol=2, loc="best")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    render.save(fig, path)
+
+
 def write_loads(r: Loads, folder: Path, plots: bool = True, frame: str = "dwbopt") -> None:
     write_csv(r, folder / "loads.csv", frame)
     doc = loads_document(r, frame)
+    if plots and r.has_rolls:
+        rolled = np.isfinite(r.rolls)
+        forces_in_roll = {c.name: {m: r.values[c.name][r.row(m, "axial_force"), rolled]
+                                   for m in r.members} for c in r.cases}
+        doc.blocks.append(Figure("loads_roll.png", "Each case's member forces over the body "
+                                 "roll (the opposite wheel at the opposite roll)"))
+        render.job(roll_figure, r.rolls[rolled], forces_in_roll,
+                   f"{r.layout.name}: member forces in roll", folder / "loads_roll.png")
     if plots and r.analysis.q.shape[1]:
         from .views import pose
 

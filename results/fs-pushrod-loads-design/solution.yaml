@@ -31,6 +31,7 @@ corner:
     spring_rate: 35
   anti_roll_bar:
     droplink_on: rocker
+    rate: 8000
 vehicle:
   wheelbase: 1530
   cg_height: 280

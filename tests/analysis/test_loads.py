@@ -323,7 +323,8 @@ def test_derivatives_against_finite_differences():
     names, _, f = load_function(layout.mechanism, carriers(layout))
     a = analyze_points(layout, np.array([0.0]), strokes=np.array([10.0]))
     q, rack, p = a.q[:, 0], 0.0, layout.params()
-    args = (np.array([-2000.0, 500.0, 3500.0]), np.zeros(3), np.array([0.0, 0.0, 2.0e4]))
+    # With the bar twisted (the drop link's given force depends on the hardpoints too).
+    args = (np.array([-2000.0, 500.0, 3500.0]), np.zeros(3), np.array([0.0, 0.0, 2.0e4]), 3.0e4)
     p_sym = ca.SX.sym("p", p.size)
     jac = ca.Function("j", [p_sym], [ca.jacobian(f(p_sym, q, rack, *args), p_sym)])
     exact = np.asarray(jac(p))
@@ -428,13 +429,15 @@ def test_condensed_bodies_give_the_full_systems_forces(which):
     st = mech.state(p, q, rack)
     path = mech.load_path(st, carriers(layout))
     load = (ca.DM([-1800.0, 700.0, 3500.0]), ca.DM([0.0, -250.0, 0.0]), ca.DM([0.0, 0.0, 3.0e4]))
+    # A drop link (the pushrod corner's, on its rocker) pulling with a given 900 N.
+    given = {"drop_link": ca.SX(900.0)} if layout.has("anti_roll_bar") else {}
     values = []
     for condense in (True, False):
-        s = solve(path, st.contact_point, st.wheel_centre, *load, condense=condense)
+        s = solve(path, st.contact_point, st.wheel_centre, *load, condense=condense, given=given)
         exprs = ([s.axial[k] for k in sorted(s.axial)] + [s.joints[k] for k in sorted(s.joints)]
                  + [s.pickups[k] for k in sorted(s.pickups)]
                  + [s.pickup_moments[k] for k in sorted(s.pickup_moments)]
-                 + [s.spring_per_vertical_load])
+                 + [s.spring_per_vertical_load] + list(s.spring_per_given.values()))
         f = ca.Function("f", [p, q, rack], [ca.vertcat(*exprs)])
         values.append(np.asarray(f(layout.params(), a.q[:, 0], 10.0)).ravel())
     np.testing.assert_allclose(values[0], values[1], rtol=1e-10, atol=1e-7)

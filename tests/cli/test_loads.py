@@ -156,3 +156,29 @@ def test_vectors_in_a_teams_frame(tmp_path):
         elif q[-2:] not in ("_y", "_z"):
             assert iso[(s, m, q)] == pytest.approx(v, abs=1e-6)
     assert "iso8855 frame" in (tmp_path / "iso8855" / "report.md").read_text()
+
+
+def test_loads_in_roll(tmp_path):
+    """``--roll``: the roll points after the stroke × rack states, a ``roll_deg`` column, the
+    drop link's force from the bar's twist (zero at zero roll and at the stroke states), the
+    figure of the forces over roll; a bar without a rate is refused, naming the field."""
+    out = tmp_path / "roll"
+    code, _, err = run_cli(["loads", PUSHROD, "--cases", CASES, "--stroke=-10:10:10",
+                            "--roll=-2:2:2", "--out", str(out)])
+    assert code == 0, err
+    with open(out / "loads.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert list(rows[0])[:4] == ["case", "wheel_stroke_mm", "rack_stroke_mm", "roll_deg"]
+    drop = [r for r in rows if (r["case"], r["member"], r["quantity"])
+            == ("bump_3g", "drop_link", "axial_force")]
+    assert [r["roll_deg"] for r in drop] == ["", "", "", "-2", "0", "2"]
+    values = [float(r["value"]) for r in drop]
+    assert values[:3] == [0.0, 0.0, 0.0] and abs(values[4]) < 1e-6
+    assert values[3] > 500 and values[5] < -500    # odd in roll: the bar resists both ways
+    assert float(next(r for r in drop if r["roll_deg"] == "2")["wheel_stroke_mm"]) > 15
+    assert (out / "loads_roll.png").stat().st_size > 0
+    assert "body roll -2 to 2°" in (out / "report.md").read_text()
+    no_rate = write_file(tmp_path, open(PUSHROD).read().replace(", rate: 8000", ""))
+    code, _, err = run_cli(["loads", str(no_rate), "--cases", CASES, "--roll=1",
+                            "--out", str(tmp_path / "x")])
+    assert code == 2 and "corner.anti_roll_bar.rate" in err and len(err.strip().splitlines()) == 1, err

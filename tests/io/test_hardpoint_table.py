@@ -158,6 +158,8 @@ def test_a_rocker_given_as_a_pivot_and_an_axis_direction(tmp_path):
     lines.append("rocker_axis," + ",".join(f"{v:.12f}" for v in iso @ axis))
     path.write_text("\n".join(lines) + "\n")
     back = read_table(path)
+    # The actuation's settings ride along: the spring's and the bar's rates.
+    assert back.actuation == layout.actuation and back.actuation.bar_rate == 8000
     grid = Grid(np.arange(-30.0, 31.0, 10.0), [0.0])
     a, b = analyze(layout, grid), analyze(back, grid)
     for name in ("rocker_angle", "motion_ratio", "damper_length", "camber"):

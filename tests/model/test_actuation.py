@@ -229,7 +229,8 @@ def test_file_errors_name_the_field(tmp_path):
     for old, new, words in (
             (block, "{type: springy}", "expected one of"),
             (block, "{spring_rate: 35}", "type: pushrod or pullrod"),
-            ("{droplink_on: rocker}", "{droplink_on: wheel}", "expected one of"),
+            ("{droplink_on: rocker, rate: 8000}", "{droplink_on: wheel}", "expected one of"),
+            ("rate: 8000}", "rate: -5}", "anti_roll_bar.rate"),
             ("    arb_lever:         [170, 30, 330]\n", "", "missing key 'arb_lever'")):
         path = tmp_path / "bad.yaml"
         path.write_text(text.replace(old, new))
