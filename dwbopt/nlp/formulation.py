@@ -33,7 +33,7 @@ from ..characteristics.corner import characteristic_exprs
 from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
-from .loads import check_loads, load_exprs
+from .loads import bar_torque, check_loads, load_exprs
 from .robust import robust_exprs
 from .transcription import (
     POSITION,
@@ -140,16 +140,19 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
     axle_inputs = set(AXLE_INPUTS) if mirror else set()
     mine = q[:ns]
     exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads) | axle_inputs)
-    exprs |= load_exprs(problem, mech, p, mine, rack, sorted(loads))
     g_parts = _state_rows(mech, mech.residuals(p, mine, rack), exprs[at_name] - position)
+    torque = 0.0      # the anti-roll bar twists only between two wheels in roll
     if mirror:
         p_mirror = p * ca.DM(mirror_signs())
         theirs = characteristic_exprs(mech, p_mirror, q[ns:], rack, axle_inputs | {at_name})
         # At a roll point the opposite wheel is at the opposite roll.
         at_theirs = theirs["roll_angle"] + position if roll else theirs["wheel_stroke"] - position
         g_parts += _state_rows(mech, mech.residuals(p_mirror, q[ns:], rack), at_theirs)
+        if roll and loads and problem.start.has("anti_roll_bar"):
+            torque = bar_torque(problem, p, exprs["arb_lever_angle"], theirs["arb_lever_angle"])
         exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
+    exprs |= load_exprs(problem, mech, p, mine, rack, sorted(loads), torque)
     exprs = robust_exprs(problem, mech, constrained, p, mine, rack, exprs)
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     shares = {False: ca.SX(0), True: ca.SX(0)}

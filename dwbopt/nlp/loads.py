@@ -6,6 +6,10 @@ statics of the mechanism's load path, one linear solve per state), evaluated on 
 states with the case's forces as constants; so their derivatives with respect to the free
 coordinates and the states are exact, in both constructions, for every mechanism.  After a
 solve the same function gives their values on the re-analysed states.
+
+At a roll point of a corner with an anti-roll bar the NLP carries the opposite corner (an axle
+point), and the bar's torque is its rate times its twist between the two corners' levers,
+:func:`bar_torque`; elsewhere the bar does not twist.
 """
 
 from __future__ import annotations
@@ -14,12 +18,15 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.analyze import Analysis
+from ..analysis.axle import bar_twist_in_roll
+from ..analysis.functions import on_numpy, state_function
 from ..analysis.loads import carriers, load_function, member_names, row_index
 from ..characteristics.catalogue import parse_load_name
 from ..errors import ProblemError
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
 from ..problem.problem import Problem
+from .transcription import bar_axes, mirror_signs
 
 
 def load_names(problem: Problem) -> tuple[str, ...]:
@@ -51,8 +58,17 @@ def check_loads(problem: Problem) -> None:
                                    f"'{parsed[0]}' (its two-force members: {', '.join(members)})")
 
 
-def load_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names) -> dict:
-    """Each load quantity of ``names`` at the state (p, q, rack) of ``mechanism``."""
+def bar_torque(problem: Problem, p, mine, theirs):
+    """The anti-roll bar's torque against its twist (N·mm): its rate times ψ − (u·u')ψ', ψ this
+    corner's lever turn and ψ' the opposite corner's (deg), as
+    :func:`dwbopt.analysis.axle.bar_twist_in_roll` (u·u' their axes' dot product)."""
+    return problem.start.actuation.bar_rate * (mine - bar_axes(p) * theirs)
+
+
+def load_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names,
+               torque=0.0) -> dict:
+    """Each load quantity of ``names`` at the state (p, q, rack) of ``mechanism``, the bar
+    resisting with ``torque`` (:func:`bar_torque`; 0: no twist)."""
     names = [n for n in names if parse_load_name(n) is not None]
     if not names:
         return {}
@@ -64,15 +80,15 @@ def load_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names) -> dic
         by_case.setdefault(case, []).append((n, index[(member, kind)]))
     for case, items in by_case.items():
         force, centre, moment = (ca.DM(v) for v in problem.loads.case(case).vectors())
-        values = f(p, q, rack, force, centre, moment, 0.0)   # no roll: no bar twist
+        values = f(p, q, rack, force, centre, moment, torque)
         out |= {n: values[i] for n, i in items}
     return out
 
 
 def load_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: np.ndarray,
-                racks: np.ndarray) -> dict[str, np.ndarray]:
+                racks: np.ndarray, torques: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Each load quantity of the problem at the states ``q`` (``mechanism``'s states × points)
-    and ``racks``."""
+    and ``racks``, the bar resisting with ``torques`` (N·mm per state; None: no twist)."""
     names = load_names(problem)
     if not names or q.shape[1] == 0:
         return {n: np.zeros(q.shape[1]) for n in names}
@@ -81,12 +97,39 @@ def load_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: n
     mapped = f.map(q.shape[1])
     out: dict[str, np.ndarray] = {}
     for case in dict.fromkeys(parse_load_name(n)[2] for n in names):
-        vectors = [v[:, None] for v in problem.loads.case(case).vectors()]
-        values = np.asarray(mapped(params, q, np.asarray(racks, float)[None, :], *vectors, 0.0))
+        vectors = problem.loads.case(case).vectors()
+        twist = np.zeros(q.shape[1]) if torques is None else np.asarray(torques, float)
+        values = on_numpy(mapped, params, q, np.asarray(racks, float)[None, :], *vectors,
+                          twist[None, :])
         for n in names:
             member, kind, c = parse_load_name(n)
             if c == case:
                 out[n] = values[index[(member, kind)]]
+    return out
+
+
+def nlp_torques(problem: Problem, mechanism: Mechanism, params: np.ndarray,
+                q: np.ndarray, q_mirror: np.ndarray) -> np.ndarray:
+    """The bar's torque (:func:`bar_torque`) at each grid point on the NLP's own states (``q``:
+    every point's, ``q_mirror``: the opposite corner's at the axle points); zero but at the roll
+    points of the axle points of a corner with a bar and a rate."""
+    grid, axle = problem.grid, problem.axle_points
+    out = np.zeros(grid.size)
+    start = problem.start
+    if not (start.has("anti_roll_bar") and start.actuation.bar_rate is not None):
+        return out
+    rolled = axle[axle >= grid.block_size]
+    if not rolled.size:
+        return out
+    names, f = state_function(mechanism, ("arb_lever_angle",))
+    k = names.index("arb_lever_angle")
+    racks = grid.point_racks
+    mine = on_numpy(f.map(rolled.size), params, q[:, rolled], racks[rolled][None, :])[k]
+    which = np.searchsorted(axle, rolled)
+    theirs = on_numpy(f.map(rolled.size), params * mirror_signs(), q_mirror[:, which],
+                      racks[rolled][None, :])[k]
+    p = ca.DM(params)
+    out[rolled] = np.asarray(ca.DM(bar_torque(problem, p, ca.DM(mine).T, ca.DM(theirs).T))).ravel()
     return out
 
 
@@ -96,11 +139,18 @@ def with_load_values(problem: Problem, layout: Layout, analysis: Analysis) -> An
     names = load_names(problem)
     if not names:
         return analysis
-    n = problem.grid.size
+    grid = problem.grid
+    n = grid.size
     ok = (analysis.assembled if analysis.assembled is not None
           else np.ones(n, dtype=bool))[:n]
+    torques = np.zeros(n)
+    if len(grid.rolls) and layout.has("anti_roll_bar") and layout.actuation.bar_rate is not None:
+        # The bar twisted between the two wheels at the roll points (NaN where the opposite
+        # corner does not assemble: no load there either).
+        _, twist = bar_twist_in_roll(layout, grid.rolls)
+        torques[grid.block_size:] = layout.actuation.bar_rate * twist
     values = load_values(problem, layout.mechanism, layout.params(), analysis.q[:, :int(ok.sum())],
-                         problem.grid.point_racks[ok])
+                         grid.point_racks[ok], torques[ok])
     for name, v in values.items():
         full = np.full(n, np.nan)
         full[ok] = v

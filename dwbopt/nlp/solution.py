@@ -25,7 +25,7 @@ from ..problem.problem import Problem
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, limit_size, objective_scale, ranked
-from .loads import load_names, load_values, with_load_values
+from .loads import load_names, load_values, nlp_torques, with_load_values
 from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import PointRows, Transcription
@@ -164,7 +164,9 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     nlp_values = {name: out[row[name]] for name in reanalysis.quantities}
     if load_names(problem):     # the loads on the NLP's own states
         nlp_q = tr.split(x)[1][:, :problem.grid.size]
-        nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks)
+        torques = nlp_torques(problem, tr.mechanism, params, nlp_q, tr.mirror_states(x))
+        nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks,
+                                  torques)
     if axle.size:
         axle_out = np.asarray(tr.axle_values(x))
         for i, name in enumerate(AXLE_QUANTITY_NAMES):

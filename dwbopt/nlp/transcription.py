@@ -75,14 +75,18 @@ def axle_quantity_exprs(p: ca.SX | ca.MX, mine: dict, theirs: dict, rack: ca.SX 
     left, right = (mine, theirs) if side == "left" else (theirs, mine)
     track = (km.side(p) * km.design_contact_point(p)[0]
              + km.side(p_mirror) * km.design_contact_point(p_mirror)[0])
-    bar = km.hardpoint(p, "arb_axis_b") - km.hardpoint(p, "arb_axis_a")
-    bar_axes = (ca.dot(bar, bar) - 2 * bar[0] ** 2) / ca.dot(bar, bar)   # u · (mirror of u)
     mean_steer, axle_centre = conventions
     return axle_exprs(left, right, rack, {
         "track": track, "wheelbase": km.setting(p, "wheelbase"),
         "rack_travel_per_revolution": km.setting(p, "rack_travel_per_revolution"),
         "ackermann_mean_steer": mean_steer, "turning_radius_axle_centre": axle_centre,
-        "bar_axes": bar_axes})
+        "bar_axes": bar_axes(p)})
+
+
+def bar_axes(p: ca.SX | ca.MX) -> ca.SX | ca.MX:
+    """The dot product of the bar's axis u and its mirror image's (the opposite corner's)."""
+    bar = km.hardpoint(p, "arb_axis_b") - km.hardpoint(p, "arb_axis_a")
+    return (ca.dot(bar, bar) - 2 * bar[0] ** 2) / ca.dot(bar, bar)
 
 
 def nlp_mechanism(problem: Problem) -> Mechanism:
@@ -179,6 +183,12 @@ class Transcription:
         x = np.asarray(x, float).ravel()
         n, ns = self.problem.grid.size, self.n_states
         return x[:self.n_free], x[self.n_free:self.n_free + ns * n].reshape(-1, ns).T
+
+    def mirror_states(self, x: np.ndarray) -> np.ndarray:
+        """The opposite corner's states at the axle points (n_states × their number)."""
+        x = np.asarray(x, float).ravel()
+        n, ns = self.problem.grid.size, self.n_states
+        return x[self.n_free + ns * n:].reshape(-1, ns).T
 
     @cached_property
     def _objective(self) -> ca.Function:

@@ -387,9 +387,11 @@ class Problem:
         if kind.endswith("_utilisation") and member not in dict(self.loads.sections):
             raise ProblemError(where, f"{kind} needs a section for {member} (the loads' "
                                "'members:' block)")
-        if selection.roll is not None:
-            raise ProblemError(keypath + ("roll",), "loads are computed at stroke and rack "
-                               "points, not at roll points")
+        if (selection.roll is not None and self.start.has("anti_roll_bar")
+                and self.start.actuation.bar_rate is None):
+            raise ProblemError(keypath + ("roll",), "a load at roll points needs the anti-roll "
+                               "bar's rate (the start layout's anti_roll_bar.rate, N·mm/deg): "
+                               "in roll the bar carries load")
         if self.tolerances is not None:
             raise ProblemError(where, "a robust (toleranced) limit on a load is not built: "
                                "loads take nominal limits only")
@@ -488,11 +490,15 @@ class Problem:
 
     @property
     def axle_points(self) -> np.ndarray:
-        """The grid points where a target or constraint asks for an axle quantity: there the
-        NLP carries the opposite corner too (sorted point indices)."""
+        """The grid points where a target or constraint asks for an axle quantity, or for a
+        load at a roll point of a corner with an anti-roll bar (the bar twisted between the
+        wheels): there the NLP carries the opposite corner too (sorted point indices)."""
         points: set[int] = set()
+        bar = self.start.has("anti_roll_bar")
         for item in (*self.targets, *self.constraints):
-            if item.quantity in AXLE_QUANTITY_NAMES:
+            rolled_load = (bar and item.selection.roll is not None
+                           and parse_load_name(item.quantity) is not None)
+            if item.quantity in AXLE_QUANTITY_NAMES or rolled_load:
                 points.update(int(j) for j in item.selection.indices(self.grid))
         return np.array(sorted(points), dtype=int)
 

@@ -4,16 +4,18 @@ layout's loads are computed afresh, and the problem file's errors."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from dwbopt.analysis.loads import loads
+from dwbopt.errors import ProblemError
 from dwbopt.io.layout_file import read_layout
 from dwbopt.io.problem_file import read_problem
 from dwbopt.nlp.expanded import transcribe_expanded
-from dwbopt.nlp.loads import load_values
+from dwbopt.nlp.loads import load_values, nlp_torques
 from dwbopt.nlp.solution import solve
 from dwbopt.nlp.structured import transcribe
 from dwbopt.problem.grid import Grid
@@ -80,6 +82,79 @@ def test_the_nlps_loads_are_the_analysis_loads():
         head, case = name.split("@")
         m, kind = head.rsplit(".", 1)
         np.testing.assert_allclose(values, r.values[case][r.row(m, kind)], rtol=1e-9, atol=1e-7)
+
+
+def roll_problem(bar_rate: float | None = 8000.0) -> Problem:
+    """The pushrod corner with loads asked at roll points: there the NLP carries the opposite
+    corner and twists the bar between them."""
+    layout = read_layout("problems/fs_pushrod_corner.yaml")
+    layout = layout.replace(actuation=replace(layout.actuation, bar_rate=bar_rate))
+    grid = Grid(np.array([-15.0, 20.0]), np.array([0.0]), rolls=np.array([-2.0, 1.5]))
+    free = ["rod_inboard.x", "droplink_end.z", "arb_lever.y", "tie_rod_inner.z"]
+    return Problem(
+        "roll-loads", layout,
+        tuple(FreeCoordinate(n, layout.coordinate(n) - 5, layout.coordinate(n) + 5) for n in free),
+        grid,
+        targets=(Target("toe_change", 0.0, Selection()),
+                 Target("pushrod.axial_force@kerb", 0.0, Selection(roll=1.5), 1e-6)),
+        constraints=(Constraint("drop_link.axial_force@brake", Selection(roll=(-2.0, 1.5)),
+                                -1e5, 1e5),
+                     Constraint("body.jacking_force@kerb", Selection(roll=-2.0), -1e5, 1e5),
+                     Constraint("pushrod.axial_force@kerb", Selection(), -1e5, None)),
+        loads=LoadSet(CASES, ()))
+
+
+def test_roll_point_loads_have_the_expanded_constructions_derivatives():
+    """The bar's torque at roll points is a function of both corners' states and the
+    hardpoints; both constructions differentiate it alike."""
+    problem = roll_problem()
+    np.testing.assert_array_equal(problem.axle_points, [2, 3])     # the two roll points
+    structured, plain = transcribe(problem), transcribe_expanded(problem)
+    assert structured.rows == plain.rows
+    assert_derivatives_match(structured, plain, seed=7, points=2, inside=(0.45, 0.55))
+
+
+def test_the_nlps_roll_loads_are_the_analysis_loads():
+    """At the start's own states the NLP's loads at the roll points, the bar twisted by the
+    two corners' NLP states, equal ``dwbopt loads --roll``'s numbers (the bar's twist from the
+    closed form of both corners)."""
+    problem = roll_problem()
+    tr = transcribe(problem)
+    _, q = tr.split(tr.x0)
+    params = problem.start.params()
+    torques = nlp_torques(problem, tr.mechanism, params, q, tr.mirror_states(tr.x0))
+    assert torques[:2].tolist() == [0.0, 0.0] and np.all(np.abs(torques[2:]) > 1e4)
+    mine = load_values(problem, tr.mechanism, params, q, problem.grid.point_racks, torques)
+    r = loads(problem.start, problem.grid, CASES)
+    for name in ("drop_link.axial_force@brake", "pushrod.axial_force@kerb",
+                 "body.jacking_force@kerb"):
+        head, case = name.split("@")
+        m, kind = head.rsplit(".", 1)
+        np.testing.assert_allclose(mine[name], r.values[case][r.row(m, kind)], rtol=1e-8,
+                                   atol=1e-6)
+    assert abs(mine["drop_link.axial_force@brake"][2]) > 100
+
+
+@pytest.mark.slow
+def test_a_drop_link_limit_in_roll_holds_when_the_loads_are_computed_afresh():
+    """The start's drop link pulls with 1.6 kN at 2° of roll away in the braking case; held to
+    ±1.15 kN at both roll points, the solved layout's bar twisted by the analysis' closed form
+    gives no more."""
+    problem = roll_problem()
+    problem = problem.replace(constraints=(
+        Constraint("drop_link.axial_force@brake", Selection(roll=(-2.0, 1.5)), -1150.0, 1150.0),))
+    start = loads(problem.start, problem.grid, CASES)
+    row = start.row("drop_link", "axial_force")
+    assert np.abs(start.values["brake"][row]).max() > 1500
+    solution = solve(problem)
+    assert solution.verified, solution.message
+    again = loads(solution.layout, problem.grid, CASES)
+    assert np.abs(again.values["brake"][row]).max() <= 1150.0 * (1 + 1e-7)
+
+
+def test_roll_point_loads_need_the_bar_rate():
+    with pytest.raises(ProblemError, match="anti_roll_bar.rate"):
+        roll_problem(None)
 
 
 @pytest.mark.slow
