@@ -14,7 +14,7 @@ PACKAGE = Path(dwbopt.__file__).resolve().parent
 
 #: Bottom to top; a module may import its own layer and those before it.
 LAYERS = (("errors", "interrupts", "compiled"), ("model",), ("characteristics",), ("problem",), ("analysis",),
-          ("nlp",), ("studies",), ("io",), ("report",), ("bench",), ("cli",))
+          ("nlp",), ("studies",), ("io",), ("report",), ("web",), ("bench",), ("cli",))
 #: What the symbolic model must not touch: YAML, files, the file layer.
 FILE_MODULES = ("yaml", "pathlib", "os", "io", "csv", "json", "shutil", "tempfile", "dwbopt.io")
 

@@ -21,9 +21,11 @@ import numpy as np
 from ..characteristics.axle import AXLE_INPUTS, AXLE_PARAMETERS, axle_exprs
 from ..characteristics.catalogue import (
     AXLE_QUANTITY_NAMES,
+    BY_NAME,
     EVERY_STATE_AXLE_QUANTITIES,
     ROLL_AXLE_QUANTITIES,
     available_axle,
+    unavailable,
 )
 from ..model.axle import Axle, axle_of
 from ..model.layout import Layout
@@ -117,12 +119,13 @@ def _axle_and_other(layout: Layout) -> tuple[Axle, Layout]:
 
 
 def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.ndarray,
-               size: int) -> Analysis:
+               size: int, inputs_only: bool = False) -> Analysis:
     """``mine`` with the axle quantities at its first ``len(racks)`` states (stroke × rack
-    points), NaN up to ``size`` states: the opposite corner analysed at the same states.  Either
-    corner's failures are the result's."""
+    points), NaN up to ``size`` states: the opposite corner analysed at the same states (only
+    its :data:`AXLE_INPUTS` with ``inputs_only``).  Either corner's failures are the result's."""
     axle, other = _axle_and_other(layout)
-    theirs = analyze_points(other, racks, strokes=strokes)
+    theirs = analyze_points(other, racks, strokes=strokes,
+                            quantities=_axle_inputs(other) if inputs_only else None)
     failures = mine.failures + [_opposite(f) for f in theirs.failures]
     parts = mine.part_failures + [_opposite(f) for f in theirs.part_failures]
     if failures:
@@ -135,6 +138,23 @@ def _with_axle(layout: Layout, mine: Analysis, racks: np.ndarray, strokes: np.nd
         if name in values:
             values[name][:n] = np.nan
     return Analysis(layout, mine.values | values, mine.q, mine.rack, [], mine.assembled, parts)
+
+
+def _axle_inputs(layout: Layout) -> tuple[str, ...]:
+    """The :data:`AXLE_INPUTS` ``layout`` has (a corner without a bar has no lever angle)."""
+    return tuple(n for n in AXLE_INPUTS if n not in BY_NAME or unavailable(n, layout) is None
+                 ) + ("wheel_stroke",)
+
+
+def axle_points(layout: Layout, racks: np.ndarray, strokes: np.ndarray,
+                quantities: tuple[str, ...]) -> Analysis:
+    """``quantities`` of ``layout`` at (rack, stroke) pairs, the axle quantities among them
+    computed from both corners' :data:`AXLE_INPUTS` alone: :func:`analyze_with_axle`'s numbers
+    at a fraction of its cost, for a few curves."""
+    corner = tuple(q for q in quantities if q not in AXLE_QUANTITY_NAMES)
+    mine = analyze_points(layout, racks, strokes=strokes,
+                          quantities=tuple(dict.fromkeys(corner + _axle_inputs(layout))))
+    return _with_axle(layout, mine, racks, strokes, len(racks), inputs_only=True)
 
 
 def _in_roll(layout: Layout, mine: dict[str, np.ndarray], rolls: np.ndarray):

@@ -8,12 +8,15 @@ and cached by it.
 
 from __future__ import annotations
 
+import threading
 from functools import lru_cache
 
 import casadi as ca
 import numpy as np
 
 from ..characteristics import corner as ch
+from ..compiled import as_is, compiled
+from ..compiled import wanted as compiler_wanted
 from ..model import kinematics as km
 from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER, OPTIONAL_GROUPS
@@ -103,12 +106,59 @@ def part_outputs(mechanism: Mechanism, quantities: tuple[str, ...] | None,
     return tuple(name for r, name in enumerate(names) if r in hit)
 
 
-@lru_cache(maxsize=64)
 def mapped(mechanism: Mechanism, which: str | tuple[str, ...] | None, n: int) -> ca.Function:
-    """``"closed_form"``, or :func:`state_function` of ``which``, mapped over ``n`` states."""
+    """``"closed_form"``, or :func:`state_function` of ``which``, mapped over ``n`` states;
+    compiled once :func:`compile_analysis` is on and its library is ready."""
     base = (closed_form_function(mechanism)[1] if which == "closed_form"
             else state_function(mechanism, which)[1])
+    if _compiling and which is not None:
+        base = _compiled(base)
+    return _map(base, n)
+
+
+@lru_cache(maxsize=128)
+def _map(base: ca.Function, n: int) -> ca.Function:
     return base.map(n)
+
+
+#: Whether :func:`mapped` hands out compiled functions (:func:`compile_analysis`).
+_compiling = False
+_ready: dict[int, ca.Function] = {}
+_started: set[int] = set()
+_kept: dict[int, ca.Function] = {}
+_lock = threading.Lock()
+
+
+def compile_analysis() -> None:
+    """From now on in this process, each closed form and each set of quantities :func:`mapped`
+    is asked for is compiled (the compile cache, :mod:`dwbopt.compiled`) in a thread of its
+    own, and used once ready; until then, and for every characteristic at once (a large
+    function, slow to compile), the virtual machine.  For a process that answers many small
+    requests, the web app's: a command's single analysis is over before a compiler would be."""
+    global _compiling
+    _compiling = compiler_wanted()
+
+
+def _compiled(base: ca.Function) -> ca.Function:
+    key = id(base)      # the bases are cached objects; _kept holds each, so no id is reused
+    with _lock:
+        _kept[key] = base
+        if key in _ready:
+            return _ready[key]
+        if key in _started:
+            return base
+        _started.add(key)
+
+    def build() -> None:
+        try:
+            fn = compiled(base, as_is, [base.name()], wait=True)[0]
+        except (OSError, RuntimeError):   # no usable compiler: the virtual machine stays
+            return
+        with _lock:
+            _ready[key] = fn
+
+    threading.Thread(target=build, daemon=True, name="dwbopt-compile").start()
+    return base
 
 
 def on_numpy(fn: ca.Function, *args: np.ndarray) -> np.ndarray:

@@ -225,6 +225,19 @@ def bench_loads(n_states: int, repeats: int = 5) -> dict:
     return out
 
 
+def bench_web(edits: int) -> dict:
+    """The web app's answer to an edit (``dwbopt serve``), in headless Chromium: ``edits`` edits
+    of the shipped Formula Student axle's inner tie-rod joint, each timed from the change to the
+    page redrawn with curves of 61 strokes × 3 racks and both corners in 3-D
+    (:func:`dwbopt.web.browser.latency`); skipped without Debian's chromium and Playwright."""
+    from ..io.examples import examples_folder
+    from ..web.browser import chromium, latency
+
+    if chromium() is None:
+        return {"skipped": "no chromium, or no playwright"}
+    return latency(examples_folder(), "fs_front_axle.yaml", "tie_rod_inner", "z", edits)
+
+
 #: The design problems the black boxes race IPOPT on: the flagship (6 coordinates) and every
 #: hardpoint coordinate of the paper's corner free within ±5 mm (33).
 DESIGN_PROBLEMS = (("flagship", FLAGSHIP), ("all_free", "mori2014_all_free.yaml"))
@@ -968,6 +981,8 @@ def bench_markdown(data: dict) -> str:
                          f"{k['max_difference_N']:.2g} |" if fast else
                          f"| {kind.replace('_', ' ')} | {k['states']} | {k['rows']} | "
                          f"{_fmt(k['vm_states_per_s'])} | — | — | — |")
+    if "web" in data:
+        lines += web_markdown(data["web"])
     lines += design_markdown(d)
     if "pareto" in data:
         lines += pareto_markdown(data["pareto"])
@@ -1064,6 +1079,25 @@ def bench_markdown(data: dict) -> str:
     return "\n".join(lines)
 
 
+def web_markdown(w: dict) -> list[str]:
+    head = ["", "## Web app: an edit's answer (`dwbopt serve`, headless Chromium)", ""]
+    if "skipped" in w:
+        return head + [f"Not measured: {w['skipped']}."]
+    return head + [
+        f"{w['edits']} edits of the Formula Student axle's inner tie-rod joint typed into the "
+        "page's table, each timed in the page from the change to the redrawn page: the curves "
+        "of 5 characteristics over 61 strokes × 3 racks and both corners in 3-D, from one "
+        "request. Goals: ≤ 150 ms in the browser and ≤ 20 ms on the server (95th percentile).",
+        "", "| measured | median [ms] | 95th percentile [ms] | goal [ms] | met |",
+        "|---|---:|---:|---:|---|",
+        f"| browser: edit → page redrawn | {w['browser_median_ms']:.1f} | {w['browser_p95_ms']:.1f} "
+        f"| 150 | {'yes' if w['browser_p95_ms'] <= 150 else 'no'} |",
+        f"| server: the curves | {w['curves_median_ms']:.1f} | {w['curves_p95_ms']:.1f} | 20 | "
+        f"{'yes' if w['curves_p95_ms'] <= 20 else 'no'} |",
+        f"| server: curves and 3-D scene | {w['server_median_ms']:.1f} | {w['server_p95_ms']:.1f} "
+        "| | |"]
+
+
 def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
               budget: float | None = None, sizes: list[int] | None = None) -> int:
     """Every measurement, into the reserved ``output`` folder."""
@@ -1085,6 +1119,11 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         member_loads = bench_loads(2000 if quick else 20000)
         print("  " + "; ".join(f"{k}: {v.get('compiled_states_per_s', v['vm_states_per_s']):,.0f} "
                                "states/s" for k, v in member_loads.items()), flush=True)
+        print("dwbopt bench: the web app's answer to an edit, in headless Chromium ...", flush=True)
+        web = bench_web(10 if quick else 40)
+        print("  " + (web["skipped"] if "skipped" in web else
+                      f"{web['browser_p95_ms']:.0f} ms in the browser (95th percentile), "
+                      f"{web['curves_p95_ms']:.1f} ms on the server for the curves"), flush=True)
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
         design = bench_design(budget, compiled=not quick)
         print("dwbopt bench: dwbopt pareto against NSGA-II ...", flush=True)
@@ -1108,7 +1147,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "mechanisms": mechanisms, "loads": member_loads, "design": design,
+                "mechanisms": mechanisms, "loads": member_loads, "web": web, "design": design,
                 "pareto": pareto, "scaling": scaling, "multistart": multistart,
                 "explore": explored, "two_optima": two_optima, "tolerance": tolerance,
                 "process": process,

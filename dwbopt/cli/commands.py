@@ -189,6 +189,44 @@ def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[fl
     return 1 if result.analysis.failures else 0
 
 
+def run_serve(target: Path, port: int, open_browser: bool, screenshots: Path | None = None) -> int:
+    """``dwbopt serve``: the folder (or a file's folder, opening that file) until Ctrl-C; with
+    ``screenshots``, the page's pictures of a problem file's session instead."""
+    from ..web.app import serve
+
+    if screenshots is not None:
+        return _web_screenshots(target, screenshots)
+    if not 0 <= port < 65536:
+        raise InputError("command line", "--port", f"a port from 0 to 65535, got {port}")
+    if target.is_dir():
+        root, opened = target, ""
+    elif target.is_file():
+        root, opened = target.parent, target.name
+    else:
+        raise InputError(str(target), None, "is neither a file nor a folder")
+    serve(root.resolve(), port, open_browser, opened)
+    return 0
+
+
+def _web_screenshots(problem_path: Path, folder: Path) -> int:
+    from ..io.problem_file import read_problem
+    from ..io.yamlio import load_yaml
+    from ..web.browser import chromium, screenshots
+
+    read_problem(problem_path)        # a bad file is one line, before a browser starts
+    start = load_yaml(problem_path).data.get("start")
+    if not isinstance(start, str):
+        raise InputError(str(problem_path), "start", "--screenshots needs a problem whose start "
+                         "is a layout file")
+    if chromium() is None:
+        raise InputError("command line", "--screenshots", "needs Debian's chromium and the "
+                         "playwright package (pip install 'dwbopt[test]')")
+    root = problem_path.resolve().parent
+    for path in screenshots(root, start, problem_path.name, folder):
+        print(f"wrote {path}")
+    return 0
+
+
 def _report_failure(source: object, solution) -> None:
     """One line on stderr: why a solve is not a result, and what binds."""
     named = [f"{b.label} ({b.detail})" for b in solution.binding]

@@ -172,6 +172,11 @@ def _sensitivity(args: argparse.Namespace) -> int:
                                     parse_range(args.rack, "--rack"), quantities, args.out, args.force)
 
 
+def _serve(args: argparse.Namespace) -> int:
+    return commands.run_serve(Path(args.target), args.port, not args.no_browser,
+                              Path(args.screenshots) if args.screenshots else None)
+
+
 def _bench(args: argparse.Namespace) -> int:
     sizes = parse_range(args.sizes, "--sizes") if args.sizes else None
     return commands.run_bench(args.quick, args.out, args.states, args.budget, sizes, args.force)
@@ -322,6 +327,17 @@ def build_parser() -> argparse.ArgumentParser:
                     "list: the corner on the rolled ground, the opposite wheel at the opposite "
                     "roll, the anti-roll bar twisted between them (needs anti_roll_bar.rate)")
     lo.set_defaults(func=_loads)
+
+    sv = sub.add_parser("serve", help="the layout in 3-D in the browser, edited live, and the "
+                        "design run from the page (a local web app)")
+    sv.add_argument("target", nargs="?", default=".",
+                    help="a layout or problem file to open, or the folder to serve (default: .)")
+    sv.add_argument("--port", type=int, default=0, help="port on 127.0.0.1 (default: a free one)")
+    sv.add_argument("--no-browser", action="store_true", help="print the URL, open no browser")
+    sv.add_argument("--screenshots", default=None, metavar="DIR",
+                    help="with a problem file: drive the page in headless Chromium (open its "
+                    "start layout, edit a hardpoint, solve it), write its pictures to DIR, stop")
+    sv.set_defaults(func=_serve)
 
     b = sub.add_parser("bench", help="speed against the paper's method, a root solve and black-box search")
     b.add_argument("--quick", action="store_true", help="smaller sizes, under a minute")

@@ -206,12 +206,12 @@ def with_car(doc: Document, data: dict, layout: Layout) -> Layout:
     return layout.replace(**changes) if changes else layout
 
 
-def read_layout(path: str | Path) -> Layout:
+def read_layout(path: str | Path, text: str | None = None) -> Layout:
     """Read and validate a layout file (``name``, ``corner`` or ``corners``; ``description``,
     ``vehicle``, ``conventions`` optional); each corner must describe a linkage
     (:func:`dwbopt.model.checks.check_linkage`).  With ``corners:`` the layout is the left
-    corner and the right one is its ``other``."""
-    doc = load_yaml(path)
+    corner and the right one is its ``other``.  ``text``: the file's text, not yet saved."""
+    doc = load_yaml(path, text)
     if "corner" not in doc.data and "corners" not in doc.data:  # maybe no layout at all
         raise doc.error((), "is not a layout file: it has no 'corner:' block")
     if "corner" in doc.data and "corners" in doc.data:

@@ -341,18 +341,19 @@ def _solver_options(doc: Document, block: object) -> dict:
 _READING: set[Path] = set()
 
 
-def read_problem(path: str | Path) -> Problem:
-    """Read and validate a problem file into a Problem (every fault is an InputError)."""
+def read_problem(path: str | Path, text: str | None = None) -> Problem:
+    """Read and validate a problem file into a Problem (every fault is an InputError);
+    ``text``: the file's text, not yet saved (``path`` places the files it refers to)."""
     resolved = Path(path).resolve()
     _READING.add(resolved)
     try:
-        return _read_problem(Path(path))
+        return _read_problem(Path(path), text)
     finally:
         _READING.discard(resolved)
 
 
-def _read_problem(path: Path) -> Problem:
-    doc = load_yaml(path)
+def _read_problem(path: Path, text: str | None = None) -> Problem:
+    doc = load_yaml(path, text)
     data = schema.check_keys(doc, (), doc.data, TOP_REQUIRED, TOP_OPTIONAL)
     name = schema.text(doc, ("name",), data["name"])
     if ("start" in data) == ("corner" in data):

@@ -8,9 +8,12 @@ Duplicate keys are refused, since the last one silently winning loses a user's e
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import os
 import re
 import stat
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -157,9 +160,33 @@ def _convert_collection(node: yaml.CollectionNode, loader: _Loader, path: Path,
     return [_convert(v, loader, path, keypath + (i,), lines) for i, v in enumerate(node.value)]
 
 
+#: The folder every file read must lie in (the web app's), None: anywhere.
+_ROOT: contextvars.ContextVar[Path | None] = contextvars.ContextVar("dwbopt_read_root", default=None)
+
+
+@contextlib.contextmanager
+def confined_to(root: Path) -> Iterator[None]:
+    """Within the block, :func:`read_text_file` (every YAML file a layout, problem or load-case
+    file refers to) refuses a file outside ``root``, symbolic links resolved."""
+    token = _ROOT.set(Path(root).resolve())
+    try:
+        yield
+    finally:
+        _ROOT.reset(token)
+
+
+def outside_root(path: Path) -> bool:
+    """Whether ``path`` lies outside the folder of :func:`confined_to` (False outside one)."""
+    root = _ROOT.get()
+    return root is not None and not Path(path).resolve().is_relative_to(root)
+
+
 def read_text_file(path: Path, limit: int = MAX_FILE_BYTES) -> str:
     """The text of a regular UTF-8 file of at most ``limit`` bytes; every fault an InputError."""
     where = str(path)
+    if outside_root(path):
+        raise InputError(where, None, "lies outside the folder dwbopt serves; only files under "
+                         "it are read")
     try:
         info = os.stat(path)
     except FileNotFoundError:
@@ -189,10 +216,16 @@ def read_text_file(path: Path, limit: int = MAX_FILE_BYTES) -> str:
         raise InputError(where, None, "is not a UTF-8 text file") from None
 
 
-def load_yaml(path: str | Path) -> Document:
-    """Read ``path`` into plain Python data with line numbers; every fault is an InputError."""
+def load_yaml(path: str | Path, text: str | None = None) -> Document:
+    """Read ``path`` into plain Python data with line numbers; every fault is an InputError.
+    With ``text``, that is the file's text (an edit not saved yet; ``path`` names it and places
+    the files it refers to)."""
     path = Path(path)
-    text = read_text_file(path)
+    if text is None:
+        text = read_text_file(path)
+    elif len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise InputError(str(path), None, f"is more than {MAX_FILE_BYTES:,} bytes; a dwbopt "
+                         f"file is at most {MAX_FILE_BYTES:,} bytes")
     loader = None
     try:
         loader = _Loader(text)  # its reader refuses control characters at once

@@ -1,0 +1,54 @@
+"""The page end to end in a real headless Chromium (Debian's, driven by Playwright): open a
+shipped layout, edit a hardpoint, see the curve change, solve a problem, see what binds,
+download the hardpoint table."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+
+from dwbopt.io.hardpoint_table import read_table
+from dwbopt.web.browser import Session, chromium, served
+
+pytestmark = [pytest.mark.slow,
+              pytest.mark.skipif(chromium() is None, reason="no chromium and playwright")]
+
+
+@pytest.fixture
+def folder(tmp_path):
+    root = tmp_path / "served"
+    root.mkdir()
+    for name in ("fs_pushrod_corner.yaml", "fs_pushrod_design.yaml"):
+        shutil.copy(f"problems/{name}", root / name)
+    return root
+
+
+def test_edit_see_the_curve_move_solve_and_download(folder, tmp_path):
+    with served(folder) as url, Session(url) as s:
+        s.open("fs_pushrod_corner.yaml")
+        assert s.page.locator("#view canvas").count() == 1
+        before = s.curve("toe_change")
+        assert len(before) == 61 and all(v is not None for v in before)
+        z = float(s.js("window.dwbopt.state.file.hardpoints['tie_rod_inner'][2]"))
+        s.edit("tie_rod_inner", "z", z + 8.0)
+        after = s.curve("toe_change")
+        # Raising the inner tie-rod joint changes the bump steer: the curve tilts.
+        assert abs((after[-1] - after[0]) - (before[-1] - before[0])) > 0.05
+        assert "moved" in s.page.locator('#points tr[data-point="tie_rod_inner"]').get_attribute("class")
+        s.click_and_wait("#undo")
+        np.testing.assert_allclose(s.curve("toe_change"), before, atol=1e-9)
+        s.click_and_wait("#redo")
+        table = read_table(s.download("csv", tmp_path))
+        assert table.hardpoints["tie_rod_inner"][2] == pytest.approx(z + 8.0, abs=1e-9)
+
+        s.open("fs_pushrod_design.yaml")
+        assert "fs-pushrod-design" in s.page.input_value("#problem-text")
+        headline = s.solve()
+        assert headline.startswith("solved and verified"), headline
+        binding = s.binding()
+        assert binding and any("price" in b for b in binding), binding
+        assert "iteration" in s.page.inner_text("#progress")
+        assert s.page.locator("#result-charts > div").count() >= 3
+        assert not s.errors, s.errors
