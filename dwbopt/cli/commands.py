@@ -263,32 +263,22 @@ def _compiling(no_compile: bool) -> bool:
 def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = False,
               no_compile: bool = False, plots: bool = True, construction: str = "structured") -> int:
     from ..io.problem_file import read_problem
-    from ..nlp.expanded import transcribe_expanded
-    from ..nlp.solution import solve_transcription
-    from ..nlp.structured import transcribe
     from ..report.solve import write_solution
+    from ..studies.outcome import solve_problem
 
     problem = read_problem(path)
     with OutputFolder(_folder(out, problem.name), "solve", (path,), force) as output:
         folder = output.given
-        if construction == "expanded":
-            tr = transcribe_expanded(problem)
-        else:
-            tr = transcribe(problem, compile=_compiling(no_compile))
-        print(f"dwbopt solve {problem.name}: {len(problem.free)} free coordinates, "
-              f"{problem.n_points} grid points, {tr.n_variables} variables, {tr.n_constraints} "
-              f"constraints, {tr.compilation}; IPOPT ...", flush=True)
         progress = _progress(quiet)
-        solution = solve_transcription(tr, progress=progress)
+        outcome = solve_problem(
+            problem, _compiling(no_compile), construction,
+            started=lambda size: print(f"dwbopt solve {problem.name}: {size}; IPOPT ...", flush=True),
+            progress=progress,
+            robust_started=lambda: print("  robust design: solving it again without tolerances, "
+                                         "and checking both by Monte Carlo ...", flush=True))
         if progress:
             print(file=sys.stderr)
-        checked = None
-        if problem.tolerances is not None:
-            from ..studies.tolerance import robustness
-
-            print("  robust design: solving it again without tolerances, and checking both by "
-                  "Monte Carlo ...", flush=True)
-            checked = robustness(problem, solution, compile=_compiling(no_compile))
+        solution, checked = outcome.solution, outcome.robustness
         with output.writing() as tmp:
             write_solution(solution, tmp, plots, checked)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "

@@ -370,6 +370,28 @@ def _represent_list(dumper: yaml.SafeDumper, data: list):
 _FlowListDumper.add_representer(list, _represent_list)
 
 
+def _represent_str(dumper: yaml.SafeDumper, data: str):
+    # A text of several lines (a description) as a block, as people write it.
+    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style="|" if "\n" in data else None)
+
+
+_FlowListDumper.add_representer(str, _represent_str)
+
+
+class FlowItem(dict):
+    """A mapping written on one line (a problem file's target or constraint item)."""
+
+
+_FlowListDumper.add_representer(
+    FlowItem, lambda dumper, data: dumper.represent_mapping("tag:yaml.org,2002:map", data,
+                                                             flow_style=True))
+
+
+def yaml_text(data: dict) -> str:
+    """Plain data as a dwbopt file's YAML: keys in their order, numeric lists on one line."""
+    return yaml.dump(data, Dumper=_FlowListDumper, sort_keys=False, width=100, allow_unicode=True)
+
+
 def layout_yaml(layout: Layout) -> str:
     """The text of a layout file that :func:`read_layout` reads back as the same layout."""
     return yaml.dump(layout_dict(layout), Dumper=_FlowListDumper, sort_keys=False, width=100)

@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from ..characteristics.catalogue import LOAD_KINDS, load_name
 from ..errors import InputError, ProblemError, did_you_mean, shorten
@@ -35,7 +36,7 @@ from ..problem.problem import (
 )
 from ..problem.tolerances import Tolerances
 from . import schema
-from .layout_file import check_corner, parse_corner, read_layout, with_car
+from .layout_file import FlowItem, check_corner, parse_corner, read_layout, with_car, yaml_text
 from .tolerance_file import parse_tolerances, read_tolerances
 from .yamlio import Document, load_yaml
 
@@ -339,6 +340,66 @@ def _solver_options(doc: Document, block: object) -> dict:
 
 #: The problem files being read now: a ``solution_of`` cycle is an error, not a recursion.
 _READING: set[Path] = set()
+
+
+#: What a problem form edits: the design block and the two lists of items.
+FORM_KEYS = ("design", "targets", "constraints")
+
+
+def problem_form(path: Path, text: str | None = None) -> dict:
+    """The parts of a problem file a form edits, as the file gives them: its free coordinates
+    with their boxes (mm, as the problem reads them) and its ``targets`` and ``constraints``
+    items (plain mappings)."""
+    problem = read_problem(path, text)
+    data = load_yaml(path, text).data
+    return {"design": [{"name": f.name, "lower": f.lower, "upper": f.upper} for f in problem.free],
+            "targets": list(data.get("targets") or []),
+            "constraints": list(data.get("constraints") or [])}
+
+
+def with_form(path: Path, text: str | None, design: list[dict], targets: list[dict],
+              constraints: list[dict]) -> str:
+    """The problem file's text with its design block, targets and constraints replaced by a
+    form's (``design``: name, lower, upper each; each item a mapping whose values may be given
+    as YAML text, ``"[0, 10]"``); its other blocks kept, its comments dropped.  Checked as
+    :func:`read_problem` reads a file: a fault is an InputError naming the field."""
+    doc = load_yaml(path, text)
+    data = dict(doc.data)
+    old = {}
+    for _, point, axis, value in _expand_points(doc, ("design",), data.get("design") or {},
+                                                "design"):
+        old[f"{point}.{axis}"] = value
+    block: dict = {}
+    for i, row in enumerate(design):
+        if not isinstance(row, dict) or not isinstance(row.get("name"), str):
+            raise InputError(str(path), f"design.{i}", "needs a name and its bounds")
+        bounds = [row.get("lower"), row.get("upper")]
+        was = old.get(row["name"])
+        block[row["name"]] = ({"bounds": bounds, "start": was["start"]}
+                              if isinstance(was, dict) and "start" in was else bounds)
+    data["design"] = block
+
+    def item(where: str, i: int, raw: object) -> dict:
+        if not isinstance(raw, dict):
+            raise InputError(str(path), f"{where}.{i}", "must be a mapping")
+        out = FlowItem()
+        for key, value in raw.items():
+            if isinstance(value, str) and key not in ("quantity", "load", "group", "label"):
+                try:
+                    value = yaml.safe_load(value) if value.strip() else None
+                except yaml.YAMLError:
+                    raise InputError(str(path), f"{where}.{i}.{key}", f"cannot read {value!r}") from None
+            if value is not None and value != "":
+                out[str(key)] = value
+        return out
+
+    data["targets"] = [item("targets", i, t) for i, t in enumerate(targets)]
+    data["constraints"] = [item("constraints", i, c) for i, c in enumerate(constraints)]
+    if not data["constraints"]:
+        del data["constraints"]
+    new = yaml_text(data)
+    read_problem(path, new)
+    return new
 
 
 def read_problem(path: str | Path, text: str | None = None) -> Problem:

@@ -15,9 +15,13 @@ API (JSON):
 * ``POST /api/curves`` ``{path, text?, hardpoints?, strokes, racks, quantities}``;
 * ``POST /api/scene`` ``{path, text?, hardpoints?, stroke, rack, roll}``;
 * ``POST /api/update``: both of these at once (what an edit asks for), with ``server_ms``;
-* ``POST /api/problem`` ``{path, text?}``: a problem file checked, and what it asks;
+* ``POST /api/problem`` ``{path, text?}``: a problem file checked, what it asks, and its form
+  (the free coordinates' boxes, the targets' and constraints' items);
+* ``POST /api/problem/form`` ``{path, text?, design, targets, constraints}``: a form applied to
+  the problem's YAML (checked), as ``/api/problem`` answers;
 * ``POST /api/save`` ``{path, text}``: a YAML file written (under the folder, checked first);
-* ``POST /api/solve`` ``{path, text?}`` → ``{job}``; ``GET /api/jobs/ID`` (its log and result),
+* ``POST /api/run/KIND`` ``{path, text?, starts?, seed?, points?}`` (KIND: solve, explore or
+  pareto) → ``{job}``; ``GET /api/jobs/ID`` (its log and result),
   ``GET /api/jobs/ID/events`` (the same as a server-sent event stream), ``DELETE /api/jobs/ID``;
 * ``POST /api/export`` ``{path, text?, hardpoints?, format: yaml|csv|xlsx, frame}``: a download;
 * ``GET /api/report/JOB/FILE``: a file of a solve's result folder (its ``report.html`` …).
@@ -221,7 +225,7 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         return compute(layout_of(data), *state)
 
     def problem(request: Request, data: dict) -> dict:
-        from ..io.problem_file import read_problem
+        from ..io.problem_file import problem_form, read_problem
         from ..io.yamlio import load_yaml
 
         path = inside(data.get("path"))
@@ -234,11 +238,23 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         if isinstance(start, str) and (path.parent / start).resolve().is_relative_to(root):
             start_path = (path.parent / start).resolve().relative_to(root).as_posix()
         return {"name": p.name, "text": text, "start": p.start.name, "start_path": start_path,
+                "form": problem_form(path, text),
                 "free": [{"name": f.name, "lower": f.lower, "upper": f.upper} for f in p.free],
                 "targets": [{"quantity": t.quantity, "at": t.selection.label} for t in p.targets],
                 "constraints": [{"quantity": c.quantity, "at": c.selection.label,
                                  "min": c.lower, "max": c.upper} for c in p.constraints],
                 "points": int(p.n_points)}
+
+    def form(request: Request, data: dict) -> dict:
+        """A problem form applied to the problem's YAML: the new text, checked, and its
+        summary (as :func:`problem` gives it)."""
+        from ..io.problem_file import with_form
+
+        lists = {k: data.get(k) or [] for k in ("design", "targets", "constraints")}
+        if not all(isinstance(v, list) for v in lists.values()):
+            raise InputError("request", "design", "the form's design, targets and constraints are lists")
+        text = with_form(inside(data.get("path")), data.get("text"), **lists)
+        return problem(request, {"path": data.get("path"), "text": text})
 
     def save(request: Request, data: dict) -> dict:
         from ..io.layout_file import read_layout
@@ -257,10 +273,22 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         Path(fh.name).replace(path)     # whole or not at all
         return {"saved": path.relative_to(root).as_posix()}
 
-    def solve(request: Request, data: dict) -> dict:
+    def run(request: Request, data: dict) -> dict:
+        from .jobs import KINDS, MAX_STARTS
+
+        kind = request.path_params["kind"]
+        if kind not in KINDS:
+            raise InputError("request", "kind", f"'{kind}' is not one of {', '.join(KINDS)}")
         path = inside(data.get("path"))
+        options = {}
+        for key, top in (("starts", MAX_STARTS), ("seed", 2**32 - 1), ("points", 101)):
+            if data.get(key) is not None:
+                value = data[key]
+                if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value <= top:
+                    raise InputError("request", key, f"a whole number from 0 to {top}")
+                options[key] = value
         try:
-            job = jobs.start_solve(path, data.get("text"))
+            job = jobs.start(kind, path, data.get("text"), options)
         except RuntimeError as exc:
             raise InputError("request", None, str(exc)) from None
         return {"job": job.id}
@@ -347,8 +375,9 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         Route("/api/scene", confined(scene), methods=["POST"]),
         Route("/api/update", confined(update), methods=["POST"]),
         Route("/api/problem", confined(problem), methods=["POST"]),
+        Route("/api/problem/form", confined(form), methods=["POST"]),
         Route("/api/save", confined(save), methods=["POST"]),
-        Route("/api/solve", confined(solve), methods=["POST"]),
+        Route("/api/run/{kind}", confined(run), methods=["POST"]),
         Route("/api/jobs/{job}", confined(job), methods=["GET", "DELETE"]),
         Route("/api/jobs/{job}/events", events),
         Route("/api/export", confined(export), methods=["POST"]),

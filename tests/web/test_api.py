@@ -177,7 +177,7 @@ def test_solves_from_two_tabs_run_apart_and_one_is_cancelled(client, folder):
     report files served; a third, cancelled, ends as cancelled."""
     import time
 
-    ids = [client.post("/api/solve", json={"path": "fs_pushrod_design.yaml"}).json()["job"]
+    ids = [client.post("/api/run/solve", json={"path": "fs_pushrod_design.yaml"}).json()["job"]
            for _ in range(2)]
     assert len(set(ids)) == 2
     states = {}
@@ -195,5 +195,89 @@ def test_solves_from_two_tabs_run_apart_and_one_is_cancelled(client, folder):
         page = client.get(f"/api/report/{i}/report.html")
         assert page.status_code == 200 and "fs-pushrod-design" in page.text
     assert client.get(f"/api/report/{ids[0]}/../../fs_front_axle.yaml").status_code == 404
-    third = client.post("/api/solve", json={"path": "fs_pushrod_design.yaml"}).json()["job"]
+    third = client.post("/api/run/solve", json={"path": "fs_pushrod_design.yaml"}).json()["job"]
     assert client.delete(f"/api/jobs/{third}").json()["state"] == "cancelled"
+
+
+def _finished(client, job: str, seconds: float = 300.0) -> dict:
+    import time
+
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        j = client.get(f"/api/jobs/{job}").json()
+        if j["state"] != "running":
+            return j
+        time.sleep(0.5)
+    raise AssertionError(f"job {job} still running after {seconds} s")
+
+
+@pytest.fixture
+def studies(tmp_path):
+    root = tmp_path / "studies"
+    root.mkdir()
+    for name in ("mori2014_zero_offset.yaml", "mori2014_offset.yaml", "mori2014_pareto.yaml",
+                 "mori2014_offset_redesign.yaml",
+                 "fs_front_axle.yaml", "fs_fvsa_two_ways.yaml"):
+        shutil.copy(f"problems/{name}", root / name)
+    with TestClient(create_app(root, TOKEN, plots=False)) as c:
+        c.headers["X-Token"] = TOKEN
+        yield c, root
+
+
+@pytest.mark.slow
+def test_explore_and_pareto_from_the_page(studies):
+    """An explore run (its starts on a local Dask cluster, in the job's process) finds the
+    two-optimum problem's optima; a Pareto run traces the paper's front; both write their
+    command's folder under the served folder's results/."""
+    client, root = studies
+    job = client.post("/api/run/explore", json={"path": "fs_fvsa_two_ways.yaml", "starts": 7}).json()["job"]
+    j = _finished(client, job)
+    assert j["state"] == "done", j["log"]
+    r = j["result"]
+    assert r["kind"] == "explore" and len(r["optima"]) >= 2 and r["verified"], r["optima"]
+    assert sum(o["starts"] for o in r["optima"]) == 8
+    folder = next((root / "results").glob("web-fs_fvsa_two_ways-explore-*"))
+    assert (folder / "optima.csv").is_file() and (folder / "best" / "solution.yaml").is_file()
+    job = client.post("/api/run/pareto", json={"path": "mori2014_pareto.yaml", "points": 4}).json()["job"]
+    j = _finished(client, job)
+    assert j["state"] == "done", j["log"]
+    r = j["result"]
+    kept = sorted((p for p in r["points"] if p["kept"]), key=lambda p: p["goal_b"])
+    assert len(kept) >= 2 and r["between"] == ["bump_steer", "camber"]
+    # A front: as goal B is allowed more, goal A gets no worse.
+    assert all(a["goal_a"] >= b["goal_a"] - 1e-9 for a, b in zip(kept, kept[1:], strict=False))
+    assert client.get(f"/api/report/{job}/report.html").status_code == 200
+    bad = client.post("/api/run/pareto", json={"path": "fs_fvsa_two_ways.yaml"}).json()["job"]
+    j = _finished(client, bad)
+    assert j["state"] == "failed" and "pareto" in j["log"][-1][1]
+    assert client.post("/api/run/explore", json={"path": "fs_fvsa_two_ways.yaml",
+                                                 "starts": 10**6}).status_code == 400
+
+
+def test_the_problem_form_writes_the_yaml_the_command_line_reads(client, folder):
+    """The form's boxes, targets and constraints applied to the problem's YAML: the new text
+    is a problem file the reader takes, with the edits and every other block as it was."""
+    from dwbopt.io.problem_file import read_problem
+
+    r = client.post("/api/problem", json={"path": "fs_pushrod_design.yaml"}).json()
+    form = r["form"]
+    assert form["design"][0] == {"name": "rod_inboard.x", "lower": 245.0, "upper": 305.0}
+    assert form["targets"][1] == {"quantity": "arb_ratio", "target": -0.4, "stroke": 0, "weight": 10000}
+    form["design"][0]["upper"] = 300.0
+    form["design"].pop()                                   # tie_rod_inner.z fixed again
+    form["targets"][0]["weight"] = "5000"
+    form["constraints"].append({"quantity": "caster_trail", "stroke": "[0, 10]", "min": "1", "max": ""})
+    r = client.post("/api/problem/form", json={"path": "fs_pushrod_design.yaml", **form})
+    assert r.status_code == 200, r.text
+    text = r.json()["text"]
+    assert "- {quantity: caster_trail, stroke: [0, 10], min: 1}" in text
+    new = read_problem(folder / "fs_pushrod_design.yaml", text)
+    old = read_problem(folder / "fs_pushrod_design.yaml")
+    assert [f.name for f in new.free] == [f.name for f in old.free][:-1]
+    assert new.free[0].upper == 300.0 and new.targets[0].weight == 5000.0
+    assert new.constraints[-1].lower == 1.0 and new.constraints[-1].selection.stroke == (0.0, 10.0)
+    assert new.grid == old.grid and dict(new.solver) == dict(old.solver)
+    bad = dict(form, constraints=[{"quantity": "caster_trial", "min": "1"}])
+    r = client.post("/api/problem/form", json={"path": "fs_pushrod_design.yaml", **bad})
+    error = r.json()["error"]
+    assert r.status_code == 400 and "constraints.0" in error and "caster_trail" in error

@@ -20,7 +20,7 @@ pytestmark = [pytest.mark.slow,
 def folder(tmp_path):
     root = tmp_path / "served"
     root.mkdir()
-    for name in ("fs_pushrod_corner.yaml", "fs_pushrod_design.yaml"):
+    for name in ("fs_pushrod_corner.yaml", "fs_pushrod_design.yaml", "fs_front_axle.yaml"):
         shutil.copy(f"problems/{name}", root / name)
     return root
 
@@ -42,9 +42,21 @@ def test_edit_see_the_curve_move_solve_and_download(folder, tmp_path):
         s.click_and_wait("#redo")
         table = read_table(s.download("csv", tmp_path))
         assert table.hardpoints["tie_rod_inner"][2] == pytest.approx(z + 8.0, abs=1e-9)
+        # Another layout compared: its curves join each chart (3 racks: 1 + 3 × 3 series).
+        assert s.js("window.dwbopt.charts.camber.series.length") == 7
+        before = s.updates()
+        s.page.select_option("#compare", "fs_front_axle.yaml")
+        s.page.wait_for_function(f"window.dwbopt.updates > {before} && !window.dwbopt.busy")
+        assert s.js("window.dwbopt.charts.camber.series.length") == 10
 
         s.open("fs_pushrod_design.yaml")
         assert "fs-pushrod-design" in s.page.input_value("#problem-text")
+        # The form: a box narrowed, applied to the YAML the solve then reads.
+        s.page.click("#form-box summary")
+        s.page.locator('#form-design tr[data-name="rod_inboard.x"] input').nth(1).fill("300")
+        s.page.click("#apply-form")
+        s.page.wait_for_function(
+            "document.getElementById('problem-text').value.includes('rod_inboard.x: [245, 300]')")
         headline = s.solve()
         assert headline.startswith("solved and verified"), headline
         binding = s.binding()

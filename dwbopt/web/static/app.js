@@ -208,8 +208,9 @@ const RACKS = [0, 15, 30];
 const STROKES = Array.from({ length: 61 }, (_, i) => -30 + i);
 const COLOURS = ["#1f4e99", "#c0392b", "#2e8b57", "#8e44ad"];
 const charts = {};
+window.dwbopt.charts = charts;
 
-function chart(holder, name, unit, cur, start) {
+function chart(holder, name, unit, cur, start, other) {
   const series = [{}];
   const data = [cur.strokes];
   cur.values[name].forEach((ys, r) => {
@@ -218,6 +219,10 @@ function chart(holder, name, unit, cur, start) {
   });
   if (start && start.values[name]) start.values[name].forEach((ys, r) => {
     series.push({ label: `file, rack ${start.racks[r]}`, stroke: COLOURS[r % 4], dash: [6, 4], width: 1 });
+    data.push(ys);
+  });
+  if (other && other.values[name]) other.values[name].forEach((ys, r) => {
+    series.push({ label: `compared, rack ${other.racks[r]}`, stroke: COLOURS[r % 4], dash: [2, 3], width: 1 });
     data.push(ys);
   });
   const opts = { title: `${name} [${unit}]`, width: 400, height: 170, series,
@@ -237,9 +242,10 @@ function drawCurves(cur) {
       $("charts").appendChild(holder);
     }
     const data = [cur.strokes, ...cur.values[name],
-      ...((state.startCurves && state.startCurves.values[name]) || [])];
+      ...((state.startCurves && state.startCurves.values[name]) || []),
+      ...((state.compareCurves && state.compareCurves.values[name]) || [])];
     if (charts[name] && charts[name].series.length === data.length) charts[name].setData(data);
-    else charts[name] = chart(holder, name, cur.units[name], cur, state.startCurves);
+    else charts[name] = chart(holder, name, cur.units[name], cur, state.startCurves, state.compareCurves);
     holder.dataset.first = cur.values[name][0].find((v) => v !== null);
   }
 }
@@ -308,6 +314,7 @@ async function openLayout(path) {
   for (const k of Object.keys(charts)) delete charts[k];
   state.startCurves = await api("/api/curves", { path, strokes: STROKES, racks: RACKS,
     quantities: lay.quantities.map((x) => x.name).filter((n) => state.shown.includes(n)) });
+  await loadCompare();
   fillTable();
   await update();
 }
@@ -316,7 +323,19 @@ $("quantity").onchange = async () => {
   if (!name || state.shown.includes(name)) return;
   state.shown.push(name);
   state.startCurves = await api("/api/curves", { path: state.path, strokes: STROKES, racks: RACKS, quantities: state.shown });
+  await loadCompare();
   update();
+};
+
+// Another layout's curves beside these (dotted): the same quantities, strokes and racks.
+async function loadCompare() {
+  const other = $("compare").value;
+  state.compareCurves = other ? await api("/api/curves", { path: other, strokes: STROKES, racks: RACKS,
+    quantities: state.shown }) : null;
+  for (const k of Object.keys(charts)) delete charts[k];
+}
+$("compare").onchange = async () => {
+  try { await loadCompare(); update(); } catch (e) { status(e.message, true); }
 };
 
 async function openFile(path, kind) {
@@ -327,6 +346,7 @@ async function openFile(path, kind) {
       $("problem-text").value = p.text;
       $("problem-name").textContent = path;
       $("problem-info").textContent = describe(p);
+      fillForm(p.form);
       if (p.start_path) await openLayout(p.start_path);
     } else {
       await openLayout(path);
@@ -334,10 +354,84 @@ async function openFile(path, kind) {
   } catch (e) { status(e.message, true); }
 }
 
+// ---------------------------------------------------------------- the problem's form
+const asText = (v) => (typeof v === "string" ? v : JSON.stringify(v));
+
+function itemRow(holder, item) {
+  const row = document.createElement("div");
+  row.className = "item";
+  for (const [key, value] of Object.entries(item)) {
+    const label = document.createElement("label");
+    label.textContent = `${key} `;
+    const input = document.createElement("input");
+    input.dataset.key = key;
+    input.value = asText(value);
+    label.appendChild(input);
+    row.appendChild(label);
+  }
+  const drop = document.createElement("button");
+  drop.textContent = "✕";
+  drop.title = "remove";
+  drop.onclick = () => row.remove();
+  row.appendChild(drop);
+  holder.appendChild(row);
+}
+
+function designRow(d) {
+  const tr = document.createElement("tr");
+  tr.innerHTML = `<td>${d.name}</td><td><input type="number" value="${d.lower}"></td>` +
+    `<td><input type="number" value="${d.upper}"></td><td><button>✕</button></td>`;
+  tr.dataset.name = d.name;
+  tr.querySelector("button").onclick = () => tr.remove();
+  $("form-design").querySelector("tbody").appendChild(tr);
+}
+
+function fillForm(form) {
+  $("form-design").querySelector("tbody").innerHTML = "";
+  form.design.forEach(designRow);
+  for (const kind of ["targets", "constraints"]) {
+    $(`form-${kind}`).innerHTML = "";
+    form[kind].forEach((item) => itemRow($(`form-${kind}`), item));
+  }
+}
+
+function readForm() {
+  const design = [...$("form-design").querySelectorAll("tbody tr")].map((tr) => {
+    const [lo, hi] = tr.querySelectorAll("input");
+    return { name: tr.dataset.name, lower: parseFloat(lo.value), upper: parseFloat(hi.value) };
+  });
+  const items = (kind) => [...$(`form-${kind}`).querySelectorAll(".item")].map((row) =>
+    Object.fromEntries([...row.querySelectorAll("input")].map((i) => [i.dataset.key, i.value])));
+  return { design, targets: items("targets"), constraints: items("constraints") };
+}
+
+$("add-free").onclick = () => {
+  const name = $("new-free").value.trim();
+  const [point, axis] = name.split(".");
+  const at = state.file && state.file.hardpoints[point];
+  if (!at || !"xyz".includes(axis) || axis.length !== 1) { status(`'${name}' is not point.axis of this layout`, true); return; }
+  const v = current(point)["xyz".indexOf(axis)];
+  designRow({ name, lower: +(v - 10).toFixed(3), upper: +(v + 10).toFixed(3) });
+};
+$("add-target").onclick = () => itemRow($("form-targets"), { quantity: "toe_change", target: "0", weight: "1", stroke: "", rack: "" });
+$("add-constraint").onclick = () => itemRow($("form-constraints"), { quantity: "caster_trail", min: "", max: "", stroke: "", rack: "" });
+$("apply-form").onclick = async () => {
+  try {
+    const p = await api("/api/problem/form", { ...problemRequest(), ...readForm() });
+    $("problem-text").value = p.text;
+    $("problem-info").textContent = describe(p);
+    fillForm(p.form);
+    status("form applied to the YAML (not saved yet)");
+  } catch (e) { $("problem-info").textContent = e.message; status(e.message, true); }
+};
+
 function describe(p) {
   return `${p.name}: ${p.free.length} free coordinates, ${p.points} grid points, ` +
     `${p.targets.length} targets, ${p.constraints.length} hard constraints (start ${p.start_path || "its corner: block"})\n` +
-    p.free.map((f) => `  ${f.name} in [${f.lower}, ${f.upper}]`).join("\n");
+    p.free.map((f) => `  ${f.name} in [${f.lower}, ${f.upper}]`).join("\n") + "\n" +
+    p.targets.map((t) => `  target ${t.quantity} at ${t.at}`).join("\n") + "\n" +
+    p.constraints.map((c) => `  constraint ${c.quantity} at ${c.at}: ` +
+      `${c.min === null ? "" : "≥ " + c.min}${c.min !== null && c.max !== null ? ", " : ""}${c.max === null ? "" : "≤ " + c.max}`).join("\n");
 }
 
 async function listFiles() {
@@ -355,6 +449,8 @@ async function listFiles() {
     sel.appendChild(group);
   }
   sel.onchange = () => openFile(sel.value, sel.selectedOptions[0].dataset.kind);
+  $("compare").innerHTML = "<option value=''>(no other layout)</option>" +
+    f.layouts.map((path) => `<option>${path}</option>`).join("");
   const wanted = params.get("open");
   const first = [...sel.options].find((o) => o.value === wanted) || sel.options[0];
   if (first) { sel.value = first.value; await openFile(first.value, first.dataset.kind); }
@@ -376,18 +472,23 @@ document.querySelectorAll("[data-export]").forEach((b) => b.addEventListener("cl
 function problemRequest() { return { path: state.problemPath, text: $("problem-text").value }; }
 
 $("check").onclick = async () => {
-  try { $("problem-info").textContent = describe(await api("/api/problem", problemRequest())); status("problem checked"); }
+  try {
+    const p = await api("/api/problem", problemRequest());
+    $("problem-info").textContent = describe(p);
+    fillForm(p.form);
+    status("problem checked");
+  }
   catch (e) { $("problem-info").textContent = e.message; status(e.message, true); }
 };
 $("save-problem").onclick = async () => {
   try { const r = await api("/api/save", problemRequest()); status(`saved ${r.saved}`); }
   catch (e) { status(e.message, true); }
 };
-$("solve").onclick = async () => {
+async function run(kind, extra) {
   $("result").hidden = true;
   $("progress").textContent = "";
   try {
-    const { job } = await api("/api/solve", problemRequest());
+    const { job } = await api(`/api/run/${kind}`, { ...problemRequest(), ...extra });
     state.job = job;
     $("cancel").disabled = false;
     const events = new EventSource(`/api/jobs/${job}/events?token=${encodeURIComponent(token)}`);
@@ -397,29 +498,61 @@ $("solve").onclick = async () => {
       const d = JSON.parse(e.data);
       log(`iteration ${d.iteration}: objective ${d.objective.toPrecision(6)}, violation ${d.violation.toExponential(2)}`);
     });
-    events.addEventListener("error", (e) => { if (e.data) log(`error: ${JSON.parse(e.data)}`); });
-    events.addEventListener("cancelled", () => log("cancelled"));
+    events.addEventListener("error", (e) => { if (e.data) { log(`error: ${JSON.parse(e.data)}`); status(JSON.parse(e.data), true); } });
+    events.addEventListener("cancelled", () => { log("cancelled"); status("cancelled"); });
     events.addEventListener("done", (e) => showResult(JSON.parse(e.data)));
     events.addEventListener("end", () => { events.close(); $("cancel").disabled = true; });
   } catch (e) { status(e.message, true); }
-};
+}
+$("solve").onclick = () => run("solve", {});
+$("explore").onclick = () => run("explore", { starts: Math.max(0, parseInt($("starts").value, 10) || 0) });
+$("pareto").onclick = () => run("pareto", {});
 $("cancel").onclick = () => { if (state.job) api(`/api/jobs/${state.job}`, null, "DELETE"); };
 
 function showResult(r) {
   $("result").hidden = false;
-  $("result-message").textContent = `${r.verified ? "solved and verified" : "not verified"}: ${r.message}; ` +
-    `objective ${r.objective.toPrecision(4)} in ${r.iterations} iterations (${r.solver_seconds.toFixed(3)} s)`;
-  $("binding").innerHTML = r.binding.length ? r.binding.map((b) => `<li><b>${b.label}</b>: ${b.detail}</li>`).join("")
-    : "<li>nothing: the optimum lies inside every limit</li>";
-  $("report-link").href = `/api/report/${state.job}/report.html?token=${encodeURIComponent(token)}`;
-  state.solutionYaml = r.solution_yaml;
   const holder = $("result-charts");
   holder.innerHTML = "";
-  for (const name of Object.keys(r.solution_curves.values)) {
+  $("report-link").href = `/api/report/${state.job}/report.html?token=${encodeURIComponent(token)}`;
+  $("optima").innerHTML = "";
+  if (r.kind === "pareto") {
+    $("result-message").textContent = `Pareto front: ${r.message}`;
+    $("binding").innerHTML = r.points.filter((p) => p.kept).map((p) =>
+      `<li>${r.between[1]} ${p.goal_b.toPrecision(4)}, ${r.between[0]} ${p.goal_a.toPrecision(4)}` +
+      `${p.binding.length ? ": binding " + p.binding.join("; ") : ""}</li>`).join("");
+    $("use-solution").hidden = true;
+    const kept = r.points.filter((p) => p.kept).sort((a, b) => a.goal_b - b.goal_b);
     const d = document.createElement("div");
     holder.appendChild(d);
-    chart(d, name, r.solution_curves.units[name], r.solution_curves, r.start_curves);
+    new uPlot({ title: `front: ${r.between[0]} against ${r.between[1]}`, width: 420, height: 240,
+      scales: { x: { time: false } }, axes: [{ label: r.between[1] }, { label: r.between[0] }],
+      series: [{}, { label: "front", stroke: "#1f4e99", width: 2, points: { show: true, size: 7 } }],
+      legend: { show: false } }, [kept.map((p) => p.goal_b), kept.map((p) => p.goal_a)], d);
+    status(r.verified ? "front traced" : r.message, !r.verified);
+    return;
   }
+  if (r.kind === "explore") {
+    $("optima").innerHTML = r.optima.map((o, k) => `<li>optimum ${k + 1}: objective ${o.objective.toPrecision(6)}, ` +
+      `from ${o.starts} start(s)${o.verified ? ", verified" : ""}</li>`).join("");
+  }
+  $("use-solution").hidden = !r.solution_yaml;
+  $("result-message").textContent = (r.kind === "explore" ? `explore: ${r.message}; the best ` : "") +
+    (r.objective === undefined ? "no verified optimum" :
+      `${r.verified ? "solved and verified" : "not verified"}${r.kind === "solve" ? ": " + r.message : ""}; ` +
+      `objective ${r.objective.toPrecision(4)} in ${r.iterations} iterations (${r.solver_seconds.toFixed(3)} s)`) +
+    (r.within_limits ? "; within every hard limit (Monte Carlo): " + Object.entries(r.within_limits).map(
+      ([k, v]) => `${k} ${v === null ? "—" : (100 * v).toFixed(2) + " %"}`).join(", ") : "");
+  $("binding").innerHTML = !r.binding ? "" : r.binding.length ? r.binding.map((b) => `<li><b>${b.label}</b>: ${b.detail}</li>`).join("")
+    : "<li>nothing: the optimum lies inside every limit</li>";
+  state.solutionYaml = r.solution_yaml;
+  if (r.solution_curves) {
+    for (const name of Object.keys(r.solution_curves.values)) {
+      const d = document.createElement("div");
+      holder.appendChild(d);
+      chart(d, name, r.solution_curves.units[name], r.solution_curves, r.start_curves);
+    }
+  }
+  if (r.kind === "explore") $("report-link").href = `/api/report/${state.job}/report.html?token=${encodeURIComponent(token)}`;
   status(r.verified ? "solved" : r.message, !r.verified);
 }
 
