@@ -275,12 +275,13 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
             started=lambda size: print(f"dwbopt solve {problem.name}: {size}; IPOPT ...", flush=True),
             progress=progress,
             robust_started=lambda: print("  robust design: solving it again without tolerances, "
-                                         "and checking both by Monte Carlo ...", flush=True))
+                                         "and checking both by Monte Carlo ...", flush=True),
+            figures=plots)
         if progress:
             print(file=sys.stderr)
         solution, checked = outcome.solution, outcome.robustness
         with output.writing() as tmp:
-            write_solution(solution, tmp, plots, checked)
+            write_solution(outcome, tmp, plots)
     print(f"  {solution.message}; {solution.iterations} iterations, {solution.solver_seconds:.3f} s "
           f"solver, objective {solution.objective:.4g}, closure residual "
           f"{solution.closure_residual:.2g} mm, re-check {solution.recheck_difference:.2g}")

@@ -11,6 +11,7 @@ import numpy as np
 from ..io.layout_file import layout_yaml
 from ..nlp.solution import Solution
 from ..studies.explore import OPTIMUM_MM, OPTIMUM_RTOL, OPTIMUM_TOLS, Exploration
+from ..studies.outcome import complete
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 from .solve import write_solution
@@ -94,7 +95,7 @@ def write_exploration(e: Exploration, best: Solution | None, folder: Path, plots
                         int(opt.verified), *(f"{v:.6f}" for v in opt.solution)])
     if best is not None:
         (folder / "best").mkdir()
-        write_solution(best, folder / "best", plots)
+        write_solution(complete(best, figures=plots), folder / "best", plots)
     for k, opt in enumerate(e.optima[1:] if best is not None else e.optima,
                             start=2 if best is not None else 1):
         (folder / f"optimum-{k}").mkdir()

@@ -8,17 +8,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.analyze import Analysis, steering_racks, steering_sweep
-from ..analysis.axle import analyze_at, analyze_with_axle, steer_axle
 from ..analysis.compare import changes
-from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIES, quantity_info
+from ..characteristics.catalogue import quantity_info
 from ..io import tables
 from ..io.layout_file import layout_yaml
-from ..model.axle import axle_of
 from ..nlp.limits import AT_LIMIT, NEAR
-from ..nlp.loads import with_load_values
 from ..nlp.solution import RECHECK_TOL, RELAX, Solution
-from ..problem.grid import Grid
+from ..studies.outcome import SolveOutcome
 from ..studies.tolerance import Robustness
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
@@ -270,19 +266,20 @@ def solution_header(solution: Solution) -> str:
             "see report.md\n")
 
 
-def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
-                   robustness: Robustness | None = None) -> None:
-    """Everything a solve produces, into ``folder`` (a temporary folder of result_folder); the
-    figures unless ``plots_too`` is false; a robust solve's check with ``robustness``."""
+def write_solution(outcome: SolveOutcome, folder: Path, plots_too: bool = True) -> None:
+    """Everything a solve produces, into ``folder`` (a temporary folder of result_folder),
+    rendered from its complete ``outcome`` (:func:`dwbopt.studies.outcome.complete`); the
+    figures unless ``plots_too`` is false (they need the outcome's sweeps)."""
     from .render import in_parallel
 
+    solution, start = outcome.solution, outcome.start
     problem = solution.problem
-    start = with_load_values(problem, problem.start, analyze_with_axle(
-        problem.start, problem.grid, bool(problem.axle_points.size)))
     solved = solution.reanalysis
     with in_parallel():   # the figures first: a renderer draws them while the rest is written
         if plots_too:
-            _figures(solution, start, folder)
+            if outcome.sweeps is None:
+                raise ValueError("a solve's figures need its outcome's sweeps: complete(..., figures=True)")
+            _figures(outcome, folder)
         (folder / "solution.yaml").write_text(solution_header(solution)
                                               + layout_yaml(solution.layout), encoding="utf-8")
         if solution.elastic is not None:
@@ -292,7 +289,7 @@ def write_solution(solution: Solution, folder: Path, plots_too: bool = True,
         if not solved.failures:
             tables.write_csv(folder / "characteristics.csv", solved.values)
         tables.write_csv(folder / "start_characteristics.csv", start.values)
-        doc = solve_document(solution, start.values, robustness)
+        doc = solve_document(solution, start.values, outcome.robustness)
         (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     write_html(doc, folder)
 
@@ -317,55 +314,36 @@ def marks(solution: Solution) -> list:
     return out
 
 
-def _figures(solution: Solution, start: Analysis, folder: Path) -> None:
+def _figures(outcome: SolveOutcome, folder: Path) -> None:
     from . import plots, render
 
+    solution, sweeps = outcome.solution, outcome.sweeps
     problem = solution.problem
     grid = problem.grid
-    racks = grid.racks.tolist()
     block = grid.block_size     # the stroke × rack points; the roll points have figures of their own
 
     def cut(values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         return {k: v[:block] for k, v in values.items()}
 
-    layouts = [("start", problem.start)]
-    datasets = [("start", cut(start.values))]
-    steering = [("start", steering_sweep(problem.start, racks, False).values)]
+    layouts = outcome.layouts
+    datasets = [("start", cut(outcome.start.values))]
     if not solution.reanalysis.failures:
-        layouts.append(("solution", solution.layout))
         datasets.append(("solution", cut(solution.reanalysis.values)))
-        steering.append(("solution", steering_sweep(solution.layout, racks, False).values))
     half_track = float(np.interp(0.0, datasets[0][1]["wheel_stroke"], datasets[0][1]["half_track"]))
     all_marks = marks(solution)
-    plots.standard_figures(datasets, steering, folder, half_track, all_marks)
+    plots.standard_figures(datasets, sweeps.steering, folder, half_track, all_marks)
     from .views import pose, view_figures
 
     view_figures([pose(layout, label=label) for label, layout in layouts], folder)
-    axle_marked = sorted({m.quantity for m in all_marks if m.quantity in AXLE_QUANTITY_NAMES
-                          and m.quantity not in ROLL_AXLE_QUANTITIES})
-    if axle_marked:
-        sweep = steering_racks(racks, problem.start if problem.start.vehicle.rack_travel else None)
-        axles = [(label, steer_axle(axle_of(layout), sweep).values) for label, layout in layouts]
-        for quantity in axle_marked:
-            render.job(plots.versus, axles, "rack_stroke", quantity, folder / f"{quantity}.png",
-                       f"{quantity.replace('_', ' ').capitalize()} versus rack stroke "
-                       "(wheel stroke 0)", STEERING_AXIS, all_marks)
-    roll_marked = sorted({m.quantity for m in all_marks if m.rolls is not None
-                          and np.isfinite(m.rolls).any()})
-    if roll_marked:
-        reach = 1.5 * float(np.max(np.abs(grid.rolls)))
-        sweep = np.linspace(-reach, reach, 31)
-        # The axle's roll quantities need the opposite wheel at the opposite roll.
-        roll_grid = Grid([0.0], [0.0], rolls=sweep)
-        with_axle = any(q in ROLL_AXLE_QUANTITIES for q in roll_marked)
-        rolled = [(label, analyze_at(layout, roll_grid, np.arange(1, roll_grid.size), with_axle))
-                  for label, layout in layouts]
-        rolled = [(label, a.values | {"roll": sweep[a.assembled]}) for label, a in rolled]
-        for quantity in roll_marked:
-            shown = [(label, v) for label, v in rolled if quantity in v]
-            if not shown:       # the opposite wheel cannot reach some roll of the sweep
-                continue
-            render.job(plots.versus, shown, "roll", quantity, folder / f"{quantity}_in_roll.png",
-                       f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
-                       "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
-                       all_marks, mark_at="rolls")
+    for quantity in sweeps.axle_quantities:
+        render.job(plots.versus, sweeps.axles, "rack_stroke", quantity, folder / f"{quantity}.png",
+                   f"{quantity.replace('_', ' ').capitalize()} versus rack stroke "
+                   "(wheel stroke 0)", STEERING_AXIS, all_marks)
+    for quantity in sweeps.roll_quantities:
+        shown = [(label, v) for label, v in sweeps.rolled if quantity in v]
+        if not shown:       # the opposite wheel cannot reach some roll of the sweep
+            continue
+        render.job(plots.versus, shown, "roll", quantity, folder / f"{quantity}_in_roll.png",
+                   f"{quantity.replace('_', ' ').capitalize()} versus body roll towards "
+                   "the corner", "body roll towards the corner [deg] (it is the outer wheel)",
+                   all_marks, mark_at="rolls")

@@ -107,26 +107,21 @@ def _solve(problem, path: Path, out: Path, plots: bool, options: dict, events) -
         problem, wanted(), started=lambda size: events.put(("log", f"{problem.name}: {size}; IPOPT ...")),
         progress=progress,
         robust_started=lambda: events.put(("log", "robust design: solving it again without "
-                                                  "tolerances, and checking both by Monte Carlo ...")))
+                                                  "tolerances, and checking both by Monte Carlo ...")),
+        figures=plots)
     solution = outcome.solution
-    _written(path, out, "solve", lambda tmp: write_solution(solution, tmp, plots, outcome.robustness))
+    _written(path, out, "solve", lambda tmp: write_solution(outcome, tmp, plots))
     start, solved = _curves_of(problem, (problem.start, solution.layout))
-    checks = outcome.robustness
-    within = None if checks is None else {
-        label: (None if c is None else float(c.within))
-        for label, c in (("robust", checks.robust_check), ("nominal", checks.nominal_check))}
-    return {"kind": "solve", "message": solution.message, "verified": bool(solution.verified),
-            "objective": float(solution.objective), "iterations": int(solution.iterations),
-            "solver_seconds": float(solution.solver_seconds),
-            "binding": [{"label": b.label, "detail": b.detail} for b in solution.binding],
-            "start_curves": start, "solution_curves": solved, "within_limits": within,
-            "solution_yaml": layout_yaml(solution.layout), "report": "report.html"}
+    return outcome.summary() | {
+        "kind": "solve", "start_curves": start, "solution_curves": solved,
+        "solution_yaml": layout_yaml(solution.layout), "report": "report.html"}
 
 
 def _explore(problem, path: Path, out: Path, plots: bool, options: dict, events) -> dict:
     from ..io.layout_file import layout_yaml
     from ..report.explore import write_exploration
     from ..studies.explore import explore
+    from ..studies.outcome import complete
 
     starts = int(options.get("starts", 16))
     events.put(("log", f"{problem.name}: {starts + 1} starts on a local Dask cluster ..."))
@@ -141,10 +136,9 @@ def _explore(problem, path: Path, out: Path, plots: bool, options: dict, events)
                           f"{e.seconds:.1f} s"), "report": "report.html"}
     if best is not None:
         start, solved = _curves_of(problem, (problem.start, best.layout))
-        result |= {"objective": float(best.objective), "iterations": int(best.iterations),
-                   "solver_seconds": float(best.solver_seconds),
-                   "binding": [{"label": b.label, "detail": b.detail} for b in best.binding],
-                   "start_curves": start, "solution_curves": solved,
+        summary = complete(best, figures=False).summary()
+        result |= {k: summary[k] for k in ("objective", "iterations", "solver_seconds", "binding")}
+        result |= {"start_curves": start, "solution_curves": solved,
                    "solution_yaml": layout_yaml(best.layout)}
     return result
 
