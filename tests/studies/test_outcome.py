@@ -5,6 +5,7 @@ summary is plain data."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,17 +18,17 @@ from dwbopt.studies.outcome import complete, solve_problem
 
 
 @pytest.fixture
-def problem(tmp_path, offset):
+def problem(tmp_path):
     path = tmp_path / "p.yaml"
     path.write_text(f"""
 name: pipeline
-start: {offset.source}
-design: {{tie_rod_inner.z: [-50, 0]}}
-grid: {{wheel_stroke: [-40, 0, 40], rack_stroke: [0, 20]}}
+start: {Path("problems/fs_front_axle.yaml").resolve()}
+design: {{tie_rod_inner.z: {{within: 20}}}}
+grid: {{wheel_stroke: [-30, 0, 30], rack_stroke: [0, 20]}}
 targets:
   - {{quantity: toe_change, target: 0}}
 constraints:
-  - {{quantity: caster_trail, stroke: 0, min: 5}}
+  - {{quantity: caster_trail, stroke: 0, rack: 0, min: 0}}
   - {{quantity: ackermann, stroke: 0, rack: 20, min: -200}}
 """)
     return read_problem(path)
