@@ -133,25 +133,35 @@ def _corner_scene(layout: Layout, stroke: float, rack: float) -> dict:
     # The front-view instant-centre construction: the lines of the ball joints' arms seen end
     # on, through the instant centre, and the contact point's line to it.
     a = analyze_points(layout, np.array([rack]), strokes=np.array([stroke]),
-                       quantities=("front_view_ic_x", "front_view_ic_z", "roll_centre_height"))
-    construction = []
-    if a.n and all(math.isfinite(a[k][0]) for k in ("front_view_ic_x", "front_view_ic_z")):
-        ic = np.array([a["front_view_ic_x"][0], pts["contact_point"][1], a["front_view_ic_z"][0]])
-        for joint in ("lower_ball_joint", "upper_ball_joint", "contact_point"):
-            if joint in pts:
-                construction.append([[float(c) for c in pts[joint]], [float(c) for c in ic]])
+                       quantities=("front_view_ic_x", "front_view_ic_z", "side_view_ic_y",
+                                   "side_view_ic_z"))
+    # Each view's construction (the paper's): the ball joints' lines to the instant centre in
+    # the view's plane through the contact point, and the contact point's line to it.
+    construction, side_construction = [], []
+    contact = pts["contact_point"]
+    for keys, out, at in ((("front_view_ic_x", "front_view_ic_z"), construction,
+                           lambda u, w: np.array([u, contact[1], w])),
+                          (("side_view_ic_y", "side_view_ic_z"), side_construction,
+                           lambda u, w: np.array([contact[0], u, w]))):
+        if a.n and all(math.isfinite(a[k][0]) for k in keys):
+            ic = at(a[keys[0]][0], a[keys[1]][0])
+            for joint in ("lower_ball_joint", "upper_ball_joint", "contact_point"):
+                if joint in pts:
+                    out.append([[float(c) for c in pts[joint]], [float(c) for c in ic]])
     return {"side": layout.side,
             "points": {n: [float(c) for c in v] for n, v in pts.items()},
             "body_points": sorted(n for n in layout.hardpoints if n not in STATE_POINTS),
             "members": members, "wheel": np.round(p.wheel.T, 6).tolist(),
             "kingpin": np.round(p.kingpin.T, 6).tolist(), "ground_z": float(p.ground_z),
-            "construction": construction, "stroke": float(stroke)}
+            "construction": construction, "side_construction": side_construction,
+            "stroke": float(stroke)}
 
 
 def scene(layout: Layout, stroke: float = 0.0, rack: float = 0.0, roll: float = 0.0) -> dict:
     """Both corners at one state: the same wheel stroke and rack, or (``roll`` ≠ 0) body roll φ
     at rack 0, the left wheel at −φ and the right at +φ towards it (positive φ: the left side
-    rises)."""
+    rises).  A view's construction is left out where its instant centre is at infinity (arms
+    parallel in that view)."""
     axle = axle_of(layout)
     corners = []
     for corner, towards in ((axle.left, -roll), (axle.right, roll)):

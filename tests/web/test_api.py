@@ -140,6 +140,13 @@ def test_the_scene_is_both_corners_at_the_state(client):
     assert right["points"]["lower_front_pivot"][0] == -left["points"]["lower_front_pivot"][0]
     assert {m["part"] for m in left["members"]} >= {"lower arm", "upper arm", "tie rod", "upright"}
     assert len(left["construction"]) == 3 and len(left["wheel"]) == 4 * 73
+    # The side view's construction meets at its instant centre, in the contact point's plane.
+    side = analyze_points(read_layout("problems/fs_front_axle.yaml"), np.array([8.0]),
+                          strokes=np.array([12.0]), quantities=("side_view_ic_y", "side_view_ic_z"))
+    assert len(left["side_construction"]) == 3
+    for _, ic in left["side_construction"]:
+        np.testing.assert_allclose(ic, [left["points"]["contact_point"][0], side["side_view_ic_y"][0],
+                                        side["side_view_ic_z"][0]], atol=1e-9)
     rolled = client.post("/api/scene", json={"path": "fs_front_axle.yaml", "roll": 2}).json()
     strokes = [c["stroke"] for c in rolled["corners"]]
     assert strokes[0] < -10 and strokes[1] > 10        # left rises, right compresses

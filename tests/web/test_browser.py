@@ -48,6 +48,9 @@ def test_edit_see_the_curve_move_solve_and_download(folder, tmp_path):
         s.page.select_option("#compare", "fs_front_axle.yaml")
         s.page.wait_for_function(f"window.dwbopt.updates > {before} && !window.dwbopt.busy")
         assert s.js("window.dwbopt.charts.camber.series.length") == 10
+        # … and its linkage, faint, in the 3-D view at the same state.
+        assert s.js("window.dwbopt.state.compareScene.corners.length") == 2
+        s.page.check("#side-ic")
 
         s.open("fs_pushrod_design.yaml")
         assert "fs-pushrod-design" in s.page.input_value("#problem-text")

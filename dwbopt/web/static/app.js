@@ -82,16 +82,30 @@ function polyline(points, colour, dashed) {
   return line;
 }
 
+function ghost(s) {
+  // The layout compared, faint: its members only.
+  const g = new THREE.Group();
+  for (const c of s.corners) for (const m of c.members) {
+    const line = polyline([c.points[m.a], c.points[m.b]], 0x888888);
+    line.material.transparent = true;
+    line.material.opacity = 0.6;
+    g.add(line);
+  }
+  return g;
+}
+
 function drawScene(s) {
   scene3.remove(drawn);
   drawn = new THREE.Group();
   pickable.length = 0;
+  if (state.compareScene) drawn.add(ghost(state.compareScene));
   for (const c of s.corners) {
     for (const m of c.members) drawn.add(rod(c.points[m.a], c.points[m.b], m.colour, 7));
     const ring = 73;
     for (let k = 0; k < c.wheel.length; k += ring) drawn.add(polyline(c.wheel.slice(k, k + ring), 0x777777));
     drawn.add(polyline(c.kingpin, 0x444444, true));
     for (const line of c.construction) drawn.add(polyline(line, 0xc0392b, true));
+    if ($("side-ic").checked) for (const line of c.side_construction) drawn.add(polyline(line, 0x2e8b57, true));
     for (const [name, p] of Object.entries(c.points)) {
       const body = c.body_points.includes(name);
       const ball = new THREE.Mesh(new THREE.SphereGeometry(body ? 13 : 10, 12, 8),
@@ -260,8 +274,10 @@ async function update() {
   if (pending) { again = true; return; }       // one request in flight; the latest edit next
   const t0 = performance.now();
   const s = sliders();
-  pending = api("/api/update", request({ strokes: STROKES, racks: RACKS, quantities: state.shown, ...s }))
-    .then((both) => {
+  pending = Promise.all([
+    api("/api/update", request({ strokes: STROKES, racks: RACKS, quantities: state.shown, ...s })),
+    compareScene(s),
+  ]).then(([both]) => {
     const cur = both.curves;
     drawCurves(cur);
     drawScene(both.scene);
@@ -281,12 +297,20 @@ async function update() {
 function sliders() {
   return { stroke: +$("stroke").value, rack: +$("rack").value, roll: +$("roll").value };
 }
+async function compareScene(s) {
+  const other = $("compare").value;
+  state.compareScene = other ? await api("/api/scene", { path: other, ...s }).catch(() => null) : null;
+}
 for (const id of ["stroke", "rack", "roll"]) {
   $(id).addEventListener("input", async () => {
     $(`${id}-v`).textContent = $(id).value;
-    try { drawScene(await api("/api/scene", request(sliders()))); } catch (e) { status(e.message, true); }
+    try {
+      const [sc] = await Promise.all([api("/api/scene", request(sliders())), compareScene(sliders())]);
+      drawScene(sc);
+    } catch (e) { status(e.message, true); }
   });
 }
+$("side-ic").onchange = () => $("stroke").dispatchEvent(new Event("input"));
 let playing = null;
 $("play").onclick = () => {
   if (playing) { clearInterval(playing); playing = null; $("play").textContent = "Animate stroke"; return; }
