@@ -288,3 +288,12 @@ def test_the_problem_form_writes_the_yaml_the_command_line_reads(client, folder)
     r = client.post("/api/problem/form", json={"path": "fs_pushrod_design.yaml", **bad})
     error = r.json()["error"]
     assert r.status_code == 400 and "constraints.0" in error and "caster_trail" in error
+
+
+def test_serve_refuses_bad_input_in_one_line(tmp_path):
+    code, _, err = run_cli(["serve", str(tmp_path / "nowhere"), "--no-browser"])
+    assert code == 2 and "neither a file nor a folder" in err and len(err.strip().splitlines()) == 1
+    code, _, err = run_cli(["serve", str(tmp_path), "--port", "70000", "--no-browser"])
+    assert code == 2 and "--port" in err
+    code, _, err = run_cli(["serve", "problems/fs_load_cases.yaml", "--screenshots", str(tmp_path)])
+    assert code == 2 and "fs_load_cases.yaml" in err
