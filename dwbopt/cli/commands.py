@@ -309,9 +309,8 @@ def run_explore(path: Path, starts: int, seed: int, workers: int | None, schedul
         print(f"dwbopt explore {problem.name}: {starts + 1} starts ({len(problem.free)} free "
               f"coordinates) on {scheduler or 'a local Dask cluster'} ...", flush=True)
         result = explore(problem, starts, seed, workers, scheduler)
-        best = result.best_solution
         with output.writing() as tmp:
-            write_exploration(result, best, tmp, plots)
+            write_exploration(result, tmp, plots)
     n = len(result.outcomes)
     print(f"  {n} starts in {result.seconds:.2f} s ({n / result.seconds:.1f} solves/s, after "
           f"{result.startup_seconds:.1f} s to start the cluster); "

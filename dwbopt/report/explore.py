@@ -11,7 +11,6 @@ import numpy as np
 from ..io.layout_file import layout_yaml
 from ..nlp.solution import Solution
 from ..studies.explore import OPTIMUM_MM, OPTIMUM_RTOL, OPTIMUM_TOLS, Exploration
-from ..studies.outcome import complete
 from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 from .solve import write_solution
@@ -73,7 +72,7 @@ def explore_document(e: Exploration, best: Solution | None) -> Document:
     return doc
 
 
-def write_exploration(e: Exploration, best: Solution | None, folder: Path, plots: bool = True) -> None:
+def write_exploration(e: Exploration, folder: Path, plots: bool = True) -> None:
     nf = len(e.problem.free)
     names = [f.name for f in e.problem.free]
     with open(folder / "starts.csv", "w", newline="", encoding="utf-8") as fh:
@@ -93,9 +92,10 @@ def write_exploration(e: Exploration, best: Solution | None, folder: Path, plots
         for k, opt in enumerate(e.optima):
             w.writerow([k + 1, f"{opt.objective:.9g}", len(opt.members), opt.representative,
                         int(opt.verified), *(f"{v:.6f}" for v in opt.solution)])
-    if best is not None:
+    best = e.best_solution
+    if e.best_outcome is not None:
         (folder / "best").mkdir()
-        write_solution(complete(best, figures=plots), folder / "best", plots)
+        write_solution(e.best_outcome, folder / "best", plots)
     for k, opt in enumerate(e.optima[1:] if best is not None else e.optima,
                             start=2 if best is not None else 1):
         (folder / f"optimum-{k}").mkdir()

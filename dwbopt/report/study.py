@@ -9,7 +9,6 @@ import json
 import math
 from pathlib import Path
 
-from ..studies.outcome import complete
 from ..studies.study import StudyResult
 from .compare import write_comparison
 from .document import Column, Document, Paragraph, Table, render_markdown
@@ -117,7 +116,7 @@ def write_study(result: StudyResult, folder: Path, plots: bool = True) -> Docume
     ``study.json``; returns the study's document."""
     for e in result.solutions:
         (folder / e.folder).mkdir()
-        write_solution(complete(e.solution, figures=plots), folder / e.folder, plots)
+        write_solution(e.outcome, folder / e.folder, plots)
     title = result.study.name + ": " + ", ".join(e.label for e in result.entries)
     write_comparison(result.comparison, folder, title, plots)
     doc = study_document(result)

@@ -28,6 +28,7 @@ from ..nlp.structured import transcribe
 from ..nlp.transcription import start_and_bounds
 from ..problem.problem import Problem
 from .engine import built_once, run_tasks
+from .outcome import SolveOutcome, complete
 
 #: Two converged starts reach the same optimum when the same limits are active at both
 #: (:func:`dwbopt.nlp.solution.active_set`) and either their objectives agree within the
@@ -164,6 +165,7 @@ class Exploration:
     which: dict[int, int] = field(default_factory=dict)   # start index → optimum index
 
     best_solution: Solution | None = None    # the best optimum's full solve
+    best_outcome: SolveOutcome | None = None  # and what its report shows (outcome.complete)
 
     @property
     def best(self) -> Optimum | None:
@@ -234,4 +236,5 @@ def explore(problem: Problem, n_starts: int = 64, seed: int = 0, workers: int | 
     which = {i: renumber[k] for i, k in which.items()}
     where = scheduler or f"{workers or default_workers()} local workers"
     return Exploration(problem, seed, starts, run.results, optima, run.run_seconds,
-                       run.startup_seconds, where, which, best_solution)
+                       run.startup_seconds, where, which, best_solution,
+                       complete(best_solution) if best_solution is not None else None)

@@ -23,6 +23,7 @@ from ..model.layout import Layout
 from ..nlp.solution import Solution, solve
 from ..problem.grid import Grid
 from ..problem.problem import Problem
+from .outcome import SolveOutcome, complete
 
 #: How a figure reduces a quantity's values over its states to one number.
 MEASURES = {
@@ -178,6 +179,7 @@ class Entry:
     problem: Problem | None = None
     folder: str = ""                  # where the solve is written, for a solved layout
     solution: Solution | None = None
+    outcome: SolveOutcome | None = None   # the solve with what its report shows
 
 
 @dataclass(frozen=True)
@@ -304,7 +306,7 @@ def solve_entries(study: Study, compile: bool = False,
         if told:
             told(label, problem, solution)
         entries.append(Entry(label, solution.layout.replace(source=f"{folder}/solution.yaml"),
-                             problem, folder, solution))
+                             problem, folder, solution, complete(solution)))
     return entries
 
 

@@ -121,13 +121,12 @@ def _explore(problem, path: Path, out: Path, plots: bool, options: dict, events)
     from ..io.layout_file import layout_yaml
     from ..report.explore import write_exploration
     from ..studies.explore import explore
-    from ..studies.outcome import complete
 
     starts = int(options.get("starts", 16))
     events.put(("log", f"{problem.name}: {starts + 1} starts on a local Dask cluster ..."))
     e = explore(problem, starts, int(options.get("seed", 0)), progress=True)
     best = e.best_solution
-    _written(path, out, "explore", lambda tmp: write_exploration(e, best, tmp, plots))
+    _written(path, out, "explore", lambda tmp: write_exploration(e, tmp, plots))
     optima = [{"objective": float(o.objective), "starts": len(o.members), "verified": o.verified}
               for o in e.optima]
     result = {"kind": "explore", "optima": optima, "seconds": float(e.seconds),
@@ -136,7 +135,7 @@ def _explore(problem, path: Path, out: Path, plots: bool, options: dict, events)
                           f"{e.seconds:.1f} s"), "report": "report.html"}
     if best is not None:
         start, solved = _curves_of(problem, (problem.start, best.layout))
-        summary = complete(best, figures=False).summary()
+        summary = e.best_outcome.summary()
         result |= {k: summary[k] for k in ("objective", "iterations", "solver_seconds", "binding")}
         result |= {"start_curves": start, "solution_curves": solved,
                    "solution_yaml": layout_yaml(best.layout)}
