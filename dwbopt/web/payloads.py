@@ -114,12 +114,12 @@ def curves(layout: Layout, strokes: np.ndarray, racks: np.ndarray,
     ok = a.assembled if a.assembled is not None else np.ones(grid.size, bool)
     out: dict[str, list] = {}
     for q in asked:
-        values = np.asarray(a[q], float)
-        full = values if values.size == grid.size else np.full(grid.size, np.nan)
-        if values.size != grid.size:
-            full[ok] = values
-        out[q] = [_clean(full[r * len(grid.strokes):(r + 1) * len(grid.strokes)])
-                  for r in range(len(grid.racks))]
+        full = np.full(grid.size, np.nan)
+        # Over the states that assemble; an axle quantity is absent when either corner fails.
+        if q in a.values:
+            full[ok] = a[q][:int(ok.sum())]
+        # The grid's points run rack by rack, the strokes within each.
+        out[q] = [_clean(row) for row in full.reshape(len(grid.racks), len(grid.strokes))]
     return {"strokes": _clean(grid.strokes), "racks": _clean(grid.racks), "values": out,
             "units": {q: BY_NAME[q].unit for q in asked},
             "failures": [f.describe() for f in a.failures[:5]]}
