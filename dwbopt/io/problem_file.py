@@ -346,12 +346,10 @@ _READING: set[Path] = set()
 FORM_KEYS = ("design", "targets", "constraints")
 
 
-def problem_form(path: Path, text: str | None = None) -> dict:
+def problem_form(problem: Problem, data: dict) -> dict:
     """The parts of a problem file a form edits, as the file gives them: its free coordinates
-    with their boxes (mm, as the problem reads them) and its ``targets`` and ``constraints``
-    items (plain mappings)."""
-    problem = read_problem(path, text)
-    data = load_yaml(path, text).data
+    with their boxes (mm, as ``problem`` reads them) and the ``targets`` and ``constraints``
+    items of its plain ``data`` (mappings)."""
     return {"design": [{"name": f.name, "lower": f.lower, "upper": f.upper} for f in problem.free],
             "targets": list(data.get("targets") or []),
             "constraints": list(data.get("constraints") or [])}

@@ -123,11 +123,11 @@ def nlp_torques(problem: Problem, mechanism: Mechanism, params: np.ndarray,
         return out
     names, f = state_function(mechanism, ("arb_lever_angle",))
     k = names.index("arb_lever_angle")
-    racks = grid.point_racks
-    mine = on_numpy(f.map(rolled.size), params, q[:, rolled], racks[rolled][None, :])[k]
-    which = np.searchsorted(axle, rolled)
-    theirs = on_numpy(f.map(rolled.size), params * mirror_signs(), q_mirror[:, which],
-                      racks[rolled][None, :])[k]
+    mapped = f.map(rolled.size)
+    racks = grid.point_racks[rolled][None, :]
+    mine = on_numpy(mapped, params, q[:, rolled], racks)[k]
+    theirs = on_numpy(mapped, params * mirror_signs(), q_mirror[:, np.searchsorted(axle, rolled)],
+                      racks)[k]
     p = ca.DM(params)
     out[rolled] = np.asarray(ca.DM(bar_torque(problem, p, ca.DM(mine).T, ca.DM(theirs).T))).ravel()
     return out

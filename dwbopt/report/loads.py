@@ -281,24 +281,24 @@ def roll_figure(rolls: np.ndarray, forces: dict[str, dict[str, np.ndarray]], tit
 def write_loads(r: Loads, folder: Path, plots: bool = True, frame: str = "dwbopt") -> None:
     write_csv(r, folder / "loads.csv", frame)
     doc = loads_document(r, frame)
-    if plots and r.has_rolls:
-        rolled = np.isfinite(r.rolls)
-        forces_in_roll = {c.name: {m: r.values[c.name][r.row(m, "axial_force"), rolled]
-                                   for m in r.members} for c in r.cases}
-        doc.blocks.append(Figure("loads_roll.png", "Each case's member forces over the body "
-                                 "roll (the opposite wheel at the opposite roll)"))
-        render.job(roll_figure, r.rolls[rolled], forces_in_roll,
-                   f"{r.layout.name}: member forces in roll", folder / "loads_roll.png")
     if plots and r.analysis.q.shape[1]:
         from .views import pose
 
-        k = view_state(r)
-        strokes, racks = _states(r)
-        forces = {c.name: {m: float(r.values[c.name][r.row(m, "axial_force"), k])
-                           for m in r.members} for c in r.cases}
-        doc.blocks.append(Figure("loads_view.png", "Each case at the state nearest design: "
-                                 "the two-force members coloured by their axial force"))
-        with render.in_parallel():
+        with render.in_parallel():      # both figures on the two cores
+            if r.has_rolls:
+                rolled = np.isfinite(r.rolls)
+                in_roll = {c.name: {m: r.values[c.name][r.row(m, "axial_force"), rolled]
+                                    for m in r.members} for c in r.cases}
+                doc.blocks.append(Figure("loads_roll.png", "Each case's member forces over the "
+                                         "body roll (the opposite wheel at the opposite roll)"))
+                render.job(roll_figure, r.rolls[rolled], in_roll,
+                           f"{r.layout.name}: member forces in roll", folder / "loads_roll.png")
+            k = view_state(r)
+            strokes, racks = _states(r)
+            forces = {c.name: {m: float(r.values[c.name][r.row(m, "axial_force"), k])
+                               for m in r.members} for c in r.cases}
+            doc.blocks.append(Figure("loads_view.png", "Each case at the state nearest design: "
+                                     "the two-force members coloured by their axial force"))
             render.job(loads_view, pose(r.layout, float(strokes[k]), float(racks[k])), forces,
                        r.ends, folder / "loads_view.png")
     (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")

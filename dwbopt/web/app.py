@@ -52,7 +52,7 @@ from starlette.staticfiles import StaticFiles
 from starlette.types import ASGIApp, Receive, Scope, Send
 
 from ..errors import DwboptError, InputError
-from ..io.yamlio import MAX_FILE_BYTES, confined_to, outside_root
+from ..io.yamlio import MAX_FILE_BYTES, confined_to
 from .jobs import Jobs
 
 STATIC = Path(__file__).resolve().parent / "static"
@@ -62,6 +62,19 @@ MAX_BODY = MAX_FILE_BYTES + 64 * 1024
 RATE = 60
 #: YAML files listed from the folder (a results tree may hold thousands).
 MAX_FILES = 500
+
+
+def _too_large() -> JSONResponse:
+    return JSONResponse({"error": f"request body over {MAX_BODY:,} bytes"}, 413)
+
+
+def _is_problem(text: str) -> bool:
+    """Whether a YAML file's text is a problem's (else a layout's, if anything of dwbopt's)."""
+    return any(line.startswith(("design:", "targets:", "start:")) for line in text.splitlines())
+
+
+def _is_layout(text: str) -> bool:
+    return any(line.startswith(("corner:", "corners:")) for line in text.splitlines())
 
 
 class Guard:
@@ -93,8 +106,7 @@ class Guard:
             window.append(now)
         length = request.headers.get("content-length")
         if length is not None and (not length.isdigit() or int(length) > MAX_BODY):
-            await JSONResponse({"error": f"request body over {MAX_BODY:,} bytes"}, 413)(
-                scope, receive, send)
+            await _too_large()(scope, receive, send)
             return
         total = 0
 
@@ -109,8 +121,7 @@ class Guard:
         try:
             await self.app(scope, limited, send)
         except _TooLarge:
-            await JSONResponse({"error": f"request body over {MAX_BODY:,} bytes"}, 413)(
-                scope, receive, send)
+            await _too_large()(scope, receive, send)
 
 
 class _TooLarge(Exception):
@@ -130,7 +141,7 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         if not isinstance(name, str) or not name:
             raise InputError("request", "path", "needs a file name under the served folder")
         path = (root / name).resolve()
-        if outside_root(path) or not path.is_relative_to(root):
+        if not path.is_relative_to(root):
             raise InputError(name, None, "lies outside the folder dwbopt serves")
         if path.suffix.lower() not in suffixes:
             raise InputError(name, None, f"is not a {' or '.join(suffixes)} file")
@@ -176,11 +187,9 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
             rel = path.relative_to(root).as_posix()
             if rel.startswith((".", "results/web-")) or "/." in rel:
                 continue
-            head = path.read_text(encoding="utf-8", errors="replace")[:4000]
-            kind = ("problems" if any(line.startswith(("design:", "targets:", "start:"))
-                                      for line in head.splitlines())
-                    else "layouts" if any(line.startswith(("corner:", "corners:"))
-                                          for line in head.splitlines()) else None)
+            with open(path, encoding="utf-8", errors="replace") as fh:
+                head = fh.read(4000)
+            kind = "problems" if _is_problem(head) else "layouts" if _is_layout(head) else None
             if kind:
                 found[kind].append(rel)
         return found
@@ -226,19 +235,20 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
 
     def problem(request: Request, data: dict) -> dict:
         from ..io.problem_file import problem_form, read_problem
-        from ..io.yamlio import load_yaml
+        from ..io.yamlio import load_yaml, read_text_file
 
         path = inside(data.get("path"))
-        p = read_problem(path, data.get("text"))
         text = data.get("text")
         if text is None:
-            text = path.read_text(encoding="utf-8")
-        start = load_yaml(path, text).data.get("start")
+            text = read_text_file(path)
+        p = read_problem(path, text)
+        plain = load_yaml(path, text).data
+        start = plain.get("start")
         start_path = None
         if isinstance(start, str) and (path.parent / start).resolve().is_relative_to(root):
             start_path = (path.parent / start).resolve().relative_to(root).as_posix()
         return {"name": p.name, "text": text, "start": p.start.name, "start_path": start_path,
-                "form": problem_form(path, text),
+                "form": problem_form(p, plain),
                 "free": [{"name": f.name, "lower": f.lower, "upper": f.upper} for f in p.free],
                 "targets": [{"quantity": t.quantity, "at": t.selection.label} for t in p.targets],
                 "constraints": [{"quantity": c.quantity, "at": c.selection.label,
@@ -265,8 +275,7 @@ def create_app(root: Path, token: str, plots: bool = True, results: Path | None 
         if not isinstance(text, str):
             raise InputError("request", "text", "needs the file's text")
         # Checked before it is written: a file the command line would refuse is not saved.
-        is_problem = any(line.startswith(("design:", "targets:", "start:")) for line in text.splitlines())
-        (read_problem if is_problem else read_layout)(path, text)
+        (read_problem if _is_problem(text) else read_layout)(path, text)
         with tempfile.NamedTemporaryFile("w", encoding="utf-8", dir=path.parent, delete=False,
                                          suffix=".tmp") as fh:
             fh.write(text)

@@ -89,8 +89,7 @@ def _curves_of(problem, layouts) -> list[dict]:
     from .payloads import curves
 
     grid = problem.grid
-    asked = [q for q in RESULT_CURVES]
-    return [curves(lay, grid.strokes, grid.racks, asked) for lay in layouts]
+    return [curves(lay, grid.strokes, grid.racks, list(RESULT_CURVES)) for lay in layouts]
 
 
 def _solve(problem, path: Path, out: Path, plots: bool, options: dict, events) -> dict:

@@ -13,17 +13,9 @@ from starlette.testclient import TestClient
 from dwbopt.web.app import MAX_BODY, RATE, create_app
 from tests.helpers import run_cli
 
+from .conftest import served_copy
+
 TOKEN = "test-token"
-
-
-@pytest.fixture
-def folder(tmp_path):
-    """A served folder with two shipped files (the problem refers to its layout)."""
-    root = tmp_path / "served"
-    root.mkdir()
-    for name in ("fs_pushrod_corner.yaml", "fs_pushrod_design.yaml", "fs_front_axle.yaml"):
-        shutil.copy(f"problems/{name}", root / name)
-    return root
 
 
 @pytest.fixture
@@ -220,12 +212,9 @@ def _finished(client, job: str, seconds: float = 300.0) -> dict:
 
 @pytest.fixture
 def studies(tmp_path):
-    root = tmp_path / "studies"
-    root.mkdir()
-    for name in ("mori2014_zero_offset.yaml", "mori2014_offset.yaml", "mori2014_pareto.yaml",
-                 "mori2014_offset_redesign.yaml",
-                 "fs_front_axle.yaml", "fs_fvsa_two_ways.yaml"):
-        shutil.copy(f"problems/{name}", root / name)
+    root = served_copy(tmp_path / "studies", "mori2014_zero_offset.yaml", "mori2014_offset.yaml",
+                       "mori2014_pareto.yaml", "mori2014_offset_redesign.yaml",
+                       "fs_front_axle.yaml", "fs_fvsa_two_ways.yaml")
     with TestClient(create_app(root, TOKEN, plots=False)) as c:
         c.headers["X-Token"] = TOKEN
         yield c, root
@@ -297,3 +286,16 @@ def test_serve_refuses_bad_input_in_one_line(tmp_path):
     assert code == 2 and "--port" in err
     code, _, err = run_cli(["serve", "problems/fs_load_cases.yaml", "--screenshots", str(tmp_path)])
     assert code == 2 and "fs_load_cases.yaml" in err
+
+
+def test_an_axle_curve_where_a_state_does_not_assemble_is_null_not_an_error(client):
+    """Beyond the arm's travel a state does not assemble: the corner's curves are null there,
+    an axle quantity (both wheels needed at every state) null throughout, the failure named."""
+    r = client.post("/api/curves", json={"path": "fs_front_axle.yaml", "racks": [0, 30],
+                                         "strokes": [-300, 0, 300],
+                                         "quantities": ["ackermann", "toe_change"]})
+    assert r.status_code == 200, r.text
+    out = r.json()
+    assert out["values"]["toe_change"][0][1] == 0.0 and out["values"]["toe_change"][0][2] is None
+    assert out["values"]["ackermann"] == [[None] * 3, [None] * 3]
+    assert "beyond the lower arm's travel" in out["failures"][0]

@@ -4,8 +4,6 @@ download the hardpoint table."""
 
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
 import pytest
 
@@ -14,15 +12,6 @@ from dwbopt.web.browser import Session, chromium, served
 
 pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(chromium() is None, reason="no chromium and playwright")]
-
-
-@pytest.fixture
-def folder(tmp_path):
-    root = tmp_path / "served"
-    root.mkdir()
-    for name in ("fs_pushrod_corner.yaml", "fs_pushrod_design.yaml", "fs_front_axle.yaml"):
-        shutil.copy(f"problems/{name}", root / name)
-    return root
 
 
 def test_edit_see_the_curve_move_solve_and_download(folder, tmp_path):
