@@ -21,6 +21,7 @@ from .analyze import (
     upright_table,
 )
 from .axle import AxleRoll, AxleSteering, roll_axle, steer_axle
+from .clearance import PackagingOver, packaging_over
 
 
 @dataclass
@@ -37,6 +38,7 @@ class LayoutAnalysis:
     axle: AxleSteering | None = None    # over the sweep's racks, with a vehicle block
     roll: AxleRoll | None = None        # when rolls are asked for
     warnings: list[str] = field(default_factory=list)   # parts near singular at design
+    packaging: PackagingOver | None = None   # with envelopes: over the grid and the rolls
 
 
 def analyze_layout(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) -> LayoutAnalysis:
@@ -52,4 +54,4 @@ def analyze_layout(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) 
                           steer_at_zero_arm_angle(layout, racks), sweep, upright_table(layout),
                           steer_axle(axle, sweep.rack) if has_vehicle else None,
                           roll_axle(axle, rolls) if rolls is not None else None,
-                          design_warnings(layout, design))
+                          design_warnings(layout, design), packaging_over(layout, grid, rolls))

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..model.envelopes import is_packaging_name
+
 
 @dataclass(frozen=True)
 class Quantity:
@@ -204,10 +206,32 @@ def parse_load_name(name: str) -> tuple[str, str, str] | None:
     return member, kind, case
 
 
+def packaging_info(name: str) -> Quantity | None:
+    """The entry of a packaging quantity (:mod:`dwbopt.model.clearance`), or None."""
+    if not is_packaging_name(name):
+        return None
+    parts = name.split(".")
+    if parts[0] == "clearance":
+        what = ("the least clearance of any pair" if name == "clearance.min" else
+                f"clearance of {parts[1]} to {parts[2]} (surface to surface, negative: they "
+                "interfere)")
+        return Quantity(name, "mm", what, "packaging", 1.0)
+    if parts[0] == "misalignment":
+        return Quantity(name, "deg", f"swing of {parts[1]}'s axis at {parts[2]} from design, "
+                        "seen from the body it is mounted on", "packaging", 0.5)
+    if name == "driveshaft.plunge":
+        return Quantity(name, "mm", "driveshaft length less its design length", "packaging", 1.0)
+    joint = "inboard joint's axis" if name.endswith("inner_angle") else "spindle axis"
+    return Quantity(name, "deg", f"driveshaft angle to its {joint}", "packaging", 0.5)
+
+
 def quantity_info(name: str) -> Quantity:
-    """The catalogue's entry of ``name``, or a load quantity's."""
+    """The catalogue's entry of ``name``, a packaging quantity's or a load quantity's."""
     if name in BY_NAME:
         return BY_NAME[name]
+    packed = packaging_info(name)
+    if packed is not None:
+        return packed
     parsed = parse_load_name(name)
     if parsed is None:
         raise KeyError(name)

@@ -31,11 +31,12 @@ from ..model.vehicle import (
     value_error,
 )
 from . import schema
+from .envelopes_block import envelopes_dict, parse_envelopes
 from .yamlio import Document, load_yaml
 
 CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
 CORNER_OPTIONAL = ("type", "spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis",
-                   "actuation", "anti_roll_bar")
+                   "actuation", "anti_roll_bar", "envelopes")
 LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions", "packaging")
 #: Decimals of the free coordinates a solution writes (rounded into their packaging box).
 SOLUTION_DECIMALS = 6
@@ -127,10 +128,18 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
         rack_axis = schema.vector3(doc, keypath + ("rack_axis",), corner["rack_axis"])
         if np.linalg.norm(rack_axis) < 1e-9:
             raise doc.error(keypath + ("rack_axis",), "has no direction (all zero)")
+    envelopes = (parse_envelopes(doc, keypath + ("envelopes",), corner["envelopes"])
+                 if "envelopes" in corner else None)
     try:
-        return Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
-                      rack_axis=tuple(rack_axis), wheel_centre_given=by_centre,
-                      actuation=actuation, corner_type=corner_type)
+        layout = Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
+                        rack_axis=tuple(rack_axis), wheel_centre_given=by_centre,
+                        actuation=actuation, corner_type=corner_type, envelopes=envelopes)
+        if envelopes is not None:
+            # Its members' and pairs' names checked against the corner's load path (CasADi:
+            # a file without envelopes reads with no numerics).
+            from ..model.clearance import packaging
+            packaging(layout)
+        return layout
     except ValueError as exc:   # the layout's own rules, said at the field they name
         raise _placed(doc, keypath, exc) from None
 
@@ -329,6 +338,8 @@ def corner_dict(layout: Layout) -> dict:
     if layout.has("anti_roll_bar"):
         corner["anti_roll_bar"] = {"droplink_on": act.droplink_on} | (
             {"rate": _clean(act.bar_rate)} if act.bar_rate is not None else {})
+    if layout.envelopes is not None:
+        corner["envelopes"] = envelopes_dict(layout.envelopes)
     return corner
 
 

@@ -43,7 +43,7 @@ from .yamlio import Document, load_yaml
 TOP_REQUIRED = ("name", "design", "grid")
 TOP_OPTIONAL = ("start", "corner", "set", "targets", "constraints", "solver", "description", "loads",
                 "normalise", "vehicle", "conventions", "pareto", "tolerances", "robust",
-                "minimise_movement")
+                "minimise_movement", "refine_grid")
 MAX_GRID = 5000
 
 
@@ -489,7 +489,8 @@ def _read_problem(path: Path, text: str | None = None) -> Problem:
                        tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
                        str(data.get("description", "")), str(path), normalise, pareto,
                        tolerances, str(data.get("robust", "worst_case")),
-                       _movement(doc, data.get("minimise_movement", False)), load_set)
+                       _movement(doc, data.get("minimise_movement", False)), load_set,
+                       data.get("refine_grid", 0))
     except ProblemError as exc:
         if exc.keypath and exc.keypath[0] not in data:  # not a field of the file (the set start)
             raise InputError(str(path), ".".join(map(str, exc.keypath)), exc.message) from None

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .actuation import DIRECT, Actuation
+from .envelopes import Envelopes
 from .geometry_numeric import rotated
 from .parameters import AXES, CORNER, OPTIONAL_GROUPS, POINT_NAMES
 from .points import (
@@ -132,6 +133,8 @@ class Layout:
     actuation: Actuation = DIRECT
     #: ``corner.type``: which mechanism the points make (:data:`dwbopt.model.points.CORNER_TYPES`).
     corner_type: str = "double_wishbone"
+    #: What the corner's members must keep clear of (:mod:`dwbopt.model.envelopes`), if given.
+    envelopes: Envelopes | None = None
 
     def __post_init__(self) -> None:
         if self.corner_type not in CORNER_TYPES:
@@ -208,7 +211,7 @@ class Layout:
         return (self.name == other.name and self.tire_diameter == other.tire_diameter
                 and self.actuation == other.actuation and self.corner_type == other.corner_type
                 and all(self.has(g) == other.has(g) for g in OPTIONAL_GROUPS)
-                and self.other == other.other
+                and self.other == other.other and self.envelopes == other.envelopes
                 and bool(np.array_equal(self.params(), other.params(), equal_nan=True)))
 
     __hash__ = None  # type: ignore[assignment]  # holds arrays
@@ -352,4 +355,5 @@ class Layout:
         flip = np.array([-1.0, 1.0, 1.0])
         return dataclasses.replace(
             self, name=name or self.name, hardpoints={n: v * flip for n, v in self.hardpoints.items()},
-            side="right" if self.side == "left" else "left", other=None)
+            side="right" if self.side == "left" else "left", other=None,
+            envelopes=None if self.envelopes is None else self.envelopes.mirrored())

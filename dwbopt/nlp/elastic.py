@@ -19,9 +19,9 @@ from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import quantity_info
 from ..model.layout import Layout
+from .derived import with_problem_quantities
 from .ipopt import STATUS_TEXT, SUCCESS, ipopt_options, nlpsol_options
 from .limits import classify
-from .loads import with_load_values
 from .robust import row_values
 from .transcription import Transcription
 
@@ -127,7 +127,7 @@ def solve_elastic(tr: Transcription) -> ElasticResult:
     problem = tr.problem
     layout = problem.start.with_params(np.asarray(tr.params(x)).ravel(), problem.name).replace(
         description="closest layout to the hard constraints (dwbopt's elastic mode)", source="")
-    reanalysis = with_load_values(problem, layout, analyze_with_axle(
+    reanalysis = with_problem_quantities(problem, layout, analyze_with_axle(
         layout, problem.grid, bool(problem.axle_points.size)))
     result = ElasticResult(status, STATUS_TEXT.get(status, status), status in SUCCESS,
                            float(sol["f"]), layout, reanalysis)

@@ -30,6 +30,8 @@ import numpy as np
 from ..characteristics.axle import AXLE_INPUTS
 from ..characteristics.catalogue import parse_load_name
 from ..characteristics.corner import characteristic_exprs
+from ..model.clearance import packaging
+from ..model.envelopes import is_packaging_name
 from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
@@ -137,9 +139,10 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
     at_name = "roll_angle" if roll else "wheel_stroke"
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {at_name}
     loads = {n for n in needed if parse_load_name(n) is not None}
+    packed = {n for n in needed if is_packaging_name(n)}
     axle_inputs = set(AXLE_INPUTS) if mirror else set()
     mine = q[:ns]
-    exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads) | axle_inputs)
+    exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads - packed) | axle_inputs)
     g_parts = _state_rows(mech, mech.residuals(p, mine, rack), exprs[at_name] - position)
     torque = 0.0      # the anti-roll bar twists only between two wheels in roll
     if mirror:
@@ -153,6 +156,8 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
         exprs = exprs | axle_quantity_exprs(p, exprs, theirs, rack, problem.start.side,
                                             problem.start.conventions.axle_settings())
     exprs |= load_exprs(problem, mech, p, mine, rack, sorted(loads), torque)
+    if packed:
+        exprs |= packaging(problem.start).exprs(mech, p, mine, rack, sorted(packed))
     exprs = robust_exprs(problem, mech, constrained, p, mine, rack, exprs)
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     shares = {False: ca.SX(0), True: ca.SX(0)}

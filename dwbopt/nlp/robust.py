@@ -18,6 +18,7 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.sensitivity import stack_function
+from ..model.clearance import packaging
 from ..model.mechanisms import Mechanism
 from ..problem.problem import Constraint, Problem
 from ..problem.tolerances import Tolerances
@@ -44,6 +45,9 @@ class ConstraintSide:
 def sides(problem: Problem, c: Constraint) -> list[ConstraintSide]:
     """The rows constraint ``c`` takes at each of its points: one nominal row, or with
     tolerances one robust row per bound (the lower first)."""
+    if c.quantity == "clearance.min":     # one smooth row for each pair, not their minimum
+        return [ConstraintSide(name, c.lower, c.upper) for name in packaging(problem.start).quantities
+                if name.startswith("clearance.") and name != "clearance.min"]
     if problem.tolerances is None:
         return [ConstraintSide(c.quantity, c.lower, c.upper)]
     out = []
@@ -121,6 +125,6 @@ def row_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: np
                  if problem.tolerances is not None else np.zeros(len(idx)))
         for k, j in enumerate(idx):
             for side in sides(problem, c):
-                out.append(RowValue(i, side, int(j), float(values[c.quantity][j]),
+                out.append(RowValue(i, side, int(j), float(values[side.quantity][j]),
                                     float(stack[k]) if side.sign else 0.0))
     return out

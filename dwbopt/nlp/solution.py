@@ -19,13 +19,16 @@ import numpy as np
 from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
+from ..analysis.clearance import packaging_names, packaging_values
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, quantity_info
+from ..model.clearance import packaging
 from ..model.layout import Layout
 from ..problem.problem import Problem
+from .derived import with_problem_quantities
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
 from .limits import Limit, limit, limit_size, objective_scale, ranked
-from .loads import load_names, load_values, nlp_torques, with_load_values
+from .loads import load_names, load_values, nlp_torques
 from .robust import RowValue, row_values
 from .structured import transcribe
 from .transcription import PointRows, Transcription
@@ -158,7 +161,7 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
         packaging={f.name: (f.lower, f.upper) for f in problem.free})
     out = np.asarray(tr.values(x))
     axle = problem.axle_points
-    reanalysis = with_load_values(problem, layout,
+    reanalysis = with_problem_quantities(problem, layout,
                                   analyze_with_axle(layout, problem.grid, bool(axle.size)))
     row = PointRows.of(tr.mechanism)
     nlp_values = {name: out[row[name]] for name in reanalysis.quantities}
@@ -167,6 +170,11 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
         torques = nlp_torques(problem, tr.mechanism, params, nlp_q, tr.mirror_states(x))
         nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks,
                                   torques)
+    packed = packaging_names(problem)
+    if packed:                  # the packaging on the NLP's own states
+        nlp_values |= packaging_values(packaging(problem.start), tr.mechanism, params,
+                                       tr.split(x)[1][:, :problem.grid.size],
+                                       problem.grid.point_racks, packed)
     if axle.size:
         axle_out = np.asarray(tr.axle_values(x))
         for i, name in enumerate(AXLE_QUANTITY_NAMES):

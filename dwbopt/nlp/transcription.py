@@ -383,7 +383,7 @@ def row_layout(problem: Problem) -> RowLayout:
         for j in c.selection.indices(grid):
             for side in sides(problem, c):
                 constrained.append((len(rows), int(j), side.key))
-                what = c.quantity + {1: " + tolerance stack", -1: " − tolerance stack"}.get(side.sign, "")
+                what = side.quantity + {1: " + tolerance stack", -1: " − tolerance stack"}.get(side.sign, "")
                 rows.append(ConstraintRow("characteristic", f"{what} at {grid.label(int(j))}"))
                 lbg.append(-np.inf if side.lower is None else side.lower)
                 ubg.append(np.inf if side.upper is None else side.upper)

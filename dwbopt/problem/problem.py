@@ -27,6 +27,7 @@ from ..characteristics.catalogue import (
 )
 from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
+from ..model.envelopes import is_packaging_name
 from ..model.layout import Layout
 from ..model.parameters import AXES, CORNER, POINT_NAMES
 from ..model.points import allowed_points
@@ -261,6 +262,10 @@ class Problem:
     #: The load cases (and members' sections) that load quantities
     #: (``MEMBER.KIND@CASE``, :func:`dwbopt.characteristics.catalogue.parse_load_name`) refer to.
     loads: LoadSet | None = None
+    #: Rounds of grid refinement: while a packaging limit holds at the grid points and fails
+    #: between them (the dense sweep after a solve), its worst state joins the grid and the
+    #: problem is solved again (0: the report only says so).
+    refine_grid: int = 0
 
     def __post_init__(self) -> None:
         for key in ("free", "targets", "constraints"):
@@ -270,6 +275,10 @@ class Problem:
                   if f.start is not None and coordinate_error(f.name) is None}
         if starts:
             object.__setattr__(self, "start", self.start.with_coordinates(starts))
+        if isinstance(self.refine_grid, bool) or not (isinstance(self.refine_grid, int)
+                                                      and 0 <= self.refine_grid <= 10):
+            raise ProblemError(("refine_grid",), f"{self.refine_grid!r} is not a number of rounds "
+                               "(a whole number from 0 to 10)")
         if self.normalise not in NORMALISE:
             raise ProblemError(("normalise",), f"'{self.normalise}' is not one of {', '.join(NORMALISE)}")
         if not (np.isfinite(self.minimise_movement) and self.minimise_movement >= 0):
@@ -396,9 +405,31 @@ class Problem:
             raise ProblemError(where, "a robust (toleranced) limit on a load is not built: "
                                "loads take nominal limits only")
 
+    def _check_packaging_quantity(self, keypath: tuple, name: str) -> None:
+        # The members come from the mechanism's load path (CasADi): imported only when asked.
+        from ..model.clearance import packaging
+
+        where = keypath + ("quantity",)
+        if self.start.envelopes is None:
+            raise ProblemError(where, f"{name} is a packaging quantity: the start layout needs "
+                               "an 'envelopes:' block (its corner's members, rim, chassis ...)")
+        try:
+            known = packaging(self.start).quantities
+        except ValueError as exc:
+            raise ProblemError(("start", "envelopes"), str(exc)) from None
+        if packaging(self.start).canonical(name) not in known:
+            raise ProblemError(where, f"'{name}' is not a packaging quantity of this corner"
+                               f"{did_you_mean(name, known)}")
+        if self.tolerances is not None:
+            raise ProblemError(where, "a robust (toleranced) packaging limit is not built: "
+                               "packaging takes nominal limits only")
+
     def _check_quantity(self, keypath: tuple, name: str, selection: Selection) -> None:
         if parse_load_name(name) is not None:
             self._check_load_quantity(keypath, name, selection)
+            return
+        if is_packaging_name(name):
+            self._check_packaging_quantity(keypath, name)
             return
         names = QUANTITY_NAMES + AXLE_QUANTITY_NAMES
         if name not in names:
@@ -414,6 +445,13 @@ class Problem:
 
     def _check_target(self, kp: tuple, t: Target) -> None:
         self._check_quantity(kp, t.quantity, t.selection)
+        if t.quantity == "clearance.min":
+            raise ProblemError(kp + ("quantity",), "the least clearance of all pairs is no smooth "
+                               "target (it jumps between pairs): target a pair, or constrain "
+                               "clearance.min")
+        if is_packaging_name(t.quantity) and isinstance(t.target, LayoutReference):
+            raise ProblemError(kp + ("target",), "a packaging target is a number (or one per "
+                               "point), not another layout's")
         if parse_load_name(t.quantity) is not None and isinstance(t.target, LayoutReference):
             raise ProblemError(kp + ("target",), "a load's target is a number (or one per "
                                "point), not another layout's loads")

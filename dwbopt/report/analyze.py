@@ -12,6 +12,7 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
 from ..io import tables
 from .document import Bullets, Column, Document, Paragraph, Section, Table, render_markdown
 from .html import write_html
+from .packaging import over_section, packaging_columns
 
 #: The design-position values shown first, in this order.
 STATIC_ROWS = ("caster", "kpi", "caster_trail", "mechanical_trail_normal", "scrub_radius",
@@ -56,6 +57,8 @@ def summary_document(result: LayoutAnalysis) -> Document:
         doc.blocks.append(axle_section(result))
     if result.roll is not None:
         doc.blocks.append(roll_section(result))
+    if result.packaging is not None:
+        doc.blocks.append(over_section(result.packaging))
     failures = [f.describe() for f in result.analysis.failures]
     if result.roll is not None:
         failures += result.roll.failures
@@ -148,10 +151,14 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
         tables.write_table(folder / "axle.csv", result.axle.values, tables.axle_columns())
     if result.roll is not None:
         tables.write_table(folder / "roll.csv", result.roll.values, tables.ROLL_CSV)
+    over = result.packaging
+    if over is not None:
+        tables.write_table(folder / "packaging.csv", over.values, packaging_columns(over.quantities))
     doc = summary_document(result)
     (folder / "summary.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
         from . import plots, render
+        from .packaging import clearance_figure
         from .views import pose, view_figures
 
         with render.in_parallel():
@@ -159,6 +166,9 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
                                    [(result.layout.name, result.steering.values)], folder,
                                    result.design["half_track"])
             view_figures([pose(result.layout)], folder)
+            if over is not None and over.scene is not None:
+                render.job(clearance_figure, [(result.layout.name, result.layout, over.scene)],
+                           folder / "clearance_view.png")
             if result.roll is not None and len(result.roll.values["roll"]):
                 render.job(plots.roll_figure, [(result.layout.name, result.roll.values)],
                            folder / "roll.png", "Body roll: camber to the ground and the roll centre")

@@ -16,7 +16,7 @@ from ..nlp.limits import AT_LIMIT, NEAR
 from ..nlp.solution import RECHECK_TOL, RELAX, Solution
 from ..studies.outcome import SolveOutcome
 from ..studies.tolerance import Robustness
-from .document import Bullets, Column, Document, Paragraph, Table, render_markdown
+from .document import Bullets, Column, Document, Figure, Paragraph, Table, render_markdown
 from .html import write_html
 
 STEERING_AXIS = "rack stroke [mm] (both inner tie-rod joints towards +X, the left)"
@@ -162,14 +162,19 @@ def _constraints(solution: Solution, start_values: dict[str, np.ndarray]) -> lis
     if robust:
         cols += [Column("stack ±", numeric=True), Column("worst case", numeric=True)]
     hard = Table(cols + [Column("start", numeric=True), Column("status")])
-    for k, r in enumerate(solution.constraint_rows):
-        lim = solution.limits[first + k]
+    rows = _least_pairs(solution, [(r, solution.limits[first + k])
+                                   for k, r in enumerate(solution.constraint_rows)])
+    for r, lim in rows:
         low, high = r.side.lower, r.side.upper
-        cells = [r.side.quantity, grid.short_label(r.point), "" if low is None else f"{low:g}",
+        name = r.side.quantity
+        if problem.constraints[r.constraint].quantity == "clearance.min":
+            name = f"clearance.min (least: {name.removeprefix('clearance.')})"
+        cells = [name, grid.short_label(r.point), "" if low is None else f"{low:g}",
                  "" if high is None else f"{high:g}", f"{r.nominal:.6f}"]
         if robust:
             cells += [f"{r.stack:.6f}", f"{r.value:.6f}"]
-        hard.add(*cells, f"{start_values[r.side.quantity][r.point]:.4f}",
+        start_name = problem.constraints[r.constraint].quantity if r.side.sign == 0 else r.side.quantity
+        hard.add(*cells, f"{start_values[start_name][r.point]:.4f}",
                  "**violated**" if lim.state == "violated" else lim.state)
     blocks = [hard]
     if robust:
@@ -183,6 +188,30 @@ def _constraints(solution: Solution, start_values: dict[str, np.ndarray]) -> lis
             f"({len(tol.names)} coordinates toleranced, {tol.distribution}, ± "
             f"{min(tol.plus_minus):g} to {max(tol.plus_minus):g} mm)."))
     return blocks
+
+
+_STATE_ORDER = ("violated", "active", "met")
+
+
+def _least_pairs(solution: Solution, rows: list) -> list:
+    """``rows`` (row value, limit) with the pairs' rows of each ``clearance.min`` limit at a
+    grid point reduced to the least pair's, marked with the worst state among them."""
+    problem = solution.problem
+    out, least = [], {}
+    for r, lim in rows:
+        if problem.constraints[r.constraint].quantity != "clearance.min":
+            out.append((r, lim))
+            continue
+        key = (r.constraint, r.point)
+        if key not in least:
+            least[key] = len(out)
+            out.append((r, lim))
+            continue
+        held_r, held_lim = out[least[key]]
+        worse = min((held_lim, lim), key=lambda x: _STATE_ORDER.index(x.state)
+                    if x.state in _STATE_ORDER else 0)
+        out[least[key]] = (r if r.nominal < held_r.nominal else held_r, worse)
+    return out
 
 
 def _robust_section(doc: Document, solution: Solution, robustness: Robustness) -> None:
@@ -270,6 +299,8 @@ def write_solution(outcome: SolveOutcome, folder: Path, plots_too: bool = True) 
     """Everything a solve produces, into ``folder`` (a temporary folder of result_folder),
     rendered from its complete ``outcome`` (:func:`dwbopt.studies.outcome.complete`); the
     figures unless ``plots_too`` is false (they need the outcome's sweeps)."""
+    from . import render
+    from .packaging import between_section, clearance_figure
     from .render import in_parallel
 
     solution, start = outcome.solution, outcome.start
@@ -290,6 +321,13 @@ def write_solution(outcome: SolveOutcome, folder: Path, plots_too: bool = True) 
             tables.write_csv(folder / "characteristics.csv", solved.values)
         tables.write_csv(folder / "start_characteristics.csv", start.values)
         doc = solve_document(solution, start.values, outcome.robustness)
+        between_section(doc, outcome.dense, outcome.refined)
+        if plots_too and outcome.scenes:
+            render.job(clearance_figure, outcome.scenes, folder / "clearance_view.png")
+            doc.section("Least clearance").blocks += [Paragraph(
+                "The linkage at each layout's least clearance over the grid, with its envelopes "
+                "(grey) and that pair's nearest points joined in red."),
+                Figure("clearance_view.png", "least clearance, start and solution")]
         (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     write_html(doc, folder)
 

@@ -20,10 +20,11 @@ import numpy as np
 
 from ..analysis.analyze import Analysis, steering_racks, steering_sweep
 from ..analysis.axle import analyze_at, analyze_with_axle, steer_axle
+from ..analysis.clearance import DenseResult, Scene, dense_check, refined_grid, worst_scene
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, ROLL_AXLE_QUANTITIES
 from ..model.axle import axle_of
+from ..nlp.derived import with_problem_quantities
 from ..nlp.expanded import transcribe_expanded
-from ..nlp.loads import with_load_values
 from ..nlp.solution import Solution, solve_transcription
 from ..nlp.structured import transcribe
 from ..problem.grid import Grid
@@ -57,6 +58,12 @@ class SolveOutcome:
     start: Analysis
     sweeps: Sweeps | None = None
     robustness: Robustness | None = None
+    #: Each packaging limit re-checked between the grid points (:func:`dense_check`).
+    dense: list[DenseResult] = field(default_factory=list)
+    #: The grid points a refinement added, one text per round ("stroke 25, rack -30").
+    refined: list[str] = field(default_factory=list)
+    #: (label, layout, its least clearance's scene) of the start and the solution, with envelopes.
+    scenes: list[tuple[str, object, Scene]] = field(default_factory=list)
 
     @property
     def layouts(self) -> list[tuple[str, object]]:
@@ -92,6 +99,10 @@ class SolveOutcome:
                 for label, c in (("robust", checks.robust_check), ("nominal", checks.nominal_check))},
             "start_values": values(self.start.values),
             "solution_values": {} if s.reanalysis.failures else values(s.reanalysis.values),
+            "between_grid_points": [{
+                "quantity": d.quantity, "at_grid": d.grid_extreme, "between": d.dense_extreme,
+                "where": d.where, "missed_between": d.missed_between} for d in self.dense],
+            "refined": list(self.refined),
         }
 
 
@@ -109,9 +120,17 @@ def complete(solution: Solution, checked: Robustness | None = None,
     """``solution`` with what its report shows (see the module's text); the figures' sweeps
     only with ``figures``."""
     problem = solution.problem
-    start = with_load_values(problem, problem.start, analyze_with_axle(
+    start = with_problem_quantities(problem, problem.start, analyze_with_axle(
         problem.start, problem.grid, bool(problem.axle_points.size)))
     outcome = SolveOutcome(solution, start, None, checked)
+    if not solution.reanalysis.failures:
+        outcome.dense = dense_check(problem, solution.layout, solution.reanalysis.values)
+    if problem.start.envelopes is not None:
+        for label, layout, analysis in (("start", problem.start, start),
+                                        ("solution", solution.layout, solution.reanalysis)):
+            scene = None if analysis.failures and label == "solution" else worst_scene(layout, analysis)
+            if scene is not None:
+                outcome.scenes.append((label, layout, scene))
     if not figures:
         return outcome
     racks = problem.grid.racks.tolist()
@@ -153,9 +172,34 @@ def solve_problem(problem: Problem, compile: bool, construction: str = "structur
         started(f"{len(problem.free)} free coordinates, {problem.n_points} grid points, "
                 f"{tr.n_variables} variables, {tr.n_constraints} constraints, {tr.compilation}")
     solution = solve_transcription(tr, progress=progress)
+    solution, refined = _refined(solution, problem, compile, construction, progress)
     checked = None
     if problem.tolerances is not None:
         if robust_started is not None:
             robust_started()
         checked = robustness(problem, solution, compile=compile)
-    return complete(solution, checked, figures)
+    outcome = complete(solution, checked, figures)
+    outcome.refined = refined
+    return outcome
+
+
+def _refined(solution: Solution, problem: Problem, compile: bool, construction: str,
+             progress: Callable | None) -> tuple[Solution, list[str]]:
+    """With ``refine_grid`` rounds: while a packaging limit holds at the grid points and fails
+    between them, the dense state where it fails worst joins the grid and the problem is
+    solved again; the last solution and each round's added states."""
+    added: list[str] = []
+    for _ in range(problem.refine_grid):
+        if solution.reanalysis.failures:
+            break
+        misses = [d for d in dense_check(solution.problem, solution.layout,
+                                         solution.reanalysis.values) if d.missed_between]
+        if not misses:
+            break
+        current = solution.problem
+        finer = current.replace(grid=refined_grid(current, misses))
+        added.append("; ".join(m.where for m in misses))
+        tr = (transcribe_expanded(finer) if construction == "expanded"
+              else transcribe(finer, compile=compile))
+        solution = solve_transcription(tr, progress=progress)
+    return solution, added

@@ -24,8 +24,8 @@ from ..analysis.axle import analyze_with_axle
 from ..characteristics.catalogue import quantity_info
 from ..errors import GeometryError
 from ..model.layout import Layout
+from ..nlp.derived import with_problem_quantities
 from ..nlp.ipopt import make_solver
-from ..nlp.loads import with_load_values
 from ..nlp.solution import Solution, solve, solve_transcription
 from ..nlp.structured import transcribe
 from ..problem.problem import LayoutReference, Problem
@@ -194,7 +194,7 @@ def _beats(a: tuple[float, float], b: tuple[float, float]) -> bool:
 
 def _mark_layout(problem: Problem, layout: Layout, label: str, target_values, between,
                  front: list[FrontPoint]) -> Mark:
-    analysis = with_load_values(problem, layout, analyze_with_axle(
+    analysis = with_problem_quantities(problem, layout, analyze_with_axle(
         layout, problem.grid, bool(problem.axle_points.size)))
     if analysis.failures:
         return Mark(label, np.nan, np.nan, None, f"cannot assemble at {analysis.failures[0].describe()}")
