@@ -315,3 +315,30 @@ def packaging_over(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) 
     labels = [grid.label(int(j)) for j in np.flatnonzero(ok)]
     return PackagingOver(values, pack.quantities, pair_minima(layout, a), labels,
                          worst_scene(layout, a))
+
+
+def _circle(centre: np.ndarray, axis: np.ndarray, radius: float) -> np.ndarray:
+    e1 = np.cross(axis, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis, e1)
+    t = np.linspace(0, 2 * np.pi, 73)
+    return centre[:, None] + radius * (np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t)))
+
+
+def outlines(scene: Scene) -> list[tuple[str, np.ndarray]]:
+    """(name, 3 × k polyline) of every bounded member and envelope of ``scene``, for drawing:
+    a capsule's axis, the rim barrel's two edges, a box's twelve edges (a plane is unbounded:
+    none)."""
+    out = []
+    for name, (a, b, r) in scene.shapes.items():
+        kind = scene.kinds.get(name, "segment")
+        if kind == "rim":
+            out += [(name, _circle(a + side * scene.rim_width * b, b, r)) for side in (-0.5, 0.5)]
+        elif kind == "box":
+            corners = np.array([[a[0] if i & 1 else b[0], a[1] if i & 2 else b[1],
+                                 a[2] if i & 4 else b[2]] for i in range(8)]).T
+            out += [(name, corners[:, [i, i | bit]]) for i in range(8) for bit in (1, 2, 4)
+                    if not i & bit]
+        elif kind != "plane":
+            out.append((name, np.stack([a, b], axis=1)))
+    return out

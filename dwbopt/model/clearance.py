@@ -14,8 +14,11 @@ The quantities (the problem files' names):
   interfere), A a member, B a member or an envelope (``rim``, ``caliper``, ``driveshaft``, a
   chassis keep-out's name); ``clearance.min``: the least of every pair's;
 * ``misalignment.MEMBER.POINT``: the angle (deg) between a member's axis at the state and at the
-  design position, seen from the body its end ``POINT`` is mounted on (the body or the rack,
-  which do not turn, or the upright): how far the rod end or ball joint there swings;
+  design position, seen from the body its end ``POINT`` is mounted on (the body, the rack, the
+  upright, an arm, the rocker, the bar's lever: :meth:`UprightState.body_rotation`): how far
+  the rod end there swings; ``misalignment.lower_arm.lower_ball_joint`` (and the upper): an
+  arm's ball joint, the stud's axis (the design kingpin's direction, in the upright) seen from
+  the arm;
 * ``driveshaft.plunge``: its length less its design length (mm, positive: it extends);
   ``driveshaft.inner_angle``: the angle of the shaft to its inboard joint's axis;
   ``driveshaft.outer_angle``: to the spindle axis (deg).
@@ -55,9 +58,6 @@ from .statics import Carriers, Link
 Expr = ca.SX | ca.MX
 #: An end this close to another shape (mm, beyond both radii) at design is mounted on it.
 ATTACHED = 1.0
-#: The bodies on which a member's end has a misalignment: those that do not turn (the body,
-#: the rack) and the upright.
-STEADY_BODIES = ("body", "rack")
 DEG = 180.0 / np.pi
 
 
@@ -227,15 +227,18 @@ class Packaging:
         return out
 
     def _misalignment(self, state, shapes: dict, member: str, point: str, p: Expr) -> Expr:
-        """The angle between the member's axis now, in its end's body, and at design."""
-        m = next(x for x in self.members if x.name == member)
-        a, b, _ = shapes[member]
-        end = m.ends.index(point)
-        axis = (b - a) / ca.norm_2(b - a)
-        if m.bodies[end] == "upright":
-            axis = state.rotation.T @ axis
-        d0 = hardpoint(p, m.ends[1]) - hardpoint(p, m.ends[0])
-        design = d0 / ca.norm_2(d0)
+        """The angle between an axis now, seen from the body its joint is mounted on, and at
+        design: a member's axis at its end ``point``; or, for an arm's ball joint
+        (``member`` the arm), the stud's axis (the design kingpin's direction, fixed in the
+        upright) seen from the arm that holds the joint's housing."""
+        if member.endswith("_arm"):
+            design = _unit(hardpoint(p, "upper_ball_joint") - hardpoint(p, "lower_ball_joint"))
+            axis = state.body_rotation(member).T @ state.rotation @ design
+        else:
+            m = next(x for x in self.members if x.name == member)
+            a, b, _ = shapes[member]
+            axis = state.body_rotation(m.bodies[m.ends.index(point)]).T @ _unit(b - a)
+            design = _unit(hardpoint(p, m.ends[1]) - hardpoint(p, m.ends[0]))
         gap = axis - design
         # 2·asin(|u − u0|/2), with a finite derivative where the two coincide (at design).
         return 2 * DEG * ca.asin(ca.sqrt(ca.dot(gap, gap) + 1e-24) / 2)
@@ -251,6 +254,10 @@ class Packaging:
         ref = (ca.DM(self.envelopes.driveshaft.inner_axis) if name == "driveshaft.inner_angle"
                else state.spindle)
         return DEG * ca.atan2(ca.norm_2(ca.cross(u, ref)) + 1e-300, ca.dot(u, ref))
+
+
+def _unit(v: Expr) -> Expr:
+    return v / ca.norm_2(v)
 
 
 def _link_name(member: str, carriers: Carriers) -> str:
@@ -300,9 +307,17 @@ def packaging(layout: Layout) -> Packaging | None:
                 raise ValueError(f"envelopes.ignore: '{name}' is no member or envelope of this "
                                  "corner")
     pairs = _pairs(layout, members, env)
-    joints = tuple((m.name, e) for m in members if not m.name.endswith("_leg")
-                   for e, body in zip(m.ends, m.bodies, strict=True)
-                   if body in STEADY_BODIES + ("upright",) and e != "arb_lever")
+    turning = {body for body in ("body", "rack", "upright", "lower_arm", "upper_arm", "rocker",
+                                 "bar") if state.body_rotation(body) is not None}
+    # A wishbone leg's ends are the arm's (its ball joint and a bushed pivot), not rod ends.
+    # A MacPherson's strut is the upright's own: its lower end is no joint.
+    joints = tuple((m.name, e) for m in members if not m.arm
+                   for e, body in zip(m.ends, m.bodies, strict=True) if body in turning
+                   and not (m.name == "strut" and e == state.damper_arm_name))
+    # Each arm's ball joint, its housing in the arm and its stud in the upright.
+    joints += tuple((pt.body, pt.name) for pt in mech.points if pt.name.endswith("_ball_joint")
+                    and pt.body.endswith("_arm") and pt.name in layout.hardpoints
+                    and state.body_rotation(pt.body) is not None)
     return Packaging(env, carriers, tuple(members), pairs, joints, layout.has("damper"))
 
 

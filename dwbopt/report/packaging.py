@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.clearance import DenseResult, PackagingOver, PairClearance, Scene
+from ..analysis.clearance import DenseResult, PackagingOver, PairClearance, Scene, outlines
 from ..model.layout import Layout
 from . import render
 from .document import Column, Document, Figure, Paragraph, Section, Table
@@ -90,35 +90,15 @@ def between_section(doc: Document, dense: list[DenseResult], refined: list[str])
                                         "state to the grid and solve again, up to N times."))
 
 
-def _circle(centre: np.ndarray, axis: np.ndarray, radius: float) -> np.ndarray:
-    e1 = np.cross(axis, [0.0, 0.0, 1.0])
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(axis, e1)
-    t = np.linspace(0, 2 * np.pi, 73)
-    return centre[:, None] + radius * (np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t)))
-
-
 def _draw_envelopes(ax, view: str, scene: Scene, style: str) -> None:
     """The scene's members' capsules and envelopes in grey, the least pair in red."""
-    for name, (a, b, r) in scene.shapes.items():
-        kind = scene.kinds.get(name, "segment")
-        if kind == "rim":
-            for side in (-0.5, 0.5):
-                ring = project(view, _circle(a + side * scene.rim_width * b, b, r))
-                ax.plot(ring[0], ring[1], color=ENVELOPE_COLOUR, linestyle=style, linewidth=0.8)
-        elif kind == "box":
-            corners = np.array([[a[0] if i & 1 else b[0], a[1] if i & 2 else b[1],
-                                 a[2] if i & 4 else b[2]] for i in range(8)]).T
-            for i in range(8):
-                for bit in (1, 2, 4):
-                    if not i & bit:
-                        edge = project(view, corners[:, [i, i | bit]])
-                        ax.plot(edge[0], edge[1], color=ENVELOPE_COLOUR, linestyle=style,
-                                linewidth=0.7)
-        elif kind != "plane":       # a plane is unbounded: its distance is in the table
-            seg = project(view, np.stack([a, b], axis=1))
-            ax.plot(seg[0], seg[1], color=ENVELOPE_COLOUR, linestyle=style,
-                    linewidth=max(1.0, r / 4), alpha=0.6, solid_capstyle="round")
+    radius = {name: r for name, (_, _, r) in scene.shapes.items()}
+    for name, line in outlines(scene):
+        seg = project(view, line)
+        capsule = line.shape[1] == 2 and scene.kinds.get(name) != "box"
+        ax.plot(seg[0], seg[1], color=ENVELOPE_COLOUR, linestyle=style,
+                linewidth=max(1.0, radius[name] / 4) if capsule else 0.8,
+                alpha=0.6 if capsule else 1.0, solid_capstyle="round")
     pa, pb = scene.worst.on_first, scene.worst.on_second
     seg = project(view, np.stack([pa, pb], axis=1))
     ax.plot(seg[0], seg[1], color=PAIR_COLOUR, linewidth=1.6, marker="o", markersize=3)

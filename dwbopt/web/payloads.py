@@ -7,7 +7,8 @@ the page shows what ``dwbopt analyze`` writes.
   or with an axle quantity :func:`~dwbopt.analysis.axle.analyze_with_axle`);
 * :func:`scene`: both corners' points at one state (stroke and rack, or body roll), their
   members by part, the wheel's outline, the steering axis and the front-view instant-centre
-  construction, for the 3-D view.
+  construction, for the 3-D view; with envelopes, their outlines and the least clearance's
+  pair at that state.
 """
 
 from __future__ import annotations
@@ -20,17 +21,20 @@ import numpy as np
 
 from ..analysis.analyze import analyze_points, analyze_rolls
 from ..analysis.axle import axle_points
+from ..analysis.clearance import outlines, with_values, worst_scene
 from ..characteristics.catalogue import (
     AXLE_QUANTITY_NAMES,
     BY_NAME,
     QUANTITY_NAMES,
     STATE_POINTS,
+    quantity_info,
     unavailable,
 )
 from ..errors import InputError, LinkageError
 from ..io.layout_file import layout_yaml, read_layout
 from ..model.axle import axle_of
 from ..model.checks import check_linkage
+from ..model.clearance import packaging
 from ..model.layout import Layout
 from ..problem.grid import Grid
 from ..report.views import PART_COLOURS, pose
@@ -84,14 +88,22 @@ def edited(path: Path, text: str | None, hardpoints: dict | None) -> Layout:
     return changed
 
 
+def _packaged(layout: Layout) -> tuple[str, ...]:
+    """The layout's packaging quantities (none without envelopes)."""
+    pack = packaging(layout)
+    return () if pack is None else pack.quantities
+
+
 def layout_payload(layout: Layout) -> dict:
     """The hardpoint table (dwbopt's frame), the layout's YAML and what it is."""
+    infos = [BY_NAME[q] for q in QUANTITY_NAMES + AXLE_QUANTITY_NAMES
+             if unavailable(q, layout) is None and q not in ("wheel_stroke",)]
+    infos += [quantity_info(q) for q in _packaged(layout)]
     return {"name": layout.name, "corner_type": layout.corner_type, "side": layout.side,
             "hardpoints": {n: [float(c) for c in v] for n, v in layout.hardpoints.items()},
             "yaml": layout_yaml(layout),
-            "quantities": [{"name": q, "unit": BY_NAME[q].unit, "description": BY_NAME[q].description}
-                           for q in QUANTITY_NAMES + AXLE_QUANTITY_NAMES
-                           if unavailable(q, layout) is None and q not in ("wheel_stroke",)],
+            "quantities": [{"name": q.name, "unit": q.unit, "description": q.description}
+                           for q in infos],
             "default_curves": [q for q in DEFAULT_CURVES if unavailable(q, layout) is None]}
 
 
@@ -99,18 +111,23 @@ def curves(layout: Layout, strokes: np.ndarray, racks: np.ndarray,
            quantities: list[str]) -> dict:
     """Each of ``quantities`` over ``strokes`` (one curve per rack): ``values[name][r]`` over the
     strokes at rack ``racks[r]`` (null where a state does not assemble)."""
-    unknown = [q for q in quantities if q not in BY_NAME]
+    packed = _packaged(layout)
+    unknown = [q for q in quantities if q not in BY_NAME and q not in packed]
     if unknown:
-        raise InputError("request", "quantities", f"'{unknown[0]}' is not a characteristic")
+        raise InputError("request", "quantities", f"'{unknown[0]}' is not a characteristic"
+                         + (" or a packaging quantity of this corner" if packed else ""))
     grid = Grid(np.asarray(strokes, float), np.asarray(racks, float))
     if grid.size > MAX_POINTS:
         raise InputError("request", "strokes", f"{grid.size} states; at most {MAX_POINTS}")
-    asked = [q for q in quantities if unavailable(q, layout) is None]
-    if any(q in AXLE_QUANTITY_NAMES for q in asked):
-        a = axle_points(layout, grid.point_racks, grid.point_strokes, tuple(asked))
+    packed_asked = tuple(q for q in quantities if q in packed)
+    asked = [q for q in quantities if q in packed or unavailable(q, layout) is None]
+    plain = [q for q in asked if q not in packed]
+    if any(q in AXLE_QUANTITY_NAMES for q in plain):
+        a = axle_points(layout, grid.point_racks, grid.point_strokes, tuple(plain))
     else:
         a = analyze_points(layout, grid.point_racks, strokes=grid.point_strokes,
-                           quantities=tuple(dict.fromkeys(asked + ["wheel_stroke"])))
+                           quantities=tuple(dict.fromkeys(plain + ["wheel_stroke"])))
+    a = with_values(layout, a, packed_asked)
     ok = a.assembled if a.assembled is not None else np.ones(grid.size, bool)
     out: dict[str, list] = {}
     for q in asked:
@@ -121,7 +138,7 @@ def curves(layout: Layout, strokes: np.ndarray, racks: np.ndarray,
         # The grid's points run rack by rack, the strokes within each.
         out[q] = [_clean(row) for row in full.reshape(len(grid.racks), len(grid.strokes))]
     return {"strokes": _clean(grid.strokes), "racks": _clean(grid.racks), "values": out,
-            "units": {q: BY_NAME[q].unit for q in asked},
+            "units": {q: quantity_info(q).unit for q in asked},
             "failures": [f.describe() for f in a.failures[:5]]}
 
 
@@ -134,7 +151,7 @@ def _corner_scene(layout: Layout, stroke: float, rack: float) -> dict:
     # on, through the instant centre, and the contact point's line to it.
     a = analyze_points(layout, np.array([rack]), strokes=np.array([stroke]),
                        quantities=("front_view_ic_x", "front_view_ic_z", "side_view_ic_y",
-                                   "side_view_ic_z"))
+                                   "side_view_ic_z", "wheel_stroke"))
     # Each view's construction (the paper's): the ball joints' lines to the instant centre in
     # the view's plane through the contact point, and the contact point's line to it.
     construction, side_construction = [], []
@@ -148,7 +165,14 @@ def _corner_scene(layout: Layout, stroke: float, rack: float) -> dict:
             for joint in ("lower_ball_joint", "upper_ball_joint", "contact_point"):
                 if joint in pts:
                     out.append([[float(c) for c in pts[joint]], [float(c) for c in ic]])
-    return {"side": layout.side,
+    envelopes, nearest = [], None
+    scene_ = worst_scene(layout, a) if layout.envelopes is not None and a.n else None
+    if scene_ is not None:
+        envelopes = [np.round(line.T, 6).tolist() for _, line in outlines(scene_)]
+        w = scene_.worst
+        nearest = {"points": [[float(c) for c in w.on_first], [float(c) for c in w.on_second]],
+                   "label": f"{w.pair[0]} – {w.pair[1]}: {w.clearance:.1f} mm"}
+    return {"side": layout.side, "envelopes": envelopes, "nearest": nearest,
             "points": {n: [float(c) for c in v] for n, v in pts.items()},
             "body_points": sorted(n for n in layout.hardpoints if n not in STATE_POINTS),
             "members": members, "wheel": np.round(p.wheel.T, 6).tolist(),

@@ -180,3 +180,53 @@ def test_shipped_rim_problem_solves_clear_of_the_rim_and_dense_sweep_agrees(tmp_
     assert after.values["clearance.tie_rod.rim"].min() >= 3 - 1e-4
     report = (tmp_path / "out" / "report.md").read_text()
     assert "Packaging between grid points" in report and "clearance_view.png" in report
+
+
+def _kabsch(design: np.ndarray, now: np.ndarray) -> np.ndarray:
+    """The rotation taking the rows of ``design`` onto those of ``now`` (both centred)."""
+    a, b = design - design.mean(axis=0), now - now.mean(axis=0)
+    u, _, vt = np.linalg.svd(b.T @ a)
+    d = np.sign(np.linalg.det(u @ vt))
+    return u @ np.diag([1, 1, d]) @ vt
+
+
+def test_ball_joint_and_arm_rod_end_misalignment_from_the_moving_points():
+    """A ball joint's swing from the upright's rotation (fitted to its moving points) and the
+    arm's (its turn about the pivot axis, from the ball joint's position), and a pushrod's
+    rod end on the lower arm, each computed here."""
+    layout = read_layout("problems/fs_pushrod_corner.yaml").replace(envelopes=Envelopes())
+    names = ("misalignment.lower_arm.lower_ball_joint", "misalignment.upper_arm.upper_ball_joint",
+             "misalignment.pushrod.rod_outboard")
+    a = with_values(layout, analyze(layout, GRID), names)
+    hp = layout.hardpoints
+    upright = ("lower_ball_joint", "upper_ball_joint", "tie_rod_outer", "wheel_centre",
+               "spindle_point")
+    design = np.stack([layout.point(n) if n != "wheel_centre" else layout.wheel_centre
+                       for n in upright])
+    stud = hp["upper_ball_joint"] - hp["lower_ball_joint"]
+    stud /= np.linalg.norm(stud)
+
+    def arm_rotation(arm: str, i: int) -> np.ndarray:
+        front, rear = hp[f"{arm}_front_pivot"], hp[f"{arm}_rear_pivot"]
+        axis = (rear - front) / np.linalg.norm(rear - front)
+        b0, b = hp[f"{arm}_ball_joint"], state_point(a, f"{arm}_ball_joint", i)
+        u0 = b0 - front - ((b0 - front) @ axis) * axis
+        u = b - front - ((b - front) @ axis) * axis
+        angle = np.arctan2(np.cross(u0, u) @ axis, u0 @ u)
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+
+    def angle(u: np.ndarray, v: np.ndarray) -> float:
+        return float(np.degrees(np.arccos(np.clip(u @ v / np.linalg.norm(u) / np.linalg.norm(v),
+                                                  -1, 1))))
+
+    for i in range(a.n):
+        rot = _kabsch(design, np.stack([state_point(a, n, i) for n in upright]))
+        for arm, name in (("lower", names[0]), ("upper", names[1])):
+            seen = arm_rotation(arm, i).T @ rot @ stud
+            assert a.values[name][i] == pytest.approx(angle(seen, stud), abs=1e-5)
+        rod = state_point(a, "rod_inboard", i) - state_point(a, "rod_outboard", i)
+        rod0 = hp["rod_inboard"] - hp["rod_outboard"]
+        assert a.values[names[2]][i] == pytest.approx(angle(arm_rotation("lower", i).T @ rod, rod0),
+                                                      abs=1e-5)
+    assert a.values[names[0]].max() > 1.0

@@ -299,3 +299,33 @@ def test_an_axle_curve_where_a_state_does_not_assemble_is_null_not_an_error(clie
     assert out["values"]["toe_change"][0][1] == 0.0 and out["values"]["toe_change"][0][2] is None
     assert out["values"]["ackermann"] == [[None] * 3, [None] * 3]
     assert "beyond the lower arm's travel" in out["failures"][0]
+
+
+def test_packaging_in_the_curves_and_the_scene(tmp_path):
+    """With envelopes the page may plot a clearance (the analysis' own values) and its 3-D view
+    draws the envelopes and the least clearance's pair, the same as ``dwbopt analyze``'s."""
+    from dwbopt.analysis.analyze import analyze
+    from dwbopt.analysis.clearance import pair_minima, with_values
+    from dwbopt.io.layout_file import read_layout
+    from dwbopt.problem.grid import Grid
+
+    folder = served_copy(tmp_path / "served", "fs_rim_corner.yaml")
+    with TestClient(create_app(folder, TOKEN, plots=False)) as c:
+        c.headers["X-Token"] = TOKEN
+        listed = c.post("/api/layout", json={"path": "fs_rim_corner.yaml"}).json()
+        assert "clearance.tie_rod.rim" in [q["name"] for q in listed["quantities"]]
+        r = c.post("/api/curves", json={"path": "fs_rim_corner.yaml", "strokes": [-20, 0, 30],
+                                        "racks": [-30, 0], "quantities": ["clearance.tie_rod.rim"]})
+        assert r.status_code == 200, r.text
+        got = np.array(r.json()["values"]["clearance.tie_rod.rim"])
+        s = c.post("/api/scene", json={"path": "fs_rim_corner.yaml", "stroke": 30, "rack": -30}).json()
+    layout = read_layout("problems/fs_rim_corner.yaml")
+    grid = Grid([-20.0, 0.0, 30.0], [-30.0, 0.0])
+    want = with_values(layout, analyze(layout, grid), ("clearance.tie_rod.rim",))
+    np.testing.assert_allclose(got.ravel(), want.values["clearance.tie_rod.rim"], atol=1e-8)
+    left = s["corners"][0]
+    assert len(left["envelopes"]) >= 2                 # the rim's two edges at least
+    at = analyze(layout, Grid([30.0], [-30.0]))
+    least = min(pair_minima(layout, at), key=lambda m: m.clearance)
+    assert left["nearest"]["label"].startswith(f"{least.pair[0]} – {least.pair[1]}")
+    np.testing.assert_allclose(left["nearest"]["points"][0], least.on_first, atol=1e-9)

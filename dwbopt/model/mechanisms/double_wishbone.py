@@ -104,6 +104,14 @@ class CornerState(UprightState):
     theta_l: Expr          # σ·θ_L, the lower arm's turn
     theta_u: Expr
 
+    def body_rotation(self, body: str) -> Expr | None:
+        """The arms turn by θ_L and θ_U about their pivot axes (right-handed, front → rear)."""
+        if body in ("lower_arm", "upper_arm"):
+            arm = body.removesuffix("_arm")
+            axis = unit(hardpoint(self.p, f"{arm}_rear_pivot") - hardpoint(self.p, f"{arm}_front_pivot"))
+            return axis_rotation(axis, self.theta_l if arm == "lower" else self.theta_u)
+        return super().body_rotation(body)
+
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
         (none set: the lower arm; ``rocker``: the rocker's angle, where it may ride on it)."""

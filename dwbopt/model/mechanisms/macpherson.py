@@ -40,7 +40,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from ..geometry import point_on_circle, unit
+from ..geometry import axis_rotation, point_on_circle, unit
 from ..kinematics import (
     contact_offset,
     design_spindle,
@@ -110,6 +110,14 @@ class StrutState(UprightState):
     @property
     def lower_rear_outer(self) -> Expr:
         return self.links["lower_rear_outer"] if self.links else self.lower_ball_joint
+
+    def body_rotation(self, body: str) -> Expr | None:
+        """An A-arm turns by θ_L about its pivot axis (right-handed, front → rear)."""
+        if body == "lower_arm" and not self.links:
+            p = self.p
+            axis = unit(hardpoint(p, "lower_rear_pivot") - hardpoint(p, "lower_front_pivot"))
+            return axis_rotation(axis, self.theta_l)
+        return super().body_rotation(body)
 
     def carried(self, design_point: Expr) -> Expr:
         """A point fixed in the upright, from its design position."""

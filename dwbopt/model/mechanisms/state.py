@@ -14,7 +14,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from ..geometry import point_on_circle
+from ..geometry import axis_rotation, point_on_circle, unit
 from ..kinematics import (
     PART_FAILURES,
     droplink_length,
@@ -63,6 +63,23 @@ class UprightState:
         """Where ``name`` is when it rides on the member that the ``prefix_on_*`` flags name
         (``rocker``: the rocker's angle, where it may ride on it)."""
         raise NotImplementedError
+
+    def body_rotation(self, body: str) -> Expr | None:
+        """The rotation from design of ``body`` (a name of :data:`dwbopt.model.points.BODIES`)
+        at this state: the body and the rack do not turn, the upright turns by
+        :attr:`rotation`, the rocker and the bar's lever about their axes; a mechanism with
+        arms adds theirs; None for a body it does not know."""
+        p = self.p
+        if body in ("body", "rack"):
+            return ca.DM.eye(3)
+        if body == "upright":
+            return self.rotation
+        if body in ("rocker", "bar"):
+            a, b = (("rocker_axis_a", "rocker_axis_b") if body == "rocker"
+                    else ("arb_axis_a", "arb_axis_b"))
+            axis = unit(hardpoint(p, b) - hardpoint(p, a))
+            return axis_rotation(axis, self.rocker_angle if body == "rocker" else self.lever_angle)
+        return None
 
     # The five-link's link joints: for the other mechanisms, their ball joints (a double
     # wishbone is the five-link whose link pairs meet there).

@@ -106,6 +106,9 @@ function drawScene(s) {
     drawn.add(polyline(c.kingpin, 0x444444, true));
     for (const line of c.construction) drawn.add(polyline(line, 0xc0392b, true));
     if ($("side-ic").checked) for (const line of c.side_construction) drawn.add(polyline(line, 0x2e8b57, true));
+    // Packaging: the envelopes in grey, the least clearance's nearest points in red.
+    for (const line of c.envelopes || []) drawn.add(polyline(line, 0x999999));
+    if (c.nearest) drawn.add(rod(c.nearest.points[0], c.nearest.points[1], 0xd62728, 3));
     for (const [name, p] of Object.entries(c.points)) {
       const body = c.body_points.includes(name);
       const ball = new THREE.Mesh(new THREE.SphereGeometry(body ? 13 : 10, 12, 8),
@@ -116,6 +119,9 @@ function drawScene(s) {
       drawn.add(ball);
     }
   }
+  // The least clearance of this corner at this state, in words beside the sliders.
+  const mine = s.corners.find((c) => c.side === state.file?.side) || s.corners[0];
+  $("clearance").textContent = mine.nearest ? `least clearance ${mine.nearest.label}` : "";
   const ground = s.corners[0].ground_z;
   const grid = new THREE.GridHelper(3000, 30, 0xbbbbbb, 0xdddddd);
   grid.rotation.x = Math.PI / 2;
