@@ -167,6 +167,8 @@ def on_numpy(fn: ca.Function, *args: np.ndarray) -> np.ndarray:
     takes longer than the statics or kinematics of as many states.  CasADi's memory is column
     by column, so each argument goes in as its transpose, and the result comes back as one.  A
     vector or a number is broadcast over the columns like CasADi's own call does."""
+    if not fn.sparsity_out(0).is_dense():    # the buffer holds the nonzeros only
+        return np.asarray(ca.densify(fn(*args)))
     out = np.empty((fn.size2_out(0), fn.size1_out(0)))
     held = []
     for i, a in enumerate(args):

@@ -23,7 +23,8 @@ class Quantity:
     def column(self) -> str:
         suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": "", "%": "_pct",
                   "deg/deg": "_deg_per_deg", "1/mm": "_per_mm", "N/mm": "_N_per_mm", "N": "_N",
-                  "N·mm": "_Nmm"}[self.unit]
+                  "N·mm": "_Nmm", "mm/kN": "_mm_per_kN", "deg/kN": "_deg_per_kN",
+                  "deg/(N·m)": "_deg_per_Nm"}[self.unit]
         return self.name + suffix
 
     @property
@@ -169,6 +170,31 @@ AXLE_QUANTITIES: tuple[Quantity, ...] = (
     Quantity("ground_camber_right", "deg", "the right wheel's camber to the rolled ground",
              "axle", 0.1, "axle"),
 )
+#: The wheel's compliance at a state (:mod:`dwbopt.model.compliance`; the layout's
+#: ``compliance:`` block): ``compliance.csv`` of ``dwbopt analyze --cases`` and ``dwbopt loads``.
+#: Lateral forces point inboard (the cornering force on the outer wheel), longitudinal ones
+#: rearward (braking), at the contact patch unless said; toe-in and camber top-out positive.
+COMPLIANCE_QUANTITIES: tuple[Quantity, ...] = (
+    Quantity("lateral_compliance", "mm/kN", "the contact patch's inboard travel per kN of inboard "
+             "force there", "compliance", 0.1),
+    Quantity("lateral_compliance_steer", "deg/kN", "toe change per kN of inboard force at the "
+             "contact patch (positive: toe-in, towards understeer on the outer wheel)",
+             "compliance", 0.01),
+    Quantity("lateral_compliance_camber", "deg/kN", "camber change per kN of inboard force at the "
+             "contact patch", "compliance", 0.01),
+    Quantity("longitudinal_compliance", "mm/kN", "the contact patch's rearward travel per kN of "
+             "rearward (braking) force there", "compliance", 0.1),
+    Quantity("braking_compliance_steer", "deg/kN", "toe change per kN of rearward force at the "
+             "contact patch", "compliance", 0.01),
+    Quantity("braking_compliance_camber", "deg/kN", "camber change per kN of rearward force at "
+             "the contact patch", "compliance", 0.01),
+    Quantity("aligning_compliance_steer", "deg/(N·m)", "toe change per N·m of moment about +Z "
+             "(up) on the wheel", "compliance", 0.001),
+    Quantity("wheel_centre_recession", "mm/kN", "the wheel centre's rearward travel per kN of "
+             "rearward force at the wheel centre", "compliance", 0.1),
+)
+COMPLIANCE_NAMES: tuple[str, ...] = tuple(q.name for q in COMPLIANCE_QUANTITIES)
+
 #: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)
 AXLE_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in AXLE_QUANTITIES)
@@ -179,6 +205,7 @@ EVERY_STATE_AXLE_QUANTITIES: tuple[str, ...] = (
     "axle_roll_centre_x", "axle_roll_centre_height", "wheel_stroke_left", "wheel_stroke_right",
     "ground_camber_left", "ground_camber_right")
 BY_NAME = {q.name: q for q in QUANTITIES + AXLE_QUANTITIES}
+COMPLIANCE_BY_NAME = {q.name: q for q in COMPLIANCE_QUANTITIES}
 
 #: The load quantities of a member, joint or pickup under a load case (``dwbopt loads``' rows,
 #: :mod:`dwbopt.analysis.loads`), with their units and typical deviations.

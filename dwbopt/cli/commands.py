@@ -56,7 +56,7 @@ def _folder(out: str | None, name: str) -> Path:
 def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float] | None,
                 racks: list[float], out: str | None, force: bool = False,
                 max_states: int = MAX_STATES, plots: bool = True,
-                rolls: list[float] | None = None) -> int:
+                rolls: list[float] | None = None, cases_path: Path | None = None) -> int:
     import numpy as np
 
     from ..analysis.analyze import TRAVEL_SEARCH_MM, steering_count
@@ -78,9 +78,15 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     if states > max_states:
         raise InputError("command line", "--stroke/--rack", f"{states:,} states to compute (grid and "
                          f"steering sweep); at most {max_states:,} (raise it with --max-states)")
+    cases = _compliance_cases(path, layout, cases_path) if cases_path is not None else ()
     folder = _folder(out, layout.name)
-    with OutputFolder(folder, "analyze", (path,), force) as output:
-        result = analyze_layout(layout, grid, None if rolls is None else np.array(rolls, float))
+    with OutputFolder(folder, "analyze", (path,) + ((cases_path,) if cases_path else ()),
+                      force) as output:
+        try:
+            result = analyze_layout(layout, grid, None if rolls is None else np.array(rolls, float),
+                                    cases)
+        except ValueError as exc:       # a compliance block the corner's load path refuses
+            raise InputError(str(path), "corner", str(exc)) from None
         with output.writing() as tmp:
             write_analysis(result, tmp, plots)
     print(f"{layout.name}: design position")
@@ -141,6 +147,21 @@ def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
     return 0
 
 
+def _compliance_cases(path: Path, layout, cases_path: Path) -> tuple:
+    """The load cases of ``cases_path`` for the compliance of ``layout`` (which must have a
+    ``compliance:`` block)."""
+    from ..analysis.analyze import design_values
+    from ..analysis.loads import carriers, member_names
+    from ..io.load_cases_file import read_load_cases
+
+    if layout.compliance is None:
+        raise InputError(str(path), "corner", "--cases needs the corner's compliance: block "
+                         "(bushings, compliant members): the loads alone are dwbopt loads")
+    carried = carriers(layout)
+    return read_load_cases(cases_path, layout, design_values(layout)["track"],
+                           member_names(layout.mechanism, carried)).cases
+
+
 def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[float],
               out: str | None, force: bool = False, plots: bool = True,
               frame: str = "dwbopt", rolls: list[float] | None = None) -> int:
@@ -176,8 +197,14 @@ def run_loads(path: Path, cases_path: Path, strokes: list[float], racks: list[fl
     with OutputFolder(_folder(out, f"{layout.name}-loads"), "loads", (path, cases_path),
                       force) as output:
         result = loads(layout, grid, cases, sections)
+        compliant = None
+        if layout.compliance is not None:     # the wheel's compliance under the same cases
+            from ..analysis.compliance import compliance_over
+            from ..problem.grid import Grid
+
+            compliant = compliance_over(layout, Grid(grid.strokes, grid.racks), cases)
         with output.writing() as tmp:
-            write_loads(result, tmp, plots, frame)
+            write_loads(result, tmp, plots, frame, compliant)
     for f in result.analysis.failures:
         print(f"  cannot assemble: {f.describe()}", file=sys.stderr)
     peak = max(((float(abs(result.values[c.name][result.row(m, "axial_force")]).max(initial=0.0)), m)

@@ -46,7 +46,8 @@ def _analyze(args: argparse.Namespace) -> int:
         raise InputError("command line", "--max-states", f"must be at least 1, got {args.max_states}")
     rolls = _rolls(args)
     return commands.run_analyze(Path(args.file), strokes, arm, racks, args.out, args.force,
-                                args.max_states, not args.no_plots, rolls)
+                                args.max_states, not args.no_plots, rolls,
+                                Path(args.cases) if args.cases else None)
 
 
 def _solve(args: argparse.Namespace) -> int:
@@ -214,6 +215,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "the rolled ground (writes roll.csv and roll.png)")
     a.add_argument("--max-states", type=int, default=MAX_STATES,
                    help=f"refuse grids of more states than this (default {MAX_STATES:,})")
+    a.add_argument("--cases", default=None,
+                   help="load-case YAML file: with the layout's compliance block, the toe and "
+                   "camber under each case (compliance.csv, elastokinematics.png)")
     a.set_defaults(func=_analyze)
 
     s = sub.add_parser("solve", help="find the hardpoints that meet a design problem's targets")

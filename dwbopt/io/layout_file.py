@@ -31,12 +31,13 @@ from ..model.vehicle import (
     value_error,
 )
 from . import schema
+from .compliance_block import compliance_dict, parse_compliance
 from .envelopes_block import envelopes_dict, parse_envelopes
 from .yamlio import Document, load_yaml
 
 CORNER_REQUIRED = ("hardpoints", "static_toe", "static_camber", "tire_radius")
 CORNER_OPTIONAL = ("type", "spindle_length", "wheel_centre", "tire_diameter", "side", "rack_axis",
-                   "actuation", "anti_roll_bar", "envelopes")
+                   "actuation", "anti_roll_bar", "envelopes", "compliance")
 LAYOUT_OPTIONAL = ("name", "description", "vehicle", "conventions", "packaging")
 #: Decimals of the free coordinates a solution writes (rounded into their packaging box).
 SOLUTION_DECIMALS = 6
@@ -130,18 +131,39 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
             raise doc.error(keypath + ("rack_axis",), "has no direction (all zero)")
     envelopes = (parse_envelopes(doc, keypath + ("envelopes",), corner["envelopes"])
                  if "envelopes" in corner else None)
+    compliance = (parse_compliance(doc, keypath + ("compliance",), corner["compliance"])
+                  if "compliance" in corner else None)
     try:
         layout = Layout(name, hp, sw, toe, camber, rt, dt, source=str(doc.path), side=side,
                         rack_axis=tuple(rack_axis), wheel_centre_given=by_centre,
-                        actuation=actuation, corner_type=corner_type, envelopes=envelopes)
+                        actuation=actuation, corner_type=corner_type, envelopes=envelopes,
+                        compliance=compliance)
+        # Names checked against the corner's load path (CasADi: a file without envelopes or
+        # compliance reads with no numerics).
         if envelopes is not None:
-            # Its members' and pairs' names checked against the corner's load path (CasADi:
-            # a file without envelopes reads with no numerics).
             from ..model.clearance import packaging
             packaging(layout)
+        if compliance is not None:
+            _check_compliance(layout)
         return layout
     except ValueError as exc:   # the layout's own rules, said at the field they name
         raise _placed(doc, keypath, exc) from None
+
+
+def _check_compliance(layout: Layout) -> None:
+    """The compliance block's pickups and members against the corner's load path."""
+    from ..analysis.loads import carriers
+    from ..model.compliance import check_compliance, member_names
+
+    try:
+        carried = carriers(layout)
+    except ValueError as exc:
+        raise ValueError(f"compliance: {exc}") from None
+    mech = layout.mechanism
+    try:
+        check_compliance(mech, carried, layout.compliance, member_names(mech, carried))
+    except ValueError as exc:
+        raise ValueError(f"compliance.{exc}") from None
 
 
 def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
@@ -340,6 +362,8 @@ def corner_dict(layout: Layout) -> dict:
             {"rate": _clean(act.bar_rate)} if act.bar_rate is not None else {})
     if layout.envelopes is not None:
         corner["envelopes"] = envelopes_dict(layout.envelopes)
+    if layout.compliance is not None:
+        corner["compliance"] = compliance_dict(layout.compliance)
     return corner
 
 

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .actuation import DIRECT, Actuation
+from .bushings import Compliance
 from .envelopes import Envelopes
 from .geometry_numeric import rotated
 from .parameters import AXES, CORNER, OPTIONAL_GROUPS, POINT_NAMES
@@ -135,6 +136,8 @@ class Layout:
     corner_type: str = "double_wishbone"
     #: What the corner's members must keep clear of (:mod:`dwbopt.model.envelopes`), if given.
     envelopes: Envelopes | None = None
+    #: Its bushings and compliant members (:mod:`dwbopt.model.bushings`), if given.
+    compliance: Compliance | None = None
 
     def __post_init__(self) -> None:
         if self.corner_type not in CORNER_TYPES:
@@ -212,6 +215,7 @@ class Layout:
                 and self.actuation == other.actuation and self.corner_type == other.corner_type
                 and all(self.has(g) == other.has(g) for g in OPTIONAL_GROUPS)
                 and self.other == other.other and self.envelopes == other.envelopes
+                and self.compliance == other.compliance
                 and bool(np.array_equal(self.params(), other.params(), equal_nan=True)))
 
     __hash__ = None  # type: ignore[assignment]  # holds arrays
@@ -356,4 +360,5 @@ class Layout:
         return dataclasses.replace(
             self, name=name or self.name, hardpoints={n: v * flip for n, v in self.hardpoints.items()},
             side="right" if self.side == "left" else "left", other=None,
-            envelopes=None if self.envelopes is None else self.envelopes.mirrored())
+            envelopes=None if self.envelopes is None else self.envelopes.mirrored(),
+            compliance=None if self.compliance is None else self.compliance.mirrored())

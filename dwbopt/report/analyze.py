@@ -10,6 +10,7 @@ import numpy as np
 from ..analysis.summary import LayoutAnalysis
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, BY_NAME
 from ..io import tables
+from .compliance import compliance_section, write_compliance
 from .document import Bullets, Column, Document, Paragraph, Section, Table, render_markdown
 from .html import write_html
 from .packaging import over_section, packaging_columns
@@ -24,8 +25,9 @@ STATIC_ROWS = ("caster", "kpi", "caster_trail", "mechanical_trail_normal", "scru
                "motion_ratio_gradient", "spring_motion_ratio", "wheel_rate", "arb_ratio")
 
 
-def summary_document(result: LayoutAnalysis) -> Document:
-    """The kinematic summary of one layout (``summary.md``)."""
+def summary_document(result: LayoutAnalysis, figures: bool = True) -> Document:
+    """The kinematic summary of one layout (``summary.md``); ``figures``: with the pictures
+    the folder gets."""
     up = result.upright
     doc = Document(f"{result.layout.name}: kinematic summary")
     static = Table([Column("characteristic"), Column("value", numeric=True), Column("unit")])
@@ -58,7 +60,9 @@ def summary_document(result: LayoutAnalysis) -> Document:
     if result.roll is not None:
         doc.blocks.append(roll_section(result))
     if result.packaging is not None:
-        doc.blocks.append(over_section(result.packaging))
+        doc.blocks.append(over_section(result.packaging, figures))
+    if result.compliance is not None:
+        doc.blocks.append(compliance_section(result.compliance, figures))
     failures = [f.describe() for f in result.analysis.failures]
     if result.roll is not None:
         failures += result.roll.failures
@@ -154,7 +158,9 @@ def write_analysis(result: LayoutAnalysis, folder: Path, plots_too: bool = True)
     over = result.packaging
     if over is not None:
         tables.write_table(folder / "packaging.csv", over.values, packaging_columns(over.quantities))
-    doc = summary_document(result)
+    if result.compliance is not None:
+        write_compliance(result.compliance, folder, plots_too)
+    doc = summary_document(result, plots_too)
     (folder / "summary.md").write_text(render_markdown(doc), encoding="utf-8")
     if plots_too:
         from . import plots, render

@@ -10,8 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis.compliance import ComplianceOver
 from ..analysis.loads import Loads, carriers
 from . import render
+from .compliance import compliance_section, write_compliance
 from .document import Column, Document, Figure, Paragraph, Table, render_markdown
 from .html import write_html
 
@@ -278,9 +280,15 @@ def roll_figure(rolls: np.ndarray, forces: dict[str, dict[str, np.ndarray]], tit
     render.save(fig, path)
 
 
-def write_loads(r: Loads, folder: Path, plots: bool = True, frame: str = "dwbopt") -> None:
+def write_loads(r: Loads, folder: Path, plots: bool = True, frame: str = "dwbopt",
+                compliance: ComplianceOver | None = None) -> None:
+    """``loads.csv``, the report and its figures; with the layout's ``compliance``, its
+    ``compliance.csv`` and section under the same cases too."""
     write_csv(r, folder / "loads.csv", frame)
     doc = loads_document(r, frame)
+    if compliance is not None:
+        write_compliance(compliance, folder, plots)
+        doc.blocks.append(compliance_section(compliance, plots))
     if plots and r.analysis.q.shape[1]:
         from .views import pose
 

@@ -36,7 +36,7 @@ def packaging_columns(quantities: tuple[str, ...]) -> list[tuple[str, str]]:
              ("roll_deg", "roll_deg")] + [(quantity_info(q).column, q) for q in quantities])
 
 
-def over_section(over: PackagingOver) -> Section:
+def over_section(over: PackagingOver, figures: bool = True) -> Section:
     """``dwbopt analyze``'s packaging over the motion: each pair's least clearance, each rod
     end's largest swing and the driveshaft's ranges (``packaging.csv`` has every state)."""
     section = Section("Packaging over the motion")
@@ -55,7 +55,7 @@ def over_section(over: PackagingOver) -> Section:
             table.add(q, f"{np.nanmin(v):.3f} {unit}", f"{v[k]:.3f} {unit}", over.labels[k])
         section.blocks += [Paragraph("Rod ends' and joints' swing from design (seen from the body "
                                      "each is mounted on) and the driveshaft:"), table]
-    if over.scene is not None:
+    if over.scene is not None and figures:
         section.blocks.append(Figure("clearance_view.png", "the least clearance"))
     return section
 
