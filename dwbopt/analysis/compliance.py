@@ -155,3 +155,18 @@ def compliance_at(layout: Layout, a: Analysis, carried: Carriers,
         out.cases[case.name] = {"toe_change": d[0], "camber_change": d[1],
                                 "toe": a.values["toe"] + d[0], "camber": a.values["camber"] + d[1]}
     return out
+
+
+def folded_compliance_function(layout: Layout, n: int, jit: bool = True,
+                               threads: int = 2) -> ca.Function:
+    """:func:`compliance_function`'s quantities in their fastest form, for many states of one
+    layout: its numbers folded into the expressions, JIT-compiled where a C compiler is present,
+    mapped over ``n`` states on ``threads`` threads: (q, x_rs) rows → the quantities."""
+    from .forward import jit_options
+
+    mech = layout.mechanism
+    f = compliance_function(mech, carriers(layout), layout.compliance)
+    q, rack = ca.SX.sym("q", mech.n_states), ca.SX.sym("rack")
+    rows = f(ca.DM(layout.params()), q, rack)[0]
+    base = ca.Function("compliance_folded", [q, rack], [rows], {"cse": True} | jit_options(jit))
+    return base.map(n, "thread", threads) if threads > 1 else base.map(n)

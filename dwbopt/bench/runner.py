@@ -45,6 +45,8 @@ from ..nlp.structured import transcribe
 from ..problem.problem import Problem
 from .baselines import PaperNewton, root_solve_state
 from .blackbox import BlackBoxObjective
+from .compliance import bench_compliance, compliance_markdown
+from .timing import median_time
 
 FLAGSHIP = "mori2014_offset_redesign.yaml"
 LAYOUT = "mori2014_offset.yaml"
@@ -65,15 +67,6 @@ def machine() -> dict:
             "compiler": "gcc" if compiler_available() else "none"}
 
 
-def _median_time(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
-
-
 def bench_forward(n_states: int, n_newton: int, n_root: int, repeats: int = 5) -> dict:
     layout = read_layout(example(LAYOUT))
     rng = np.random.default_rng(1)
@@ -83,12 +76,12 @@ def bench_forward(n_states: int, n_newton: int, n_root: int, repeats: int = 5) -
     fwd = forward_function(layout, n_states)
     build = time.perf_counter() - t0
     points = np.asarray(fwd(theta[None, :], rack[None, :]))
-    t_dwbopt = _median_time(lambda: fwd(theta[None, :], rack[None, :]), repeats)
+    t_dwbopt = median_time(lambda: fwd(theta[None, :], rack[None, :]), repeats)
 
     # The same model through the plain CasADi VM, no folding, no JIT: what analyze uses.
     vm = mapped(layout.mechanism, "closed_form", n_states)
     params = layout.params()
-    t_vm = _median_time(lambda: vm(params, theta[None, :], rack[None, :]), repeats)
+    t_vm = median_time(lambda: vm(params, theta[None, :], rack[None, :]), repeats)
 
     newton = PaperNewton(layout)
     n_newton = min(n_newton, n_states)
@@ -164,7 +157,7 @@ def bench_mechanisms(n_sweeps: int, repeats: int = 5) -> dict:
         rack_row = np.repeat(racks, SWEEP_CHUNK)[None, :]
         args = (acc, params, rack_row, strokes)
         result = kernel(*args)
-        t_kernel = _median_time(functools.partial(kernel, *args), repeats)
+        t_kernel = median_time(functools.partial(kernel, *args), repeats)
         converged = float(np.mean(np.abs(np.asarray(result[1])) < 1e-6))
         grid_s = np.tile(np.arange(-80.0, 81.0, 1.0), 5)
         grid_r = np.repeat([-20.0, -10.0, 0.0, 10.0, 20.0], 161)
@@ -213,11 +206,11 @@ def bench_loads(n_states: int, repeats: int = 5) -> dict:
         n = a.q.shape[1]
         args = (layout.params(), a.q, a.rack[None, :], force, centre, moment, 0.0)
         vm = f.map(n)
-        t_vm = _median_time(functools.partial(on_numpy, vm, *args), repeats)
+        t_vm = median_time(functools.partial(on_numpy, vm, *args), repeats)
         row = {"states": n, "rows": len(names), "vm_states_per_s": n / t_vm}
         if compiler_available():
             fast = folded_load_function(layout, case, n)
-            t_fast = _median_time(functools.partial(on_numpy, fast, a.q, a.rack[None, :]), repeats)
+            t_fast = median_time(functools.partial(on_numpy, fast, a.q, a.rack[None, :]), repeats)
             row |= {"compiled_states_per_s": n / t_fast,
                     "max_difference_N": float(np.abs(on_numpy(fast, a.q, a.rack[None, :])
                                                      - on_numpy(vm, *args)).max())}
@@ -981,6 +974,8 @@ def bench_markdown(data: dict) -> str:
                          f"{k['max_difference_N']:.2g} |" if fast else
                          f"| {kind.replace('_', ' ')} | {k['states']} | {k['rows']} | "
                          f"{_fmt(k['vm_states_per_s'])} | — | — | — |")
+    if "compliance" in data:
+        lines += compliance_markdown(data["compliance"])
     if "web" in data:
         lines += web_markdown(data["web"])
     lines += design_markdown(d)
@@ -1119,6 +1114,10 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         member_loads = bench_loads(2000 if quick else 20000)
         print("  " + "; ".join(f"{k}: {v.get('compiled_states_per_s', v['vm_states_per_s']):,.0f} "
                                "states/s" for k, v in member_loads.items()), flush=True)
+        print("dwbopt bench: compliance ...", flush=True)
+        compliance = bench_compliance(2000 if quick else 20000)
+        print(f"  {compliance.get('compiled_states_per_s', compliance['vm_states_per_s']):,.0f} "
+              "compliant states/s", flush=True)
         print("dwbopt bench: the web app's answer to an edit, in headless Chromium ...", flush=True)
         web = bench_web(10 if quick else 40)
         print("  " + (web["skipped"] if "skipped" in web else
@@ -1147,7 +1146,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: CasADi options ...", flush=True)
         options = bench_options(repeats=1 if quick else 3, jit=not quick)
         data = {"mode": "quick" if quick else "full", "machine": machine(), "forward": forward,
-                "mechanisms": mechanisms, "loads": member_loads, "web": web, "design": design,
+                "mechanisms": mechanisms, "loads": member_loads, "compliance": compliance,
+                "web": web, "design": design,
                 "pareto": pareto, "scaling": scaling, "multistart": multistart,
                 "explore": explored, "two_optima": two_optima, "tolerance": tolerance,
                 "process": process,

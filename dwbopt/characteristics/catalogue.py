@@ -256,6 +256,8 @@ def quantity_info(name: str) -> Quantity:
     """The catalogue's entry of ``name``, a packaging quantity's or a load quantity's."""
     if name in BY_NAME:
         return BY_NAME[name]
+    if name in COMPLIANCE_BY_NAME:
+        return COMPLIANCE_BY_NAME[name]
     packed = packaging_info(name)
     if packed is not None:
         return packed

@@ -288,8 +288,10 @@ def _packaging(doc: Document, block: object, layout: Layout) -> dict[str, tuple[
     for key, value in block.items():
         kp = ("packaging", key)
         point, _, axis = str(key).partition(".")
-        if point not in layout.hardpoints or axis not in ("x", "y", "z"):
-            raise doc.error(kp, "is not a coordinate point.axis of this layout")
+        if key not in layout.bushing_rates and (point not in layout.hardpoints
+                                                or axis not in ("x", "y", "z")):
+            raise doc.error(kp, "is not a coordinate point.axis (or a bushing's rate) of this "
+                            "layout")
         if not isinstance(value, list) or len(value) != 2:
             raise doc.error(kp, f"expected [min, max] in mm, got {schema.describe(value)}")
         lo, hi = (schema.number(doc, kp + (i,), v) for i, v in enumerate(value))
@@ -329,8 +331,8 @@ def corner_dict(layout: Layout) -> dict:
         corner["side"] = layout.side
     corner["hardpoints"] = {n: [_clean(v) for v in layout.hardpoints[n]] for n in names}
     for key, (lo, hi) in layout.packaging.items():
-        point, axis = key.split(".")
-        if point in corner["hardpoints"]:
+        point, _, axis = key.partition(".")
+        if point in corner["hardpoints"] and axis in ("x", "y", "z"):
             i = "xyz".index(axis)
             corner["hardpoints"][point][i] = _clean(
                 inside(float(layout.hardpoints[point][i]), lo, hi, SOLUTION_DECIMALS))

@@ -88,7 +88,7 @@ def _expand_points(doc: Document, keypath: tuple, mapping: object, kind: str):
         why = coordinate_error(key)
         if why:
             raise doc.error(kp, why)
-        point, axis = key.split(".")
+        point, _, axis = key.rpartition(".")    # a bushing's rate: bushings.PICKUP and its rate
         yield kp, point, axis, value
 
 

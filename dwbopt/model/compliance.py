@@ -29,6 +29,7 @@ import casadi as ca
 from .bushings import Bushing, Compliance
 from .kinematics import hardpoint
 from .mechanisms import Mechanism
+from .parameters import CORNER, RATES, rate_name
 from .statics import Carriers, Link, SplitEqually, solve
 
 Expr = ca.SX | ca.MX
@@ -48,9 +49,11 @@ def _arm_axis(mechanism: Mechanism, p: Expr, pickup: str) -> Expr | None:
 
 
 def bushing_compliance(mechanism: Mechanism, p: Expr, pickup: str, bushing: Bushing) -> Expr:
-    """The bushing's 3 × 3 compliance in the body frame (mm/N)."""
+    """The bushing's 3 × 3 compliance in the body frame (mm/N); its radial and axial rates are
+    read from ``p`` (a design may free them)."""
     if bushing.stiffness is not None:
         return ca.inv(ca.DM(bushing.stiffness))
+    radial, axial = (CORNER.get(p, rate_name(pickup, r)) for r in RATES)
     if bushing.axis is not None:
         a = ca.DM(bushing.axis) / ca.norm_2(ca.DM(bushing.axis))
     else:
@@ -59,7 +62,7 @@ def bushing_compliance(mechanism: Mechanism, p: Expr, pickup: str, bushing: Bush
             raise ValueError(f"bushings.{pickup}.axis: this pickup is on no A-arm's pivot axis; "
                              "give the bushing's axis")
     along = a @ a.T
-    return (ca.DM.eye(3) - along) / bushing.radial + along / bushing.axial
+    return (ca.DM.eye(3) - along) / radial + along / axial
 
 
 def pickup_names(mechanism: Mechanism, carriers: Carriers) -> tuple[str, ...]:

@@ -22,7 +22,15 @@ from .actuation import DIRECT, Actuation
 from .bushings import Compliance
 from .envelopes import Envelopes
 from .geometry_numeric import rotated
-from .parameters import AXES, CORNER, OPTIONAL_GROUPS, POINT_NAMES
+from .parameters import (
+    AXES,
+    BUSHED_PICKUPS,
+    CORNER,
+    OPTIONAL_GROUPS,
+    POINT_NAMES,
+    RATES,
+    rate_name,
+)
 from .points import (
     CORNER_TYPES,
     FIVE_LINK_LINKS,
@@ -282,7 +290,29 @@ class Layout:
                             "tire_radius": self.tire_radius, "rack_axis": self.rack_axis,
                             "side": self.sign, **self.vehicle.settings(),
                             **self.conventions.settings(), **self.actuation.settings(),
-                            "separate_spring": float(self.has("spring"))})
+                            "separate_spring": float(self.has("spring")), **self._rates()})
+
+    def _rates(self) -> dict[str, float]:
+        """Each bushing rate of the parameter vector: the layout's radial and axial rates, 0
+        where it has none."""
+        out = {rate_name(pickup, r): 0.0 for pickup in BUSHED_PICKUPS for r in RATES}
+        for name, b in (self.compliance.bushings if self.compliance is not None else ()):
+            if b.stiffness is None and name in BUSHED_PICKUPS:
+                out[rate_name(name, "radial")], out[rate_name(name, "axial")] = b.radial, b.axial
+        return out
+
+    def with_rates(self, values: Mapping[str, float]) -> Layout:
+        """A new layout with the bushing rates ``bushings.PICKUP.radial|axial: N/mm`` changed."""
+        if not values:
+            return self
+        bushings = []
+        for name, b in self.compliance.bushings:
+            radial = values.get(rate_name(name, "radial"), b.radial)
+            axial = values.get(rate_name(name, "axial"), b.axial)
+            bushings.append((name, b if b.stiffness is not None else
+                             dataclasses.replace(b, radial=float(radial), axial=float(axial))))
+        return dataclasses.replace(self, compliance=dataclasses.replace(
+            self.compliance, bushings=tuple(bushings)))
 
     def _stand_ins(self) -> dict[str, np.ndarray]:
         """Finite stand-ins for left-out optional points (never reported: what needs them is
@@ -328,27 +358,39 @@ class Layout:
     def with_params(self, params: np.ndarray, name: str | None = None) -> Layout:
         """A new layout with every hardpoint and wheel datum taken from ``params``."""
         v = CORNER.unpack(params)
-        return dataclasses.replace(
+        out = dataclasses.replace(
             self, name=name or self.name,
             hardpoints={n: v[n] for n in POINT_NAMES if n in self.hardpoints},
             spindle_length=v["spindle_length"], static_toe=math.degrees(v["static_toe"]),
             static_camber=math.degrees(v["static_camber"]), tire_radius=v["tire_radius"])
+        return out.with_rates({k: v[k] for k in self.bushing_rates})
+
+    @property
+    def bushing_rates(self) -> tuple[str, ...]:
+        """The rates a design may free: each radial-and-axial bushing's two."""
+        return tuple(rate_name(n, r) for n, b in (self.compliance.bushings if self.compliance
+                                                   else ()) if b.stiffness is None
+                     and n in BUSHED_PICKUPS for r in RATES)
 
     def coordinate(self, name: str) -> float:
-        """The value of ``point.axis`` (mm)."""
+        """The value of ``point.axis`` (mm), or of a bushing's rate (N/mm)."""
+        if name in self.bushing_rates:
+            return float(self._rates()[name])
         point, axis = name.split(".")
         return float(self.hardpoints[point][AXES.index(axis)])
 
     def with_coordinates(self, values: Mapping[str, object]) -> Layout:
         """A new layout with ``point.axis: value`` or whole ``point: [x, y, z]`` changed."""
         hp = {n: np.array(v) for n, v in self.hardpoints.items()}
+        rates = {k: float(v) for k, v in values.items() if k in self.bushing_rates}
+        values = {k: v for k, v in values.items() if k not in rates}
         for key, value in values.items():
             if "." in key:
                 point, axis = key.split(".")
                 hp[point][AXES.index(axis)] = float(value)
             else:
                 hp[key] = np.asarray(value, dtype=float)
-        return dataclasses.replace(self, hardpoints=hp)
+        return dataclasses.replace(self, hardpoints=hp).with_rates(rates)
 
     def replace(self, **changes: object) -> Layout:
         return dataclasses.replace(self, **changes)

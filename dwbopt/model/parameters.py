@@ -98,6 +98,20 @@ SETTINGS: tuple[tuple[str, int, str, str], ...] = (
 )
 
 
+#: The body pickups a bushing may sit at (:mod:`dwbopt.model.bushings`), each with a radial and
+#: an axial rate in the parameter vector (N/mm; 0 where the layout has no such bushing, or one
+#: given by a stiffness matrix): what a design may free as ``bushings.PICKUP.radial``.
+BUSHED_PICKUPS: tuple[str, ...] = (
+    "lower_front_pivot", "lower_rear_pivot", "upper_front_pivot", "upper_rear_pivot",
+    "tie_rod_inner", "damper_body", "spring_body", "strut_top")
+RATES: tuple[str, ...] = ("radial", "axial")
+
+
+def rate_name(pickup: str, rate: str) -> str:
+    """A bushing rate's name in the parameter vector and in a problem's ``design:``."""
+    return f"bushings.{pickup}.{rate}"
+
+
 @dataclass(frozen=True)
 class Field:
     """One named block of the parameter vector."""
@@ -107,7 +121,8 @@ class Field:
     size: int
     symbol: str
     unit: str
-    kind: str = "point"      # "point" (a hardpoint), "wheel" (wheel data) or "setting"
+    kind: str = "point"      # "point" (a hardpoint), "wheel" (wheel data), "rate" (a
+    #                          bushing's) or "setting"
 
     @property
     def slice(self) -> slice:
@@ -140,6 +155,8 @@ class ParameterSpec:
 
     def index(self, coordinate: str) -> int:
         """Index of ``point.axis`` (or of a scalar field) in the parameter vector."""
+        if coordinate in self._by_name and self._by_name[coordinate].size == 1:
+            return self._by_name[coordinate].offset
         if "." in coordinate:
             point, axis = coordinate.split(".")
             return self._by_name[point].offset + AXES.index(axis)
@@ -152,8 +169,8 @@ class ParameterSpec:
         return tuple(f.name for f in self.fields if f.kind == "point")
 
     def design_fields(self) -> tuple[Field, ...]:
-        """The hardpoints and the wheel data: what a design may change (not the settings)."""
-        return tuple(f for f in self.fields if f.kind != "setting")
+        """The hardpoints and the wheel data (not the bushings' rates, not the settings)."""
+        return tuple(f for f in self.fields if f.kind in ("point", "wheel"))
 
     def coordinates(self) -> tuple[str, ...]:
         """Every ``point.axis`` name, in vector order."""
@@ -174,4 +191,6 @@ class ParameterSpec:
 #: The corner's parameter vector: the hardpoints, the wheel data, then the settings.
 CORNER = ParameterSpec([(name, 3, symbol, "mm", "point") for name, symbol, _ in HARDPOINTS]
                        + [(name, 1, symbol, unit, "wheel") for name, symbol, unit in WHEEL_DATA]
-                       + [(*setting, "setting") for setting in SETTINGS])
+                       + [(*setting, "setting") for setting in SETTINGS]
+                       + [(rate_name(pickup, rate), 1, "", "N/mm", "rate")
+                          for pickup in BUSHED_PICKUPS for rate in RATES])

@@ -28,13 +28,14 @@ import casadi as ca
 import numpy as np
 
 from ..characteristics.axle import AXLE_INPUTS
-from ..characteristics.catalogue import parse_load_name
+from ..characteristics.catalogue import COMPLIANCE_NAMES, parse_load_name
 from ..characteristics.corner import characteristic_exprs
 from ..model.clearance import packaging
 from ..model.envelopes import is_packaging_name
 from ..model.mechanisms import Mechanism
 from ..model.parameters import CORNER
 from ..problem.problem import Problem
+from .compliance import compliance_exprs
 from .loads import bar_torque, check_loads, load_exprs
 from .robust import robust_exprs
 from .transcription import (
@@ -140,9 +141,11 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
     needed = {c.rstrip("+-") for c in constrained} | set(targets) | {at_name}
     loads = {n for n in needed if parse_load_name(n) is not None}
     packed = {n for n in needed if is_packaging_name(n)}
+    compliant = {n for n in needed if n in COMPLIANCE_NAMES}
     axle_inputs = set(AXLE_INPUTS) if mirror else set()
     mine = q[:ns]
-    exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads - packed) | axle_inputs)
+    exprs = characteristic_exprs(mech, p, mine, rack, (needed - loads - packed - compliant)
+                                 | axle_inputs)
     g_parts = _state_rows(mech, mech.residuals(p, mine, rack), exprs[at_name] - position)
     torque = 0.0      # the anti-roll bar twists only between two wheels in roll
     if mirror:
@@ -158,6 +161,7 @@ def point_model(problem: Problem, key: tuple) -> ca.Function:
     exprs |= load_exprs(problem, mech, p, mine, rack, sorted(loads), torque)
     if packed:
         exprs |= packaging(problem.start).exprs(mech, p, mine, rack, sorted(packed))
+    exprs |= compliance_exprs(problem, mech, p, mine, rack, sorted(compliant))
     exprs = robust_exprs(problem, mech, constrained, p, mine, rack, exprs)
     g = ca.vertcat(*g_parts, *[exprs[c] for c in constrained])
     shares = {False: ca.SX(0), True: ca.SX(0)}

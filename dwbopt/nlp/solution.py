@@ -24,6 +24,7 @@ from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, quantity_info
 from ..model.clearance import packaging
 from ..model.layout import Layout
 from ..problem.problem import Problem
+from .compliance import compliance_names, compliance_values
 from .derived import with_problem_quantities
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
@@ -170,6 +171,11 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
         torques = nlp_torques(problem, tr.mechanism, params, nlp_q, tr.mirror_states(x))
         nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks,
                                   torques)
+    compliant = compliance_names(problem)
+    if compliant:               # the compliance on the NLP's own states
+        nlp_values |= compliance_values(problem.start, tr.mechanism, params,
+                                        tr.split(x)[1][:, :problem.grid.size],
+                                        problem.grid.point_racks, compliant)
     packed = packaging_names(problem)
     if packed:                  # the packaging on the NLP's own states
         nlp_values |= packaging_values(packaging(problem.start), tr.mechanism, params,
@@ -207,7 +213,7 @@ def limits(solution: Solution) -> list[Limit]:
     row by its value at the tolerance stack."""
     tr, problem = solution.transcription, solution.problem
     f = objective_scale(solution.objective, solution.start_objective)
-    out = [limit(b.name, "bound", solution.x[j], b.lower, b.upper, solution.lam_x[j], f, "mm")
+    out = [limit(b.name, "bound", solution.x[j], b.lower, b.upper, solution.lam_x[j], f, b.unit)
            for j, b in enumerate(problem.free)]
     first = tr.blocks["constraints.0"].start if problem.constraints else 0
     for k, r in enumerate(solution.constraint_rows):
@@ -280,7 +286,7 @@ def active_set(tr: Transcription, x: np.ndarray, g: np.ndarray, lam_x: np.ndarra
     scale_f = objective_scale(objective, start_objective)
     out = []
     for j, b in enumerate(problem.free):
-        lim = limit(b.name, "bound", x[j], b.lower, b.upper, lam_x[j], scale_f, "mm")
+        lim = limit(b.name, "bound", x[j], b.lower, b.upper, lam_x[j], scale_f, b.unit)
         if lim.state != "met":
             out.append(f"{lim.label} {lim.side}")
     first = tr.blocks["constraints.0"].start if problem.constraints else len(g)
@@ -295,12 +301,16 @@ def active_set(tr: Transcription, x: np.ndarray, g: np.ndarray, lam_x: np.ndarra
 
 def recheck_difference(result: Analysis, nlp_values: dict[str, np.ndarray]) -> float:
     """Largest difference between the closed-form re-analysis of the solved layout and the
-    NLP's values over all characteristics (absolute, or relative for values above 1 in
-    magnitude); infinite where the re-analysis does not assemble every grid state."""
+    NLP's values over all characteristics and the problem's loads, packaging and compliance
+    quantities (absolute, or relative for values above 1 in magnitude); infinite where the
+    re-analysis does not assemble every grid state."""
     if result.failures:
         return float("inf")
     worst = 0.0
-    for name in result.quantities + tuple(n for n in AXLE_QUANTITY_NAMES if n in result.values):
+    # The catalogue's, the axle's, and the problem's loads, packaging and compliance.
+    names = result.quantities + tuple(n for n in nlp_values if n in result.values
+                                      and n not in result.quantities)
+    for name in names:
         a, b = result[name], nlp_values[name]
         finite = np.isfinite(a) & np.isfinite(b)
         scale = np.maximum(1.0, np.abs(a[finite]))

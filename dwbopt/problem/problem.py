@@ -20,6 +20,7 @@ import numpy as np
 
 from ..characteristics.catalogue import (
     AXLE_QUANTITY_NAMES,
+    COMPLIANCE_NAMES,
     QUANTITY_NAMES,
     parse_load_name,
     unavailable,
@@ -29,7 +30,7 @@ from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
 from ..model.envelopes import is_packaging_name
 from ..model.layout import Layout
-from ..model.parameters import AXES, CORNER, POINT_NAMES
+from ..model.parameters import AXES, BUSHED_PICKUPS, CORNER, POINT_NAMES
 from ..model.points import allowed_points
 from .grid import Grid, SelectionError
 from .load_cases import LoadSet
@@ -80,8 +81,19 @@ def solver_option_error(key: str, value: object) -> str | None:
     return None
 
 
+def is_rate(name: object) -> bool:
+    """Whether ``name`` is a bushing's rate, ``bushings.PICKUP.radial`` or ``.axial``."""
+    return isinstance(name, str) and name in CORNER and CORNER.field(name).kind == "rate"
+
+
 def coordinate_error(name: str) -> str | None:
-    """Why ``name`` is not a hardpoint coordinate ``point.axis``, or None when it is one."""
+    """Why ``name`` is not a hardpoint coordinate ``point.axis`` (or a bushing's rate,
+    ``bushings.PICKUP.radial`` or ``.axial``), or None when it is one."""
+    if is_rate(name):
+        return None
+    if isinstance(name, str) and name.startswith("bushings."):
+        return ("expected a bushing's rate 'bushings.PICKUP.radial' or '.axial', PICKUP one of "
+                + ", ".join(BUSHED_PICKUPS))
     if not isinstance(name, str) or name.count(".") != 1:
         return "expected a coordinate 'point.x', 'point.y' or 'point.z'"
     point, axis = name.split(".")
@@ -112,6 +124,16 @@ class FreeCoordinate:
     def index(self) -> int:
         """Its index in the model's parameter vector."""
         return CORNER.index(self.name)
+
+    @property
+    def unit(self) -> str:
+        """mm, or N/mm for a bushing's rate."""
+        return "N/mm" if is_rate(self.name) else "mm"
+
+    @property
+    def label(self) -> str:
+        """Its name, with the unit where it is no length (for tables in mm)."""
+        return f"{self.name} [N/mm]" if is_rate(self.name) else self.name
 
 
 def _values(value: float | Sequence[float] | None) -> list[float] | None:
@@ -344,7 +366,13 @@ class Problem:
             if why:
                 raise ProblemError(kp, why)
             point = f.name.split(".")[0]
-            if point not in self.start.hardpoints:
+            if is_rate(f.name):
+                if f.name not in self.start.bushing_rates:
+                    raise ProblemError(kp, "the start layout has no such bushing given by radial "
+                                       "and axial rates (its compliance: block)")
+                if not f.lower > 0:
+                    raise ProblemError(kp, f"a rate's lower bound must be positive, got {f.lower:g}")
+            elif point not in self.start.hardpoints:
                 kind = self.start.corner_type.replace("_", "-")
                 why = (f"a {kind} corner has no such point" if point not in
                        allowed_points(self.start.corner_type) else "its part's points are left out")
@@ -364,7 +392,8 @@ class Problem:
                 raise ProblemError(kp, f"min {f.lower:g} is greater than max {f.upper:g}")
             value0 = self.start.coordinate(f.name)
             if not f.lower - BOUND_SLACK <= value0 <= f.upper + BOUND_SLACK:
-                raise ProblemError(kp, f"the start value {value0:g} mm lies outside the bounds "
+                unit = "N/mm" if is_rate(f.name) else "mm"
+                raise ProblemError(kp, f"the start value {value0:g} {unit} lies outside the bounds "
                                    f"[{f.lower:g}, {f.upper:g}]")
 
     def _indices(self, keypath: tuple, selection: Selection) -> np.ndarray:
@@ -431,7 +460,16 @@ class Problem:
         if is_packaging_name(name):
             self._check_packaging_quantity(keypath, name)
             return
-        names = QUANTITY_NAMES + AXLE_QUANTITY_NAMES
+        if name in COMPLIANCE_NAMES:
+            if self.start.compliance is None:
+                raise ProblemError(keypath + ("quantity",), f"{name} is a compliance: the start "
+                                   "layout needs a 'compliance:' block (its bushings and "
+                                   "compliant members)")
+            if self.tolerances is not None:
+                raise ProblemError(keypath + ("quantity",), "a robust (toleranced) limit on a "
+                                   "compliance is not built: compliances take nominal limits")
+            return
+        names = QUANTITY_NAMES + AXLE_QUANTITY_NAMES + COMPLIANCE_NAMES
         if name not in names:
             raise ProblemError(keypath + ("quantity",), f"'{name}' is not a characteristic"
                                f"{did_you_mean(name, names)}")

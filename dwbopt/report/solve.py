@@ -67,7 +67,7 @@ def solve_document(solution: Solution, start_values: dict[str, np.ndarray],
                   Column("change", "mm", True), Column("bounds", "mm"), Column("")])
     for j, (f, lim) in enumerate(zip(problem.free, solution.bound_limits(), strict=True)):
         v, v0 = solution.x[j], problem.start.coordinate(f.name)
-        free.add(f.name, f"{v0:.4f}", f"{v:.4f}", f"{v - v0:+.4f}", f"[{f.lower:g}, {f.upper:g}]",
+        free.add(f.label, f"{v0:.4f}", f"{v:.4f}", f"{v - v0:+.4f}", f"[{f.lower:g}, {f.upper:g}]",
                  "**at bound**" if lim.state == "active" else "")
     section.blocks.append(free)
     if problem.fixed:

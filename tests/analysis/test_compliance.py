@@ -191,3 +191,87 @@ def test_compliance_block_errors_are_one_line(tmp_path):
                             "problems/fs_load_cases.yaml", "--no-plots", "--out",
                             str(tmp_path / "o")])
     assert code == 2 and "compliance" in err
+
+
+def _design_problem(with_rates: bool):
+    from dwbopt.problem.problem import Constraint, FreeCoordinate, Problem, Selection, Target
+
+    layout = read_layout("problems/five_link_rear_bushed.yaml")
+    free = [FreeCoordinate.around(n, layout.coordinate(n), 15)
+            for n in ("tie_rod_inner.y", "tie_rod_inner.z", "lower_front_pivot.y")]
+    if with_rates:
+        free += [FreeCoordinate(n, layout.coordinate(n) / 3, 3 * layout.coordinate(n))
+                 for n in ("bushings.lower_front_pivot.radial", "bushings.tie_rod_inner.axial")]
+    return Problem("c", layout, tuple(free), Grid(np.array([-30.0, 0.0, 30.0]), np.array([0.0])),
+                   targets=(Target("toe_change", 0.0, Selection(), 10.0),
+                            Target("lateral_compliance_steer", 0.15, Selection(stroke=0), 100.0)),
+                   constraints=(Constraint("braking_compliance_steer", Selection(), 0.0),
+                                Constraint("wheel_centre_recession", Selection(), None, 5.0)))
+
+
+@pytest.mark.parametrize("with_rates", [False, True])
+def test_compliance_rows_have_the_expanded_constructions_derivatives(with_rates):
+    """Compliance targets and limits, with hardpoints and bushing rates free: the structured
+    construction's derivatives equal CasADi's AD of the expanded one."""
+    from dwbopt.nlp.expanded import transcribe_expanded
+    from dwbopt.nlp.structured import transcribe
+    from tests.nlp.test_structured import assert_derivatives_match
+
+    problem = _design_problem(with_rates)
+    structured, plain = transcribe(problem), transcribe_expanded(problem)
+    assert structured.rows == plain.rows
+    assert_derivatives_match(structured, plain, seed=4, points=2, inside=(0.45, 0.55))
+
+
+def test_a_rate_is_a_design_variable_and_its_derivative_is_the_analysis():
+    """A bushing's rate in the parameter vector moves the compliance as the analysis of the
+    layout with that rate says (a central difference of two analyses against the NLP's
+    exact derivative)."""
+    from dwbopt.model.parameters import CORNER
+
+    layout = read_layout("problems/five_link_rear_bushed.yaml")
+    a = analyze_points(layout, np.array([0.0]), strokes=np.array([10.0]))
+    carried = carriers(layout)
+    f = compliance_function(layout.mechanism, carried, layout.compliance)
+    p, q, rack = layout.mechanism.symbols()
+    name = "bushings.tie_rod_inner.radial"
+    k = CORNER.index(name)
+    grad = ca.Function("g", [p], [ca.jacobian(f(p, a.q[:, 0], 0.0)[0], p)[:, k]])
+    exact = np.asarray(grad(layout.params())).ravel()
+    h = 1.0
+    up = compliance_over(layout.with_rates({name: 5000.0 + h}), Grid([10.0], [0.0])).values
+    down = compliance_over(layout.with_rates({name: 5000.0 - h}), Grid([10.0], [0.0])).values
+    from dwbopt.characteristics.catalogue import COMPLIANCE_NAMES
+    fd = np.array([(up[n][0] - down[n][0]) / (2 * h) for n in COMPLIANCE_NAMES])
+    assert np.allclose(exact, fd, rtol=1e-5, atol=1e-12)
+    assert np.abs(exact).max() > 0
+
+
+def test_rate_names_in_a_problem_file(tmp_path):
+    from tests.helpers import run_cli, write_file
+
+    write_file(tmp_path, open("problems/five_link_rear_bushed.yaml").read(),
+               "five_link_rear_bushed.yaml")
+    text = open("problems/five_link_rear_compliance_design.yaml").read()
+    bad = text.replace("bushings.tie_rod_inner.radial:     [1700, 15000]",
+                       "bushings.upper_rear_pivott.radial: [1700, 15000]")
+    code, _, err = run_cli(["solve", str(write_file(tmp_path, bad)), "--no-plots"])
+    assert code == 2 and "bushings.upper_rear_pivott.radial" in err
+    bad = text.replace("[1700, 15000]", "[0, 15000]")
+    code, _, err = run_cli(["solve", str(write_file(tmp_path, bad, "g.yaml")), "--no-plots"])
+    assert code == 2 and "positive" in err
+
+
+@pytest.mark.slow
+def test_shipped_compliance_design_solves_and_is_reverified(tmp_path):
+    from tests.helpers import run_cli
+
+    code, _, err = run_cli(["solve", "problems/five_link_rear_compliance_design.yaml", "--out",
+                            str(tmp_path / "out")])
+    assert code == 0, err
+    solution = read_layout(tmp_path / "out" / "solution.yaml")
+    assert solution.compliance != read_layout("problems/five_link_rear_bushed.yaml").compliance
+    c = compliance_over(solution, Grid([-20.0, 0.0, 20.0], [0.0]))
+    assert c.values["lateral_compliance_steer"][1] == pytest.approx(0.12, abs=1e-4)
+    assert np.all(c.values["braking_compliance_steer"] >= -1e-6)
+    assert np.all(c.values["lateral_compliance"] <= 1.2 + 1e-6)

@@ -10,7 +10,7 @@ import pytest
 from dwbopt.errors import LinkageError
 from dwbopt.model import kinematics as km
 from dwbopt.model.checks import check_linkage
-from dwbopt.model.parameters import AXES, CORNER, POINT_NAMES, SETTINGS
+from dwbopt.model.parameters import AXES, BUSHED_PICKUPS, CORNER, POINT_NAMES, SETTINGS
 
 
 def test_every_field_has_its_own_slice():
@@ -20,7 +20,9 @@ def test_every_field_has_its_own_slice():
     assert (covered == 1).all()
     design = sum(f.size for f in CORNER.design_fields())
     assert design == 3 * len(POINT_NAMES) + 4
-    assert CORNER.size == design + sum(size for _, size, _, _ in SETTINGS)
+    rates = 2 * len(BUSHED_PICKUPS)       # each bushing's radial and axial rate
+    assert CORNER.size == design + sum(size for _, size, _, _ in SETTINGS) + rates
+    assert sum(f.kind == "rate" for f in CORNER.fields) == rates
 
 
 def test_the_model_reads_points_and_wheel_data_by_name(offset):
