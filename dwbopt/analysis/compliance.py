@@ -70,6 +70,9 @@ def compliance_function(mechanism: Mechanism, carried: Carriers, compliance: Com
     d_brk, th_brk = response(ca.vertcat(rearward, zero))
     _, th_mz = response(ca.vertcat(zero, up))
     d_w, th_w = response(ca.vertcat(rearward, ca.cross(w - r, rearward)))
+    _, th_w_lat = response(ca.vertcat(inboard, ca.cross(w - r, inboard)))
+    toe_w_lat, camber_w_lat = _turn(s, sigma, th_w_lat)
+    toe_w, camber_w = _turn(s, sigma, th_w)
     toe_lat, camber_lat = _turn(s, sigma, th_lat)
     toe_brk, camber_brk = _turn(s, sigma, th_brk)
     toe_mz, _ = _turn(s, sigma, th_mz)
@@ -80,6 +83,10 @@ def compliance_function(mechanism: Mechanism, carried: Carriers, compliance: Com
               "longitudinal_compliance": KN * ca.dot(d_brk, rearward),
               "braking_compliance_steer": KN * toe_brk,
               "braking_compliance_camber": KN * camber_brk,
+              "centre_lateral_compliance_steer": KN * toe_w_lat,
+              "centre_lateral_compliance_camber": KN * camber_w_lat,
+              "centre_longitudinal_compliance_steer": KN * toe_w,
+              "centre_longitudinal_compliance_camber": KN * camber_w,
               "aligning_compliance_steer": NM * toe_mz,
               "wheel_centre_recession": KN * recession}
     return ca.Function("compliance", [p, q, rack],

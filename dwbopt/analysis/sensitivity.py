@@ -22,7 +22,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..characteristics.catalogue import BY_NAME, QUANTITY_NAMES
+from ..characteristics.catalogue import COMPLIANCE_NAMES, QUANTITY_NAMES, quantity_info
 from ..characteristics.corner import characteristic_exprs
 from ..model import kinematics as km
 from ..model.layout import Layout
@@ -53,6 +53,18 @@ def parameter_units(layout: Layout | None = None) -> list[str]:
 
 def _design_entries(layout: Layout | None = None) -> list[int]:
     return [f.offset + i for f in _design_fields(layout) for i in range(f.size)]
+
+
+@lru_cache(maxsize=8)
+def compliance_sensitivity_function(mechanism: Mechanism, carried, compliance) -> ca.Function:
+    """(p, q, x_rs) → (the compliance quantities, their total derivatives d/dp with the wheel
+    stroke and rack held), in ``COMPLIANCE_NAMES`` order."""
+    from .compliance import compliance_function
+
+    p, q, rack = mechanism.symbols()
+    values = compliance_function(mechanism, carried, compliance)(p, q, rack)[0]
+    return ca.Function("compliance_sensitivity", [p, q, rack],
+                       [values, total_derivatives(mechanism, p, q, rack, values)])
 
 
 def total_derivatives(mechanism: Mechanism, p: ca.SX, q: ca.SX, rack: ca.SX, values: ca.SX,
@@ -107,13 +119,13 @@ class Sensitivity:
     grid: Grid
     quantities: list[str]
     parameters: list[str]
-    units: list[str]          # per parameter: "mm" or "deg"
+    units: list[str]          # per parameter: "mm", "deg" or "%" (of a bushing's rate)
     values: np.ndarray        # quantity × state
     d: np.ndarray             # quantity × state × parameter
 
     def unit(self, k: int, j: int) -> str:
-        """E.g. "deg/mm" for d camber / d coordinate."""
-        q = BY_NAME[self.quantities[k]].unit_text or "1"
+        """E.g. "deg/mm" for d camber / d coordinate ("per %": per 1 % of a bushing's rate)."""
+        q = quantity_info(self.quantities[k]).unit_text or "1"
         return f"{q}/{self.units[j]}"
 
     def ranked(self, k: int, i: int, top: int = 5) -> list[tuple[str, float]]:
@@ -127,21 +139,41 @@ class Sensitivity:
 
 def sensitivity(layout: Layout, grid: Grid | None = None,
                 quantities: list[str] | None = None) -> Sensitivity:
-    """Exact sensitivities at every point of ``grid`` (default: the design position)."""
+    """Exact sensitivities at every point of ``grid`` (default: the design position); with a
+    ``compliance:`` block also the compliance quantities', and each bushing rate is a parameter
+    too (per 1 % of its rate)."""
     grid = grid or Grid([0.0], [0.0])
     analysis = analyze(layout, grid)
     require_assembled(analysis)
-    names = list(quantities or analysis.quantities)
-    rows = [QUANTITY_NAMES.index(n) for n in names]
+    compliant = layout.compliance is not None
+    names = list(quantities or (analysis.quantities + (COMPLIANCE_NAMES if compliant else ())))
+    kinematic = [n for n in names if n in QUANTITY_NAMES]
+    rows = [QUANTITY_NAMES.index(n) for n in kinematic]
     f = sensitivity_function(layout.mechanism)
-    values = np.empty((len(names), grid.size))
-    entries = _design_entries(layout)
-    d = np.empty((len(names), grid.size, len(entries)))
-    per_degree = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units(layout)])
+    rates = list(layout.bushing_rates)
+    entries = _design_entries(layout) + [CORNER.index(r) for r in rates]
+    units = parameter_units(layout) + ["%"] * len(rates)
     params = layout.params()
+    # Per degree for the static angles, per 1 % of a rate (its value / 100) for a rate.
+    scale = np.array([math.pi / 180 if u == "deg" else 1.0 for u in parameter_units(layout)]
+                     + [params[CORNER.index(r)] / 100 for r in rates])
+    values = np.empty((len(names), grid.size))
+    d = np.empty((len(names), grid.size, len(entries)))
+    order = [names.index(n) for n in kinematic]
+    extra = [n for n in names if n not in QUANTITY_NAMES]
+    if extra:
+        from .compliance import checked_carriers
+
+        g = compliance_sensitivity_function(layout.mechanism, checked_carriers(layout),
+                                            layout.compliance)
+        extra_rows = [COMPLIANCE_NAMES.index(n) for n in extra]
     for i in range(grid.size):
         v, dv = f(params, analysis.q[:, i], analysis.rack[i])
-        values[:, i] = np.asarray(v).ravel()[rows]
-        d[:, i, :] = np.asarray(dv)[rows][:, entries] * per_degree
-    return Sensitivity(layout, grid, names, parameter_names(layout), parameter_units(layout),
-                       values, d)
+        values[order, i] = np.asarray(v).ravel()[rows]
+        d[order, i, :] = np.asarray(dv)[rows][:, entries] * scale
+        if extra:
+            v, dv = g(params, analysis.q[:, i], analysis.rack[i])
+            at = [names.index(n) for n in extra]
+            values[at, i] = np.asarray(v).ravel()[extra_rows]
+            d[at, i, :] = np.asarray(dv)[extra_rows][:, entries] * scale
+    return Sensitivity(layout, grid, names, parameter_names(layout) + rates, units, values, d)

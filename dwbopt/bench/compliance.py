@@ -13,6 +13,7 @@ from ..analysis.compliance import compliance_function, folded_compliance_functio
 from ..analysis.forward import compiler_available
 from ..analysis.functions import on_numpy
 from ..analysis.loads import carriers
+from ..characteristics.catalogue import COMPLIANCE_NAMES
 from ..io.examples import example
 from ..io.layout_file import read_layout
 from .timing import median_time
@@ -46,10 +47,11 @@ def compliance_markdown(row: dict) -> list[str]:
     """The bench report's lines for the compliance row."""
     fast = row.get("compiled_states_per_s")
     return ["", "## Compliance (`dwbopt analyze --cases`: the wheel's K&C quantities at a state)",
-            "", f"The eight compliance quantities of `{row['layout']}` (six bushings, a compliant "
-            "tie rod) at random analysed states: the statics' complementary energy and its "
-            "Hessian per state, in CasADi's VM and with the layout folded in, JIT-compiled (-O3) "
-            "on 2 threads. Goal: ≥ 100 k compliant states/s.", "",
+            "", f"The {len(COMPLIANCE_NAMES)} compliance quantities of `{row['layout']}` (six "
+            "bushings, a compliant tie rod) at random analysed states: the statics' "
+            "complementary energy and its Hessian per state, in CasADi's VM and with the "
+            "layout folded in, JIT-compiled (-O3) on 2 threads. Goal: ≥ 100 k compliant "
+            "states/s.", "",
             "| states | VM: states/s | compiled: states/s | speed-up | largest difference |",
             "|---:|---:|---:|---:|---:|",
             f"| {row['states']} | {row['vm_states_per_s']:,.0f} | "

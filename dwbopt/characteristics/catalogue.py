@@ -188,6 +188,15 @@ COMPLIANCE_QUANTITIES: tuple[Quantity, ...] = (
              "contact patch", "compliance", 0.01),
     Quantity("braking_compliance_camber", "deg/kN", "camber change per kN of rearward force at "
              "the contact patch", "compliance", 0.01),
+    Quantity("centre_lateral_compliance_steer", "deg/kN", "toe change per kN of inboard force "
+             "at the wheel centre", "compliance", 0.01),
+    Quantity("centre_lateral_compliance_camber", "deg/kN", "camber change per kN of inboard "
+             "force at the wheel centre", "compliance", 0.01),
+    Quantity("centre_longitudinal_compliance_steer", "deg/kN", "toe change per kN of rearward "
+             "force at the wheel centre (inboard brakes, or a drive force reversed)",
+             "compliance", 0.01),
+    Quantity("centre_longitudinal_compliance_camber", "deg/kN", "camber change per kN of "
+             "rearward force at the wheel centre", "compliance", 0.01),
     Quantity("aligning_compliance_steer", "deg/(N·m)", "toe change per N·m of moment about +Z "
              "(up) on the wheel", "compliance", 0.001),
     Quantity("wheel_centre_recession", "mm/kN", "the wheel centre's rearward travel per kN of "

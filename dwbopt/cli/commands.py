@@ -120,16 +120,17 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
 def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
                     quantities: list[str] | None, out: str | None, force: bool = False) -> int:
     from ..analysis.sensitivity import sensitivity
-    from ..characteristics.catalogue import QUANTITY_NAMES
+    from ..characteristics.catalogue import COMPLIANCE_NAMES, QUANTITY_NAMES
     from ..errors import did_you_mean
     from ..io.layout_file import read_layout
     from ..report.sensitivity import write_sensitivity
 
-    for name in quantities or []:
-        if name not in QUANTITY_NAMES:
-            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
-                             f"{did_you_mean(name, QUANTITY_NAMES)}")
     layout = read_layout(path)
+    known = QUANTITY_NAMES + (COMPLIANCE_NAMES if layout.compliance is not None else ())
+    for name in quantities or []:
+        if name not in known:
+            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
+                             f"{did_you_mean(name, known)}")
     grid = _grid(strokes, None, racks)
     if grid.size > 1000:
         raise InputError("command line", "--stroke/--rack", f"{grid.size} states; sensitivities "
@@ -392,7 +393,7 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
                   plots: bool = True) -> int:
     import numpy as np
 
-    from ..characteristics.catalogue import QUANTITY_NAMES
+    from ..characteristics.catalogue import COMPLIANCE_NAMES, QUANTITY_NAMES
     from ..errors import did_you_mean
     from ..io.layout_file import read_layout
     from ..io.tolerance_file import read_tolerances
@@ -400,12 +401,14 @@ def run_tolerance(path: Path, tolerances: Path, strokes: list[float], racks: lis
     from ..studies.engine import available_mb
     from ..studies.tolerance import DEFAULT_QUANTITIES, monte_carlo_bytes, tolerance_study
 
-    for name in quantities or []:
-        if name not in QUANTITY_NAMES:
-            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
-                             f"{did_you_mean(name, QUANTITY_NAMES)}")
     layout = read_layout(path)
-    tol = read_tolerances(tolerances, tuple(layout.hardpoints))
+    known = QUANTITY_NAMES + (COMPLIANCE_NAMES if layout.compliance is not None else ())
+    for name in quantities or []:
+        if name not in known:
+            raise InputError("command line", "--quantities", f"'{name}' is not a characteristic"
+                             f"{did_you_mean(name, known)}")
+    tol = read_tolerances(tolerances, tuple(layout.hardpoints),
+                          {n: layout.coordinate(n) for n in layout.bushing_rates})
     grid = _grid(strokes, None, racks)
     if grid.size * samples > 50_000_000:
         raise InputError("command line", "--samples", f"{grid.size * samples:,} sample-states; at "

@@ -1,4 +1,6 @@
-"""Manufacturing tolerances on the hardpoints: ± per coordinate and a distribution.
+"""Manufacturing tolerances on the hardpoints (± mm per coordinate) and on bushings' rates
+(± N/mm per ``bushings.PICKUP.radial`` or ``.axial``; a file may give them in per cent of the
+rate), and a distribution.
 
 ``uniform``: each coordinate anywhere within ±t (σ = t/√3); ``normal``: ±t is 3σ.  Plain data,
 validated when made; sampling is reproducible from a seed.
@@ -32,10 +34,13 @@ class Tolerances:
     def __post_init__(self) -> None:
         expanded: dict[str, float] = {}
         for key, value in dict(self.values).items():
+            rate = key in CORNER and CORNER.field(key).kind == "rate"
             names = [f"{key}.{a}" for a in AXES] if "." not in key else [key]
             point = key.split(".")[0]
-            if point not in POINT_NAMES or ("." in key and key.split(".")[1] not in AXES):
-                raise ProblemError(("tolerances", key), "is not a hardpoint or a coordinate point.axis")
+            if not rate and (point not in POINT_NAMES
+                             or ("." in key and key.split(".")[1] not in AXES)):
+                raise ProblemError(("tolerances", key), "is not a hardpoint, a coordinate "
+                                   "point.axis or a bushing's rate bushings.PICKUP.radial|axial")
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ProblemError(("tolerances", key), f"expected a tolerance ≥ 0 in mm, got {value!r}")
             for name in names:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..analysis.sensitivity import Sensitivity
-from ..characteristics.catalogue import BY_NAME
+from ..characteristics.catalogue import quantity_info
 from .document import Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
 
@@ -19,7 +19,8 @@ def sensitivity_document(s: Sensitivity) -> Document:
     doc = Document(f"{s.layout.name}: sensitivities")
     doc.blocks.append(Paragraph(
         "The exact derivative of each characteristic with respect to every hardpoint coordinate "
-        "(per mm) and wheel datum (per mm or per degree), with the wheel stroke and the rack "
+        "(per mm) and wheel datum (per mm or per degree), and with a compliance block each "
+        "bushing's rate (per 1 % of it), with the wheel stroke and the rack "
         "stroke held: implicit differentiation of the loop closures, no finite differences. "
         "All of them are in `sensitivity.csv`; below, the five largest influences on each "
         "quantity. `heat_map.png` shows the first state, each row in the quantity's typical "
@@ -35,7 +36,7 @@ def sensitivity_document(s: Sensitivity) -> Document:
                 continue
             cells = [f"{param} {value:+.4g}" for param, value in s.ranked(k, i, TOP)] or [
                 "none: no hardpoint moves it here"]
-            table.add(name, f"{s.values[k, i]:.4f}", BY_NAME[name].unit_text,
+            table.add(name, f"{s.values[k, i]:.4f}", quantity_info(name).unit_text,
                       *(cells + [""] * (TOP - len(cells))))
         section.blocks.append(table)
         if skipped:
@@ -58,8 +59,8 @@ def write_sensitivity(s: Sensitivity, folder: Path) -> None:
     (folder / "report.md").write_text(render_markdown(doc), encoding="utf-8")
     from . import plots  # matplotlib only for the commands that plot
 
-    typical = np.array([BY_NAME[n].typical for n in s.quantities])
+    typical = np.array([quantity_info(n).typical for n in s.quantities])
     plots.heat_map(s.d[:, 0, :] / typical[:, None], s.quantities, s.parameters,
                    folder / "heat_map.png", f"{s.layout.name}: sensitivities at {s.grid.label(0)}",
-                   "typical deviations per mm (or per deg)")
+                   "typical deviations per mm (or per deg, per % of a rate)")
     write_html(doc, folder)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..characteristics.catalogue import BY_NAME
+from ..characteristics.catalogue import quantity_info
 from ..studies.tolerance import ToleranceStudy
 from .document import Column, Document, Paragraph, Table, render_markdown
 from .html import write_html
@@ -35,7 +35,7 @@ def tolerance_document(s: ToleranceStudy) -> Document:
                        Column("MC σ", numeric=True), Column("MC 0.135 %", numeric=True),
                        Column("MC 99.865 %", numeric=True), Column("largest contributions")])
         for k, name in enumerate(s.quantities):
-            unit = BY_NAME[name].unit_text
+            unit = quantity_info(name).unit_text
             if s.rss[k, i] < NEGLIGIBLE:
                 table.add(name, unit, f"{s.nominal[k, i]:.4f}", "0", "0", f"{s.std[k, i]:.2g}", "",
                           "", "none: the layout fixes it here")
@@ -72,7 +72,7 @@ def write_tolerance(s: ToleranceStudy, folder: Path, plots: bool = True) -> None
         for k, name in enumerate(s.quantities):
             for i in range(s.grid.size):
                 top = s.top(k, i, 1)
-                w.writerow([name, BY_NAME[name].unit_text, f"{s.grid.point_strokes[i]:g}",
+                w.writerow([name, quantity_info(name).unit_text, f"{s.grid.point_strokes[i]:g}",
                             f"{s.grid.point_racks[i]:g}", *(f"{v:.10g}" for v in (
                                 s.nominal[k, i], s.worst[k, i], s.rss[k, i], s.mean[k, i],
                                 s.std[k, i], *s.quantiles[k, i], s.failed[i])),

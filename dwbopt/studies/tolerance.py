@@ -26,9 +26,11 @@ import casadi as ca
 import numpy as np
 
 from ..analysis.analyze import analyze, require_assembled
+from ..analysis.compliance import checked_carriers, compliance_function
 from ..analysis.functions import characteristics_function, closed_form_function, output_names
 from ..analysis.newton import newton_step
 from ..analysis.sensitivity import sensitivity
+from ..characteristics.catalogue import COMPLIANCE_NAMES
 from ..compiled import as_is, compiled, wanted
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
@@ -70,38 +72,50 @@ def monte_carlo_bytes(samples: int, states: int, coordinates: int, quantities: i
                       + BYTES_PER_VALUE * states * (quantities + 2))
 
 
+def _values(mechanism: Mechanism, quantities: tuple[str, ...], compliant: tuple | None, p, q,
+            rack):
+    """``quantities`` at the state: the characteristics' and, with ``compliant`` (the load
+    path's carriers and the layout's compliance), the compliance quantities'."""
+    names = output_names(mechanism)
+    kinematic = characteristics_function(mechanism)(p, q, rack)
+    extra = (compliance_function(mechanism, *compliant)(p, q, rack)[0]
+             if compliant is not None else None)
+    return ca.vertcat(*[kinematic[names.index(n)] if n in names
+                        else extra[COMPLIANCE_NAMES.index(n)] for n in quantities])
+
+
 @lru_cache(maxsize=8)
 def sample_function(mechanism: Mechanism, quantities: tuple[str, ...], compile: bool,
-                    steps: int = ROOT_STEPS) -> ca.Function:
+                    steps: int = ROOT_STEPS, compliant: tuple | None = None) -> ca.Function:
     """(p, nominal start, rack, stroke, nominal slope) → [quantities; stroke error; worst
     |reach|] for one sample-state, in ``steps`` root steps (see the module's text): from the
     nominal θ_L and dZ/dθ_L by the closed form, or, for a mechanism without one, by Newton's
     method on its closures and the stroke from the nominal states (the slope unused, the
     largest row of h the error, the reach 0)."""
-    fn = (_closed_form_sample(mechanism, quantities, steps) if mechanism.has_closed_form
-          else _newton_sample(mechanism, quantities, steps))
+    fn = (_closed_form_sample(mechanism, quantities, steps, compliant)
+          if mechanism.has_closed_form else _newton_sample(mechanism, quantities, steps, compliant))
     if compile:   # millions of evaluations: worth waiting for the compiler once
         return compiled(fn, as_is, [fn.name()], wait=True)[0]
     return fn
 
 
-def _newton_sample(mechanism: Mechanism, quantities: tuple[str, ...], steps: int) -> ca.Function:
+def _newton_sample(mechanism: Mechanism, quantities: tuple[str, ...], steps: int,
+                   compliant: tuple | None = None) -> ca.Function:
     p, q0, rack = mechanism.symbols()
     stroke, slope = ca.SX.sym("stroke"), ca.SX.sym("slope")
     step = newton_step(mechanism)
     state = q0
     for _ in range(steps):
         state = step(p, state, rack, stroke)[0]
-    rows = [output_names(mechanism).index(n) for n in quantities]
-    values = characteristics_function(mechanism)(p, state, rack)
+    values = _values(mechanism, quantities, compliant, p, state, rack)
     error = ca.mmax(ca.fabs(step(p, state, rack, stroke)[1]))
-    out = ca.vertcat(values[rows], error, 0)
+    out = ca.vertcat(values, error, 0)
     return ca.Function("tolerance_sample", [p, q0, rack, stroke, slope], [out],
                        ["p", "start", "rack", "stroke", "slope"], ["out"], {"cse": True})
 
 
 def _closed_form_sample(mechanism: Mechanism, quantities: tuple[str, ...],
-                        steps: int) -> ca.Function:
+                        steps: int, compliant: tuple | None = None) -> ca.Function:
     p, _, rack = mechanism.symbols()
     theta0, stroke, slope = ca.SX.sym("theta0"), ca.SX.sym("stroke"), ca.SX.sym("slope")
     closed = closed_form_function(mechanism)[1]
@@ -117,9 +131,8 @@ def _closed_form_sample(mechanism: Mechanism, quantities: tuple[str, ...],
         step = ca.if_else(change == 0, 0, f * (theta - before) / ca.if_else(change == 0, 1, change))
         before, f_before, theta = theta, f, theta - step
     q, reach, s, _ = closed(p, theta, rack)
-    rows = [output_names(mechanism).index(n) for n in quantities]
-    values = characteristics_function(mechanism)(p, q, rack)
-    out = ca.vertcat(values[rows], s - stroke, ca.mmax(ca.fabs(reach)))
+    values = _values(mechanism, quantities, compliant, p, q, rack)
+    out = ca.vertcat(values, s - stroke, ca.mmax(ca.fabs(reach)))
     # Common subexpressions merged: the root steps repeat every hardpoint-only expression
     # (arm circles, lengths, branches), and merging them removes 40 % of the instructions.
     return ca.Function("tolerance_sample", [p, theta0, rack, stroke, slope], [out],
@@ -139,6 +152,7 @@ class Shared(NamedTuple):
     slopes: np.ndarray        # the nominal dZ/dθ at each state
     quantities: tuple[str, ...]
     compile: bool
+    compliant: tuple | None = None   # (carriers, compliance) with compliance quantities
 
 
 def evaluate_samples(shared: Shared, deltas: np.ndarray) -> np.ndarray:
@@ -157,7 +171,7 @@ def evaluate_samples(shared: Shared, deltas: np.ndarray) -> np.ndarray:
 
 def _evaluate(shared: Shared, deltas: np.ndarray, steps: int) -> np.ndarray:
     """:func:`evaluate_samples` in ``steps`` root steps, without the second pass."""
-    mechanism, base, indices, start, racks, strokes, slopes, quantities, compile = shared
+    mechanism, base, indices, start, racks, strokes, slopes, quantities, compile, compliant = shared
     n_samples, n_states = len(deltas), len(strokes)
     # One sample: its deviations scattered into the layout's parameters, its states sharing
     # them; the states' data are constants of the function, not inputs repeated per sample.
@@ -165,7 +179,8 @@ def _evaluate(shared: Shared, deltas: np.ndarray, steps: int) -> np.ndarray:
     scatter = np.zeros((len(base), len(indices)))
     scatter[indices, np.arange(len(indices))] = 1.0
     p = ca.DM(base) + ca.mtimes(ca.DM(ca.sparsify(ca.DM(scatter))), delta)
-    states = sample_function(mechanism, quantities, compile, steps).map("states", "serial", n_states, [0], [])
+    states = sample_function(mechanism, quantities, compile, steps, compliant).map(
+        "states", "serial", n_states, [0], [])
     one = ca.Function("sample", [delta], [states(p, ca.DM(np.atleast_2d(start)), ca.DM(racks).T,
                                                  ca.DM(strokes).T, ca.DM(slopes).T)])
     chunk = min(CHUNK, n_samples)
@@ -228,8 +243,10 @@ def _monte_carlo(layout: Layout, grid: Grid, tol: Tolerances, quantities: tuple[
                            for t, r in zip(start, racks, strict=True)])
     else:        # Newton from the nominal states, which need no slope
         start, slopes = np.asarray(nominal_q, dtype=float), np.zeros(len(points))
+    compliant = ((checked_carriers(layout), layout.compliance)
+                 if any(q in COMPLIANCE_NAMES for q in quantities) else None)
     shared = Shared(mechanism, params, tol.indices, start, racks, grid.point_strokes[points],
-                    slopes, quantities, compile)
+                    slopes, quantities, compile, compliant)
     if n * len(points) <= SPLIT_ABOVE and workers is None and scheduler is None:
         return evaluate_samples(shared, deltas)
     chunks = np.array_split(deltas, max(1, min(64, n * len(points) // 200_000)))
@@ -270,7 +287,10 @@ def tolerance_study(layout: Layout, grid: Grid, tol: Tolerances, samples: int = 
     require_assembled(analysis)
     sens = sensitivity(layout, grid, list(quantities))
     columns = [sens.parameters.index(n) for n in tol.names]
-    d = sens.d[:, :, columns]                                   # quantity × state × coordinate
+    # Per mm, and a rate's per N/mm (the sensitivity gives it per 1 % of the rate).
+    per = np.array([100.0 / layout.coordinate(n) if sens.units[j] == "%" else 1.0
+                    for n, j in zip(tol.names, columns, strict=True)])
+    d = sens.d[:, :, columns] * per                             # quantity × state × coordinate
     worst = np.sum(np.abs(d) * tol.plus_minus, axis=-1)
     var = (d * tol.sigma) ** 2
     rss = np.sqrt(np.sum(var, axis=-1))

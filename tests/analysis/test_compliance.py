@@ -275,3 +275,92 @@ def test_shipped_compliance_design_solves_and_is_reverified(tmp_path):
     assert c.values["lateral_compliance_steer"][1] == pytest.approx(0.12, abs=1e-4)
     assert np.all(c.values["braking_compliance_steer"] >= -1e-6)
     assert np.all(c.values["lateral_compliance"] <= 1.2 + 1e-6)
+
+
+def _fd_compliance(layout, stroke: float, rack: float) -> np.ndarray:
+    """The compliance matrix from central differences of :func:`equilibrium_pose`."""
+    a = analyze_points(layout, np.array([rack]), strokes=np.array([stroke]))
+    fd = np.zeros((6, 6))
+    for k, h in enumerate([1.0, 1.0, 1.0, 100.0, 100.0, 100.0]):
+        load = np.zeros(6)
+        load[k] = h
+        fd[:, k] = (equilibrium_pose(layout, a, load) - equilibrium_pose(layout, a, -load)) / (2 * h)
+    return fd
+
+
+@pytest.mark.parametrize("which, coordinate", [("paper", "tie_rod_inner.z"),
+                                                ("five-link", "lower_front_pivot.y")])
+def test_compliance_derivative_against_the_equilibrium_solve(which, coordinate):
+    """d C_L / d (a hardpoint coordinate), exact through the closures, against central
+    differences of the separately written equilibrium solve's compliance."""
+    from dwbopt.model.parameters import CORNER
+
+    make, pivots = LAYOUTS[which]
+    layout = bushed(make(), pivots)
+    mech = layout.mechanism
+    carried = carriers(layout)
+    f = compliance_function(mech, carried, layout.compliance)
+    h = 0.5
+    x0 = layout.coordinate(coordinate)
+    fd_c = [(_fd_compliance(layout.with_coordinates({coordinate: x0 + s * h}), 12.0, 5.0))
+            for s in (1, -1)]
+    fd = (fd_c[0] - fd_c[1]) / (2 * h)
+    p, q, rack = mech.symbols()
+    k = CORNER.index(coordinate)
+    dc_dp = ca.Function("d", [p, q, rack], [ca.jacobian(f(p, q, rack)[1], p)[:, k],
+                                             ca.jacobian(f(p, q, rack)[1], q)])
+    a = analyze_points(layout, np.array([5.0]), strokes=np.array([12.0]))
+    # The state's own change with the coordinate, at the held stroke and rack.
+    shifted = [analyze_points(layout.with_coordinates({coordinate: x0 + s * h}), np.array([5.0]),
+                              strokes=np.array([12.0])).q[:, 0] for s in (1, -1)]
+    dq = (shifted[0] - shifted[1]) / (2 * h)
+    direct, by_q = (np.asarray(v) for v in dc_dp(layout.params(), a.q[:, 0], 5.0))
+    exact = (direct.ravel() + by_q @ dq).reshape(6, 6, order="F")
+    scale = np.abs(exact).max()
+    assert scale > 0
+    assert np.allclose(fd, exact, rtol=0, atol=1e-4 * scale)
+
+
+def test_sensitivity_covers_the_compliance_and_the_rates():
+    """dwbopt sensitivity of a bushed corner: each compliance's derivative per 1 % of a rate
+    against central differences of two analyses; the kinematic characteristics do not move
+    with a rate."""
+    from dwbopt.analysis.sensitivity import sensitivity
+
+    layout = read_layout("problems/five_link_rear_bushed.yaml")
+    s = sensitivity(layout, Grid([15.0], [0.0]))
+    rate = "bushings.tie_rod_inner.axial"
+    j = s.parameters.index(rate)
+    assert s.units[j] == "%"
+    value = layout.coordinate(rate)
+    h = 0.001 * value          # a tenth of a per cent
+    up = compliance_over(layout.with_rates({rate: value + h}), Grid([15.0], [0.0])).values
+    down = compliance_over(layout.with_rates({rate: value - h}), Grid([15.0], [0.0])).values
+    for name in ("lateral_compliance_steer", "wheel_centre_recession"):
+        k = s.quantities.index(name)
+        assert s.d[k, 0, j] == pytest.approx((up[name][0] - down[name][0]) / 0.2, rel=1e-5)
+        from dwbopt.characteristics.catalogue import quantity_info
+        assert s.unit(k, j) == f"{quantity_info(name).unit}/%"
+    assert s.d[s.quantities.index("camber"), 0, j] == 0.0
+
+
+def test_tolerance_monte_carlo_of_rates_agrees_with_the_linear_stack(tmp_path):
+    """Bushing rates ± a few per cent (a tolerance file's N%): the Monte Carlo's spread of a
+    compliance equals the linear stack's (small tolerances), and the kinematics do not spread."""
+    from dwbopt.io.tolerance_file import read_tolerances
+    from dwbopt.studies.tolerance import tolerance_study
+    from tests.helpers import write_file
+
+    layout = read_layout("problems/five_link_rear_bushed.yaml")
+    path = write_file(tmp_path, "distribution: normal\ntolerances:\n"
+                      "  bushings.lower_front_pivot.radial: 3%\n"
+                      "  bushings.tie_rod_inner.axial: 3%\n")
+    tol = read_tolerances(path, tuple(layout.hardpoints),
+                          {n: layout.coordinate(n) for n in layout.bushing_rates})
+    assert tol.values["bushings.tie_rod_inner.axial"] == pytest.approx(0.03 * 1500.0)
+    study = tolerance_study(layout, Grid([0.0, 30.0], [0.0]), tol, samples=20000, seed=3,
+                            quantities=("lateral_compliance_steer", "wheel_centre_recession",
+                                        "toe"), compile=False, linearity=())
+    for k in range(2):
+        assert np.allclose(study.std[k], study.rss[k], rtol=0.03)
+    assert np.all(study.std[2] < 1e-12)
