@@ -69,6 +69,17 @@ class Analysis:
     def __getitem__(self, name: str) -> np.ndarray:
         return self.values[name]
 
+    def put(self, values: dict[str, np.ndarray], ok: np.ndarray | None = None) -> None:
+        """Store ``values`` given at the assembled states over every requested state, NaN
+        where one does not assemble (``ok``: which requested states assembled; default
+        :attr:`assembled`, all when it is None)."""
+        if ok is None:
+            ok = self.assembled if self.assembled is not None else np.ones(self.n, dtype=bool)
+        for name, v in values.items():
+            full = np.full(len(ok), np.nan)
+            full[ok] = v
+            self.values[name] = full
+
     @property
     def n(self) -> int:
         return len(self.rack)

@@ -2,11 +2,11 @@
 clearance is least, and the dense sweep between a problem's grid points.
 
 A limit met at every grid point can still be missed between them (a tie rod against the rim
-between two rack strokes).  :func:`dense_check` re-evaluates every packaging limit and target of
-a problem on a grid :data:`DENSITY` times as fine over the same ranges (each item over the span
-of the strokes, racks or rolls it selects) and reports each one's true extreme and where it
-lies; :func:`refined_grid` adds those places to the problem's grid, for the solve to hold the
-limit there too.
+between two rack strokes).  :func:`dense_check` re-evaluates every packaging limit of a problem
+on a grid :data:`DENSITY` times as fine over the same ranges (each limit over the span of the
+strokes, racks or rolls it selects) and reports each bound's true extreme and where it lies;
+:func:`refined_grid` adds those places to the problem's grid, for the solve to hold the limit
+there too.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ import numpy as np
 
 from ..model.clearance import Packaging, packaging
 from ..model.envelopes import is_packaging_name
+from ..model.geometry_numeric import unit_circle
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
 from ..problem.grid import Grid
@@ -78,15 +79,8 @@ def with_values(layout: Layout, analysis: Analysis, names: tuple[str, ...]) -> A
     states that do not assemble)."""
     if not names:
         return analysis
-    pack = packaging(layout)
-    n = len(analysis.assembled) if analysis.assembled is not None else analysis.n
-    ok = analysis.assembled if analysis.assembled is not None else np.ones(n, dtype=bool)
-    values = packaging_values(pack, layout.mechanism, layout.params(), analysis.q, analysis.rack,
-                              names)
-    for name, v in values.items():
-        full = np.full(n, np.nan)
-        full[ok] = v
-        analysis.values[name] = full
+    analysis.put(packaging_values(packaging(layout), layout.mechanism, layout.params(),
+                                  analysis.q, analysis.rack, names))
     return analysis
 
 
@@ -135,11 +129,11 @@ def _fine(values: np.ndarray) -> np.ndarray:
 class DenseResult:
     """One packaging item's check between the grid points."""
 
-    item: str                  # "constraints.3" or "targets.1"
+    item: str                  # "constraints.3"
     quantity: str
     lower: float | None
     upper: float | None
-    grid_extreme: float        # its worst value at the grid points it selects
+    grid_extreme: float        # its worst value for one bound at the grid points it selects
     dense_extreme: float       # and over the dense sweep
     where: str                 # the dense state of that value
     stroke: float | None       # that state's stroke and rack (None at a roll)
@@ -154,55 +148,73 @@ class DenseResult:
         return self.met_at_grid and not self.met_dense
 
 
-def _limit_sense(c: Constraint) -> int:
-    """+1: a lower bound binds the worst value (the minimum matters), −1: an upper one."""
-    return 1 if c.lower is not None else -1
+@dataclass
+class _Dense:
+    """A dense sweep's analysed states, each one's label and its stroke, rack or roll."""
+
+    analysis: Analysis
+    labels: list[str]
+    strokes: list[float | None]
+    racks: list[float | None]
+    rolls: list[float | None]
+
+
+def _sweeps(layout: Layout, grid: Grid, idx: np.ndarray, done: dict) -> list[_Dense]:
+    """The dense sweeps over the span of the grid points ``idx``: their strokes × racks, and
+    their rolls; each analysed once per call of :func:`dense_check` (``done``, by its axes)."""
+    out = []
+    block, rolled = idx[idx < grid.block_size], idx[idx >= grid.block_size]
+    if block.size:
+        dense = Grid(_fine(np.unique(grid.point_strokes[block])),
+                     _fine(np.unique(grid.point_racks[block])), grid.by)
+        key = ("block", dense.strokes.tobytes(), dense.racks.tobytes())
+        if key not in done:
+            done[key] = _Dense(analyze(layout, dense, quantities=()),
+                               [dense.label(k) for k in range(dense.size)],
+                               list(dense.point_strokes), list(dense.point_racks),
+                               [None] * dense.size)
+        out.append(done[key])
+    if rolled.size:
+        rolls = _fine(grid.point_rolls[rolled])
+        key = ("roll", rolls.tobytes())
+        if key not in done:
+            done[key] = _Dense(analyze_rolls(layout, rolls), [f"roll {r:g} deg" for r in rolls],
+                               [None] * len(rolls), [None] * len(rolls), list(rolls))
+        out.append(done[key])
+    return out
 
 
 def dense_check(problem: Problem, layout: Layout, grid_values: dict[str, np.ndarray]
                 ) -> list[DenseResult]:
     """Every packaging constraint of ``problem`` re-evaluated for ``layout`` on a grid
     :data:`DENSITY` times as fine as the problem's over the span each selects
-    (``grid_values``: its values at the problem's grid points)."""
+    (``grid_values``: its values at the problem's grid points): one result for each of its
+    bounds, the least value against a lower one, the largest against an upper one."""
     out = []
     grid = problem.grid
+    done: dict = {}
     for i, c in enumerate(problem.constraints):
         if not is_packaging_name(c.quantity):
             continue
         idx = c.selection.indices(grid)
-        sel_rolls = idx[idx >= grid.block_size]
-        block = idx[idx < grid.block_size]
-        sense = _limit_sense(c)
         grid_v = np.asarray(grid_values[c.quantity])[idx]
-        grid_extreme = float(np.nanmin(grid_v) if sense > 0 else np.nanmax(grid_v))
-        candidates: list[tuple[float, str, float | None, float | None, float | None]] = []
-        if block.size:
-            strokes = _fine(np.unique(grid.point_strokes[block]))
-            racks = _fine(np.unique(grid.point_racks[block]))
-            dense = Grid(strokes, racks, grid.by)
-            a = with_values(layout, analyze(layout, dense, quantities=()), (c.quantity,))
-            v = a.values[c.quantity]
-            ok = np.isfinite(v)
-            if ok.any():
-                k = int(np.nanargmin(v) if sense > 0 else np.nanargmax(v))
-                candidates.append((float(v[k]), dense.label(k), float(dense.point_strokes[k]),
-                                   float(dense.point_racks[k]), None))
-        if sel_rolls.size:
-            rolls = _fine(grid.point_rolls[sel_rolls])
-            a = analyze_rolls(layout, rolls)
-            a = with_values(layout, a, (c.quantity,))
-            v = a.values[c.quantity]
-            if np.isfinite(v).any():
-                k = int(np.nanargmin(v) if sense > 0 else np.nanargmax(v))
-                candidates.append((float(v[k]), f"roll {rolls[k]:g} deg", None, None,
-                                   float(rolls[k])))
-        if not candidates:
-            continue
-        worst = min(candidates, key=lambda t: sense * t[0])
-        met = _within(grid_extreme, c)
-        out.append(DenseResult(f"constraints.{i}", c.quantity, c.lower, c.upper, grid_extreme,
-                               worst[0], worst[1], worst[2], worst[3], worst[4], met,
-                               _within(worst[0], c)))
+        sweeps = _sweeps(layout, grid, idx, done)
+        values = [with_values(layout, d.analysis, (c.quantity,)).values[c.quantity]
+                  for d in sweeps]
+        for sense in (1,) * (c.lower is not None) + (-1,) * (c.upper is not None):
+            worst = None           # (value, sweep, state)
+            for d, v in zip(sweeps, values, strict=True):
+                if np.isfinite(v).any():
+                    k = int(np.nanargmin(v) if sense > 0 else np.nanargmax(v))
+                    if worst is None or sense * v[k] < sense * worst[0]:
+                        worst = (float(v[k]), d, k)
+            if worst is None:
+                continue
+            value, d, k = worst
+            grid_extreme = float(np.nanmin(grid_v) if sense > 0 else np.nanmax(grid_v))
+            out.append(DenseResult(f"constraints.{i}", c.quantity, c.lower, c.upper,
+                                   grid_extreme, value, d.labels[k], d.strokes[k], d.racks[k],
+                                   d.rolls[k], _within(grid_extreme, c), _within(value, c)))
     return out
 
 
@@ -233,14 +245,6 @@ def refined_grid(problem: Problem, misses: list[DenseResult]) -> Grid:
     return grid.regrid(merged(strokes), merged(racks), merged(rolls) if rolls else None)
 
 
-def analysed_with_packaging(layout: Layout, grid: Grid) -> Analysis:
-    """Every characteristic and every packaging quantity of ``layout`` on ``grid``."""
-    pack = packaging(layout)
-    a = analyze(layout, grid)
-    return with_values(layout, a, pack.quantities if pack is not None else ())
-
-
-
 @lru_cache(maxsize=32)
 def shapes_function(mechanism: Mechanism, pack: Packaging) -> tuple[tuple[str, ...], ca.Function]:
     """(names, (p, q, rack) → each member's and envelope's three entries of
@@ -263,7 +267,7 @@ class Scene:
     shapes: dict[str, tuple[np.ndarray, np.ndarray, float]]
     worst: PairClearance
     rim_width: float | None
-    kinds: dict[str, str] = field(default_factory=dict)   # rim, tube, plane, box or segment
+    kinds: dict[str, str] = field(default_factory=dict)   # :meth:`Packaging.kind` of each
 
 
 def worst_scene(layout: Layout, analysis: Analysis) -> Scene | None:
@@ -280,8 +284,7 @@ def worst_scene(layout: Layout, analysis: Analysis) -> Scene | None:
     shapes = {n: (rows[7 * i:7 * i + 3], rows[7 * i + 3:7 * i + 6], float(rows[7 * i + 6]))
               for i, n in enumerate(names)}
     rim = pack.envelopes.rim
-    kinds = {n: "segment" for n in names} | {s.name: s.kind for s in pack.envelopes.chassis}
-    kinds |= {"rim": "rim"} if rim is not None else {}
+    kinds = {n: pack.kind(n) for n in names}
     return Scene(float(analysis.values["wheel_stroke"][k]), float(analysis.rack[k]), shapes, worst,
                  None if rim is None else rim.width, kinds)
 
@@ -317,14 +320,6 @@ def packaging_over(layout: Layout, grid: Grid, rolls: np.ndarray | None = None) 
                          worst_scene(layout, a))
 
 
-def _circle(centre: np.ndarray, axis: np.ndarray, radius: float) -> np.ndarray:
-    e1 = np.cross(axis, [0.0, 0.0, 1.0])
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(axis, e1)
-    t = np.linspace(0, 2 * np.pi, 73)
-    return centre[:, None] + radius * (np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t)))
-
-
 def outlines(scene: Scene) -> list[tuple[str, np.ndarray]]:
     """(name, 3 × k polyline) of every bounded member and envelope of ``scene``, for drawing:
     a capsule's axis, the rim barrel's two edges, a box's twelve edges (a plane is unbounded:
@@ -333,7 +328,8 @@ def outlines(scene: Scene) -> list[tuple[str, np.ndarray]]:
     for name, (a, b, r) in scene.shapes.items():
         kind = scene.kinds.get(name, "segment")
         if kind == "rim":
-            out += [(name, _circle(a + side * scene.rim_width * b, b, r)) for side in (-0.5, 0.5)]
+            out += [(name, (a + side * scene.rim_width * b)[:, None] + r * unit_circle(b))
+                    for side in (-0.5, 0.5)]
         elif kind == "box":
             corners = np.array([[a[0] if i & 1 else b[0], a[1] if i & 2 else b[1],
                                  a[2] if i & 4 else b[2]] for i in range(8)]).T

@@ -16,7 +16,7 @@ import numpy as np
 from ..characteristics.catalogue import COMPLIANCE_NAMES
 from ..characteristics.corner import wheel_angles
 from ..model.bushings import Compliance
-from ..model.compliance import check_compliance, member_names, wheel_compliance
+from ..model.compliance import check_compliance, wheel_compliance
 from ..model.kinematics import side
 from ..model.layout import Layout
 from ..model.mechanisms import Mechanism
@@ -24,6 +24,7 @@ from ..model.statics import Carriers
 from ..problem.grid import Grid
 from ..problem.load_cases import LoadCase
 from .analyze import Analysis, analyze
+from .forward import folded_states_function
 from .functions import on_numpy
 from .loads import carriers
 
@@ -102,7 +103,7 @@ def elastic_function(mechanism: Mechanism, carried: Carriers, compliance: Compli
     p, q, rack = mechanism.symbols()
     force, centre, moment = (ca.SX.sym(n, 3) for n in ("force", "centre_force", "moment"))
     st = mechanism.state(p, q, rack)
-    c = wheel_compliance(mechanism, carried, compliance, p, q, rack)
+    c = ca.reshape(compliance_function(mechanism, carried, compliance)(p, q, rack)[1], 6, 6)
     r, w = st.contact_point, st.wheel_centre
     load = ca.vertcat(force + centre, moment + ca.cross(w - r, centre))
     theta = (c @ load)[3:]
@@ -113,11 +114,16 @@ def elastic_function(mechanism: Mechanism, carried: Carriers, compliance: Compli
 
 
 def checked_carriers(layout: Layout) -> Carriers:
-    """The layout's load path carriers, its compliance checked against them (ValueError
-    naming the field)."""
-    carried = carriers(layout)
-    mech = layout.mechanism
-    check_compliance(mech, carried, layout.compliance, member_names(mech, carried))
+    """The layout's load path carriers, its compliance checked against them (a ValueError
+    naming the field, ``compliance.bushings.PICKUP: ...``)."""
+    try:
+        carried = carriers(layout)
+    except ValueError as exc:
+        raise ValueError(f"compliance: {exc}") from None
+    try:
+        check_compliance(layout.mechanism, carried, layout.compliance)
+    except ValueError as exc:
+        raise ValueError(f"compliance.{exc}") from None
     return carried
 
 
@@ -131,6 +137,18 @@ class ComplianceOver:
     analysis: Analysis
     values: dict[str, np.ndarray]
     cases: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
+
+
+def compliance_values(layout: Layout, mechanism: Mechanism, params: np.ndarray, q: np.ndarray,
+                      racks: np.ndarray, names: tuple[str, ...],
+                      carried: Carriers | None = None) -> dict[str, np.ndarray]:
+    """Each compliance quantity of ``names`` at the states ``q`` (``mechanism``'s states × n)
+    of ``layout`` with parameter vector ``params`` (``carried``: its carriers, when known)."""
+    if not names or q.shape[1] == 0:
+        return {n: np.zeros(q.shape[1]) for n in names}
+    f = compliance_function(mechanism, carried or carriers(layout), layout.compliance)
+    rows = np.asarray(f.map(q.shape[1])(params, q, np.asarray(racks, float)[None, :])[0])
+    return {n: rows[COMPLIANCE_NAMES.index(n)] for n in names}
 
 
 def compliance_over(layout: Layout, grid: Grid, cases: tuple[LoadCase, ...] = ()) -> ComplianceOver:
@@ -149,9 +167,7 @@ def compliance_at(layout: Layout, a: Analysis, carried: Carriers,
     out = ComplianceOver(layout, a, {k: np.zeros(0) for k in COMPLIANCE_NAMES})
     if n == 0:
         return out
-    f = compliance_function(mech, carried, layout.compliance).map(n)
-    rows = np.asarray(f(params, a.q, a.rack[None, :])[0])
-    out.values = {k: rows[i] for i, k in enumerate(COMPLIANCE_NAMES)}
+    out.values = compliance_values(layout, mech, params, a.q, a.rack, COMPLIANCE_NAMES, carried)
     g = elastic_function(mech, carried, layout.compliance).map(n)
     # The layout's alignment is the car's at its static load: a case named "static" is the
     # reference the elastic changes are measured from (without one, the unloaded wheel).
@@ -169,11 +185,6 @@ def folded_compliance_function(layout: Layout, n: int, jit: bool = True,
     """:func:`compliance_function`'s quantities in their fastest form, for many states of one
     layout: its numbers folded into the expressions, JIT-compiled where a C compiler is present,
     mapped over ``n`` states on ``threads`` threads: (q, x_rs) rows → the quantities."""
-    from .forward import jit_options
-
-    mech = layout.mechanism
-    f = compliance_function(mech, carriers(layout), layout.compliance)
-    q, rack = ca.SX.sym("q", mech.n_states), ca.SX.sym("rack")
-    rows = f(ca.DM(layout.params()), q, rack)[0]
-    base = ca.Function("compliance_folded", [q, rack], [rows], {"cse": True} | jit_options(jit))
-    return base.map(n, "thread", threads) if threads > 1 else base.map(n)
+    f = compliance_function(layout.mechanism, carriers(layout), layout.compliance)
+    return folded_states_function("compliance_folded", layout,
+                                  lambda p, q, rack: f(p, q, rack)[0], n, jit, threads)

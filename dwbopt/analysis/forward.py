@@ -23,6 +23,18 @@ def jit_options(jit: bool = True) -> dict:
     return {}
 
 
+def folded_states_function(name: str, layout: Layout, rows, n: int, jit: bool = True,
+                           threads: int = 2) -> ca.Function:
+    """``rows(p, q, x_rs)`` (a function of the layout's parameter vector and one state of its
+    mechanism) in its fastest form, for many states of one layout: the layout's numbers folded
+    into the expressions, JIT-compiled where a C compiler is present, mapped over ``n`` states
+    on ``threads`` threads: (q, x_rs) rows → the rows."""
+    q, rack = ca.SX.sym("q", layout.mechanism.n_states), ca.SX.sym("rack")
+    base = ca.Function(name, [q, rack], [rows(ca.DM(layout.params()), q, rack)],
+                       {"cse": True} | jit_options(jit))
+    return base.map(n, "thread", threads) if threads > 1 else base.map(n)
+
+
 def forward_function(layout: Layout, n: int, jit: bool = True, threads: int = 2) -> ca.Function:
     """The closed-form path for one layout: (θ_L, x_rs) rows → the moving points.
 

@@ -44,7 +44,7 @@ from ..problem.grid import Grid
 from ..problem.load_cases import LoadCase, Section
 from .analyze import Analysis, analyze_points
 from .axle import bar_twist_in_roll
-from .forward import jit_options
+from .forward import folded_states_function
 from .functions import on_numpy
 
 N, NMM = "N", "N·mm"
@@ -130,12 +130,10 @@ def folded_load_function(layout: Layout, case: LoadCase, n: int, jit: bool = Tru
     the layout's numbers and the case's forces folded into the expressions, JIT-compiled where a
     C compiler is present (:func:`~dwbopt.analysis.forward.jit_options`), mapped over ``n``
     states on ``threads`` threads: (q, x_rs) rows → the rows."""
-    mech = layout.mechanism
-    _, _, f = load_function(mech, carriers(layout))
-    q, rack = ca.SX.sym("q", mech.n_states), ca.SX.sym("rack")
-    rows = f(ca.DM(layout.params()), q, rack, *(ca.DM(v) for v in case.vectors()), 0.0)
-    base = ca.Function("loads_folded", [q, rack], [rows], {"cse": True} | jit_options(jit))
-    return base.map(n, "thread", threads) if threads > 1 else base.map(n)
+    _, _, f = load_function(layout.mechanism, carriers(layout))
+    forces = [ca.DM(v) for v in case.vectors()]
+    return folded_states_function("loads_folded", layout,
+                                  lambda p, q, rack: f(p, q, rack, *forces, 0.0), n, jit, threads)
 
 
 @dataclass

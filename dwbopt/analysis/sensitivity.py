@@ -31,6 +31,7 @@ from ..model.parameters import AXES, CORNER
 from ..problem.grid import Grid
 from ..problem.tolerances import STACKS
 from .analyze import analyze, require_assembled
+from .compliance import checked_carriers, compliance_function
 
 
 def _design_fields(layout: Layout | None = None):
@@ -59,8 +60,6 @@ def _design_entries(layout: Layout | None = None) -> list[int]:
 def compliance_sensitivity_function(mechanism: Mechanism, carried, compliance) -> ca.Function:
     """(p, q, x_rs) → (the compliance quantities, their total derivatives d/dp with the wheel
     stroke and rack held), in ``COMPLIANCE_NAMES`` order."""
-    from .compliance import compliance_function
-
     p, q, rack = mechanism.symbols()
     values = compliance_function(mechanism, carried, compliance)(p, q, rack)[0]
     return ca.Function("compliance_sensitivity", [p, q, rack],
@@ -162,8 +161,6 @@ def sensitivity(layout: Layout, grid: Grid | None = None,
     order = [names.index(n) for n in kinematic]
     extra = [n for n in names if n not in QUANTITY_NAMES]
     if extra:
-        from .compliance import checked_carriers
-
         g = compliance_sensitivity_function(layout.mechanism, checked_carriers(layout),
                                             layout.compliance)
         extra_rows = [COMPLIANCE_NAMES.index(n) for n in extra]

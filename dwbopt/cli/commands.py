@@ -82,11 +82,9 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     folder = _folder(out, layout.name)
     with OutputFolder(folder, "analyze", (path,) + ((cases_path,) if cases_path else ()),
                       force) as output:
-        try:
-            result = analyze_layout(layout, grid, None if rolls is None else np.array(rolls, float),
-                                    cases)
-        except ValueError as exc:       # a compliance block the corner's load path refuses
-            raise InputError(str(path), "corner", str(exc)) from None
+        # The layout's compliance block was checked against its load path when read.
+        result = analyze_layout(layout, grid, None if rolls is None else np.array(rolls, float),
+                                cases)
         with output.writing() as tmp:
             write_analysis(result, tmp, plots)
     print(f"{layout.name}: design position")

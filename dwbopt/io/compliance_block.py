@@ -62,11 +62,6 @@ def parse_compliance(doc: Document, kp: tuple, block: object) -> Compliance:
     return Compliance(tuple(bushings), tuple(members))
 
 
-def _clean(value: float) -> float | int:
-    v = round(float(value), 9)
-    return int(v) if v == int(v) else v
-
-
 def compliance_dict(c: Compliance) -> dict:
     """The plain data of a ``compliance:`` block that :func:`parse_compliance` reads back."""
     out: dict = {}
@@ -74,10 +69,10 @@ def compliance_dict(c: Compliance) -> dict:
         out["bushings"] = {}
         for name, b in c.bushings:
             if b.stiffness is not None:
-                out["bushings"][name] = {"stiffness": [[_clean(v) for v in r] for r in b.stiffness]}
+                out["bushings"][name] = {"stiffness": [[schema.tidy(v) for v in r] for r in b.stiffness]}
             else:
-                out["bushings"][name] = {"radial": _clean(b.radial), "axial": _clean(b.axial)} | (
-                    {"axis": [_clean(v) for v in b.axis]} if b.axis is not None else {})
+                out["bushings"][name] = {"radial": schema.tidy(b.radial), "axial": schema.tidy(b.axial)} | (
+                    {"axis": [schema.tidy(v) for v in b.axis]} if b.axis is not None else {})
     if c.members:
-        out["members"] = {n: _clean(r) for n, r in c.members}
+        out["members"] = {n: schema.tidy(r) for n, r in c.members}
     return out

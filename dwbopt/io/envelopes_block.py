@@ -134,31 +134,26 @@ def parse_envelopes(doc: Document, kp: tuple, block: object) -> Envelopes:
     return Envelopes(**values)
 
 
-def _clean(value: float) -> float | int:
-    v = round(float(value), 9)
-    return int(v) if v == int(v) else v
-
-
 def _vec(v: tuple) -> list:
-    return [_clean(x) for x in v]
+    return [schema.tidy(x) for x in v]
 
 
 def envelopes_dict(env: Envelopes) -> dict:
     """The plain data of an ``envelopes:`` block that :func:`parse_envelopes` reads back."""
     out: dict = {}
     if env.members:
-        out["members"] = {k: _clean(v) for k, v in env.members}
+        out["members"] = {k: schema.tidy(v) for k, v in env.members}
     if env.rim is not None:
-        out["rim"] = {"inner_diameter": _clean(env.rim.inner_diameter),
-                      "width": _clean(env.rim.width), "offset": _clean(env.rim.offset)}
+        out["rim"] = {"inner_diameter": schema.tidy(env.rim.inner_diameter),
+                      "width": schema.tidy(env.rim.width), "offset": schema.tidy(env.rim.offset)}
     if env.caliper is not None:
         out["caliper"] = {"a": _vec(env.caliper.a), "b": _vec(env.caliper.b),
-                          "diameter": _clean(env.caliper.diameter)}
+                          "diameter": schema.tidy(env.caliper.diameter)}
     chassis = []
     for s in env.chassis:
         if isinstance(s, Tube):
             chassis.append({"name": s.name, "tube": [_vec(s.a), _vec(s.b)],
-                            "diameter": _clean(s.diameter)})
+                            "diameter": schema.tidy(s.diameter)})
         elif isinstance(s, Plane):
             chassis.append({"name": s.name, "plane": {"point": _vec(s.point),
                                                       "normal": _vec(s.normal)}})
@@ -169,7 +164,7 @@ def envelopes_dict(env: Envelopes) -> dict:
     if env.driveshaft is not None:
         ds = env.driveshaft
         out["driveshaft"] = {"inner": _vec(ds.inner), "inner_axis": _vec(ds.inner_axis),
-                             "diameter": _clean(ds.diameter)}
+                             "diameter": schema.tidy(ds.diameter)}
     if env.ignore:
         out["ignore"] = sorted(sorted(p) for p in env.ignore)
     return out

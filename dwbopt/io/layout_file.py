@@ -144,26 +144,11 @@ def parse_corner(doc: Document, keypath: tuple, corner: object, name: str) -> La
             from ..model.clearance import packaging
             packaging(layout)
         if compliance is not None:
-            _check_compliance(layout)
+            from ..analysis.compliance import checked_carriers
+            checked_carriers(layout)
         return layout
     except ValueError as exc:   # the layout's own rules, said at the field they name
         raise _placed(doc, keypath, exc) from None
-
-
-def _check_compliance(layout: Layout) -> None:
-    """The compliance block's pickups and members against the corner's load path."""
-    from ..analysis.loads import carriers
-    from ..model.compliance import check_compliance, member_names
-
-    try:
-        carried = carriers(layout)
-    except ValueError as exc:
-        raise ValueError(f"compliance: {exc}") from None
-    mech = layout.mechanism
-    try:
-        check_compliance(mech, carried, layout.compliance, member_names(mech, carried))
-    except ValueError as exc:
-        raise ValueError(f"compliance.{exc}") from None
 
 
 def _placed(doc: Document, keypath: tuple, exc: ValueError) -> Exception:
@@ -313,12 +298,6 @@ def inside(value: float, lower: float, upper: float, decimals: int) -> float:
     return round(v, decimals)
 
 
-def _clean(value: float) -> float | int:
-    """Round off binary noise so files stay readable, keeping 1e-9 mm."""
-    v = round(float(value), 9)
-    return int(v) if v == int(v) and abs(v) < 1e12 else v
-
-
 def corner_dict(layout: Layout) -> dict:
     """One corner as the plain data of a ``corner:`` block, in the form it was given; a
     solution's free coordinates at :data:`SOLUTION_DECIMALS`, rounded into their box."""
@@ -329,24 +308,24 @@ def corner_dict(layout: Layout) -> dict:
         corner["type"] = layout.corner_type
     if layout.side != "left":
         corner["side"] = layout.side
-    corner["hardpoints"] = {n: [_clean(v) for v in layout.hardpoints[n]] for n in names}
+    corner["hardpoints"] = {n: [schema.tidy(v) for v in layout.hardpoints[n]] for n in names}
     for key, (lo, hi) in layout.packaging.items():
         point, _, axis = key.partition(".")
         if point in corner["hardpoints"] and axis in ("x", "y", "z"):
             i = "xyz".index(axis)
-            corner["hardpoints"][point][i] = _clean(
+            corner["hardpoints"][point][i] = schema.tidy(
                 inside(float(layout.hardpoints[point][i]), lo, hi, SOLUTION_DECIMALS))
     if layout.wheel_centre_given:
-        corner["wheel_centre"] = [_clean(v) for v in layout.wheel_centre]
+        corner["wheel_centre"] = [schema.tidy(v) for v in layout.wheel_centre]
     else:
-        corner["spindle_length"] = _clean(layout.spindle_length)
-    corner["static_toe"] = _clean(layout.static_toe)
-    corner["static_camber"] = _clean(layout.static_camber)
-    corner["tire_radius"] = _clean(layout.tire_radius)
+        corner["spindle_length"] = schema.tidy(layout.spindle_length)
+    corner["static_toe"] = schema.tidy(layout.static_toe)
+    corner["static_camber"] = schema.tidy(layout.static_camber)
+    corner["tire_radius"] = schema.tidy(layout.tire_radius)
     if layout.tire_diameter is not None:
-        corner["tire_diameter"] = _clean(layout.tire_diameter)
+        corner["tire_diameter"] = schema.tidy(layout.tire_diameter)
     if layout.rack_axis != (1.0, 0.0, 0.0):
-        corner["rack_axis"] = [_clean(v) for v in layout.rack_axis]
+        corner["rack_axis"] = [schema.tidy(v) for v in layout.rack_axis]
     act = layout.actuation
     block: dict = {}
     if act.type != "direct":
@@ -356,12 +335,12 @@ def corner_dict(layout: Layout) -> dict:
     elif act.damper_on != "lower_arm":
         block["damper_on"] = act.damper_on
     if act.spring_rate is not None:
-        block["spring_rate"] = _clean(act.spring_rate)
+        block["spring_rate"] = schema.tidy(act.spring_rate)
     if block:
         corner["actuation"] = block
     if layout.has("anti_roll_bar"):
         corner["anti_roll_bar"] = {"droplink_on": act.droplink_on} | (
-            {"rate": _clean(act.bar_rate)} if act.bar_rate is not None else {})
+            {"rate": schema.tidy(act.bar_rate)} if act.bar_rate is not None else {})
     if layout.envelopes is not None:
         corner["envelopes"] = envelopes_dict(layout.envelopes)
     if layout.compliance is not None:
@@ -383,7 +362,7 @@ def layout_dict(layout: Layout) -> dict:
         out["corners"] = {"left": left, "right": right}
     vehicle = layout.vehicle
     if vehicle != Vehicle():
-        block = {k: _clean(getattr(vehicle, k)) for k, _, _ in VEHICLE_KEYS + REPORT_KEYS
+        block = {k: schema.tidy(getattr(vehicle, k)) for k, _, _ in VEHICLE_KEYS + REPORT_KEYS
                  if getattr(vehicle, k) is not None}
         block.update({k: getattr(vehicle, k) for k in ("brakes", "axle")
                       if getattr(vehicle, k) != getattr(Vehicle(), k)})
@@ -391,7 +370,7 @@ def layout_dict(layout: Layout) -> dict:
     if not layout.conventions.is_default:
         out["conventions"] = {k: getattr(layout.conventions, k) for k in CONVENTION_CHOICES}
     if layout.packaging:
-        out["packaging"] = {k: [_clean(lo), _clean(hi)] for k, (lo, hi) in layout.packaging.items()}
+        out["packaging"] = {k: [schema.tidy(lo), schema.tidy(hi)] for k, (lo, hi) in layout.packaging.items()}
     return out
 
 

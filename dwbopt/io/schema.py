@@ -105,3 +105,10 @@ def text(doc: Document, keypath: tuple, value: Any) -> str:
     if not isinstance(value, str) or not value.strip():
         raise doc.error(keypath, f"expected a non-empty text, got {describe(value)}")
     return value
+
+
+def tidy(value: float) -> float | int:
+    """A number as a file writes it: binary noise rounded off (1e-9 kept), whole numbers as
+    integers."""
+    v = round(float(value), 9)
+    return int(v) if v == int(v) and abs(v) < 1e12 else v

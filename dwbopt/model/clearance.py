@@ -32,11 +32,12 @@ envelopes' ``ignore`` names.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import casadi as ca
 import numpy as np
 
+from .actuation import Actuation
 from .distances import segment_box, segment_in_barrel, segment_plane, segment_segment
 from .envelopes import (
     CALIPER,
@@ -87,24 +88,16 @@ def _point_to_segment(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(x - a - t * d))
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True)
 class Packaging:
-    """A corner's members, envelopes and pairs (from its layout, :func:`packaging`)."""
+    """A corner's members, envelopes and pairs (from its layout, :func:`packaging`); a
+    hashable value, so that functions built from it are cached by it."""
 
     envelopes: Envelopes
     carriers: Carriers
     members: tuple[Member, ...]
     pairs: tuple[tuple[str, str], ...]
     joints: tuple[tuple[str, str], ...]      # (member, end point) with a misalignment
-    has_damper: bool
-
-    def __hash__(self) -> int:
-        return hash((self.envelopes, self.carriers, self.members, self.pairs, self.joints))
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, Packaging) and hash(self) == hash(other) and (
-            (self.envelopes, self.members, self.pairs) == (other.envelopes, other.members,
-                                                            other.pairs))
 
     @cached_property
     def quantities(self) -> tuple[str, ...]:
@@ -174,7 +167,7 @@ class Packaging:
     def pair_clearance(self, shapes: dict, a: str, b: str) -> tuple[Expr, Expr, Expr]:
         """(clearance of pair a–b, the nearest point on a, the nearest point on b)."""
         a0, a1, ra = shapes[a]
-        kind = self._kind(b)
+        kind = self.kind(b)
         if kind == "rim":
             centre, axis, radius = shapes[b]
             value, at = segment_in_barrel(a0, a1, centre, axis, radius, self.envelopes.rim.width)
@@ -195,7 +188,9 @@ class Packaging:
         value, pa, pb = segment_segment(a0, a1, b0, b1)
         return value - ra - rb, pa, pb
 
-    def _kind(self, name: str) -> str:
+    def kind(self, name: str) -> str:
+        """What a member or envelope is: ``rim``, a keep-out's kind (``tube``, ``plane``,
+        ``box``), or ``segment`` (a member, the caliper, the driveshaft)."""
         if name == RIM:
             return "rim"
         shape = next((s for s in self.envelopes.chassis if s.name == name), None)
@@ -272,41 +267,49 @@ def packaging(layout: Layout) -> Packaging | None:
     env = layout.envelopes
     if env is None:
         return None
-    mech = layout.mechanism
     carriers = _geometry_carriers(layout)
+    members, joints = _structure(layout.mechanism, carriers, layout.actuation,
+                                 layout.has("damper"), layout.corner_type, env,
+                                 frozenset(layout.hardpoints))
+    return Packaging(env, carriers, members, _pairs(layout, members, env), joints)
+
+
+@lru_cache(maxsize=32)
+def _structure(mech: Mechanism, carriers: Carriers, act: Actuation, has_damper: bool,
+               corner_type: str, env: Envelopes, hardpoints: frozenset[str]
+               ) -> tuple[tuple[Member, ...], tuple[tuple[str, str], ...]]:
+    """(the members, the joints with a misalignment) of a corner: what the mechanism's load
+    path says, built once per kind of corner (the pairs follow from its numbers)."""
     state = mech.state(*mech.symbols())
     bodies = {pt.name: pt.body for pt in mech.points}
-    act = layout.actuation
     members: list[Member] = []
     for c in mech.load_path(state, carriers):
         if not isinstance(c, Link):
             continue
         name = c.name
         if name == "spring" and not carriers.separate_spring:
-            if not layout.has("damper"):
+            if not has_damper:
                 continue            # a stand-in: the layout has no damper
-            name = "strut" if layout.corner_type == "macpherson" else "damper"
+            name = "strut" if corner_type == "macpherson" else "damper"
         ends = c.ends
         arm = bodies.get(c.joint, "") if c.joint else ""
         members.append(Member(name, ends, tuple(_body(bodies.get(e, "body"), e, act)
                                                 for e in ends), env.diameter(name), arm))
     if carriers.separate_spring:
         ends = (state.damper_arm_name, state.damper_body_name)
-        name = "strut" if layout.corner_type == "macpherson" else "damper"
+        name = "strut" if corner_type == "macpherson" else "damper"
         members.append(Member(name, ends, tuple(_body(bodies.get(e, "body"), e, act)
-                                                    for e in ends), env.diameter(name)))
-    known = {m.name for m in members} | set(env.shapes)
-    for key, diameter in env.members:
-        if key not in {m.name for m in members}:
+                                                for e in ends), env.diameter(name)))
+    names = [m.name for m in members]
+    for key, _ in env.members:
+        if key not in names:
             raise ValueError(f"envelopes.members.{key}: this corner has no such member (its "
-                             f"members: {', '.join(m.name for m in members)})")
-        del diameter
+                             f"members: {', '.join(names)})")
     for pair in env.ignore:
         for name in pair:
-            if name not in known:
+            if name not in set(names) | set(env.shapes):
                 raise ValueError(f"envelopes.ignore: '{name}' is no member or envelope of this "
                                  "corner")
-    pairs = _pairs(layout, members, env)
     turning = {body for body in ("body", "rack", "upright", "lower_arm", "upper_arm", "rocker",
                                  "bar") if state.body_rotation(body) is not None}
     # A wishbone leg's ends are the arm's (its ball joint and a bushed pivot), not rod ends.
@@ -316,9 +319,9 @@ def packaging(layout: Layout) -> Packaging | None:
                    and not (m.name == "strut" and e == state.damper_arm_name))
     # Each arm's ball joint, its housing in the arm and its stud in the upright.
     joints += tuple((pt.body, pt.name) for pt in mech.points if pt.name.endswith("_ball_joint")
-                    and pt.body.endswith("_arm") and pt.name in layout.hardpoints
+                    and pt.body.endswith("_arm") and pt.name in hardpoints
                     and state.body_rotation(pt.body) is not None)
-    return Packaging(env, carriers, tuple(members), pairs, joints, layout.has("damper"))
+    return tuple(members), joints
 
 
 def _body(declared: str, end: str, act) -> str:

@@ -27,7 +27,8 @@ from __future__ import annotations
 import casadi as ca
 
 from .bushings import Bushing, Compliance
-from .kinematics import hardpoint
+from .geometry import unit
+from .kinematics import arm_axis
 from .mechanisms import Mechanism
 from .parameters import CORNER, RATES, rate_name
 from .statics import Carriers, Link, SplitEqually, solve
@@ -43,8 +44,7 @@ def _arm_axis(mechanism: Mechanism, p: Expr, pickup: str) -> Expr | None:
     arms = {pt.body for pt in mechanism.points}
     for arm in ("lower", "upper"):
         if f"{arm}_arm" in arms and pickup in (f"{arm}_front_pivot", f"{arm}_rear_pivot"):
-            d = hardpoint(p, f"{arm}_rear_pivot") - hardpoint(p, f"{arm}_front_pivot")
-            return d / ca.norm_2(d)
+            return unit(arm_axis(p, arm))
     return None
 
 
@@ -76,10 +76,11 @@ def pickup_names(mechanism: Mechanism, carriers: Carriers) -> tuple[str, ...]:
     return tuple(n for n in statics.pickups if n not in NOT_BUSHED)
 
 
-def check_compliance(mechanism: Mechanism, carriers: Carriers, compliance: Compliance,
-                     members: tuple[str, ...]) -> None:
-    """Each bushing at a pickup of the load path, each member rate on one of its members."""
+def check_compliance(mechanism: Mechanism, carriers: Carriers, compliance: Compliance) -> None:
+    """Each bushing at a pickup of the load path, each member rate on one of its two-force
+    members (a given one, the drop link, has no rate: its force is the bar's)."""
     pickups = pickup_names(mechanism, carriers)
+    members = member_names(mechanism, carriers)
     p = mechanism.symbols()[0]
     for name, bushing in compliance.bushings:
         if name not in pickups:

@@ -13,3 +13,17 @@ def rotated(point: np.ndarray, axis_a: np.ndarray, axis_b: np.ndarray, angle: fl
     v = point - axis_a
     return (axis_a + v * math.cos(angle) + np.cross(k, v) * math.sin(angle)
             + k * float(k @ v) * (1 - math.cos(angle)))
+
+
+#: Points of a drawn circle (the first and the last coincide).
+CIRCLE_POINTS = 73
+
+
+def unit_circle(axis: np.ndarray) -> np.ndarray:
+    """3 × :data:`CIRCLE_POINTS` points of the unit circle about the unit ``axis`` (not
+    vertical), starting horizontal: for drawing a wheel or a rim round its spindle."""
+    e1 = np.cross(axis, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis, e1)
+    t = np.linspace(0, 2 * np.pi, CIRCLE_POINTS)
+    return np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t))

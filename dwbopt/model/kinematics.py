@@ -39,6 +39,11 @@ def hardpoint(p: Expr, name: str) -> Expr:
     return CORNER.get(p, name)
 
 
+def arm_axis(p: Expr, arm: str) -> Expr:
+    """An arm's (``lower`` or ``upper``) pivot axis, front pivot to rear pivot."""
+    return hardpoint(p, f"{arm}_rear_pivot") - hardpoint(p, f"{arm}_front_pivot")
+
+
 def spindle_length(p: Expr) -> Expr:
     """SW = |W − W'|."""
     return CORNER.get(p, "spindle_length")

@@ -194,3 +194,9 @@ CORNER = ParameterSpec([(name, 3, symbol, "mm", "point") for name, symbol, _ in 
                        + [(*setting, "setting") for setting in SETTINGS]
                        + [(rate_name(pickup, rate), 1, "", "N/mm", "rate")
                           for pickup in BUSHED_PICKUPS for rate in RATES])
+
+
+def is_rate(name: object) -> bool:
+    """Whether ``name`` is a bushing's rate in :data:`CORNER`, ``bushings.PICKUP.radial`` or
+    ``.axial``."""
+    return isinstance(name, str) and name in CORNER and CORNER.field(name).kind == "rate"

@@ -6,10 +6,8 @@ derivatives are exact in both constructions and for every mechanism."""
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..analysis.analyze import Analysis
-from ..analysis.compliance import compliance_function
+from ..analysis.compliance import compliance_function, compliance_values
 from ..analysis.loads import carriers
 from ..characteristics.catalogue import COMPLIANCE_NAMES
 from ..model.layout import Layout
@@ -33,28 +31,12 @@ def compliance_exprs(problem: Problem, mechanism: Mechanism, p, q, rack, names) 
     return {n: values[COMPLIANCE_NAMES.index(n)] for n in names}
 
 
-def compliance_values(layout: Layout, mechanism: Mechanism, params: np.ndarray, q: np.ndarray,
-                      racks: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
-    """Each of ``names`` at the states ``q`` (``mechanism``'s states × n) of ``layout``."""
-    if not names or q.shape[1] == 0:
-        return {n: np.zeros(q.shape[1]) for n in names}
-    f = compliance_function(mechanism, carriers(layout), layout.compliance).map(q.shape[1])
-    rows = np.asarray(f(params, q, np.asarray(racks, float)[None, :])[0])
-    return {n: rows[COMPLIANCE_NAMES.index(n)] for n in names}
-
-
 def with_compliance_values(problem: Problem, layout: Layout, analysis: Analysis) -> Analysis:
     """``analysis`` on the problem's grid with its compliance quantities (NaN where a state
     does not assemble)."""
     names = compliance_names(problem)
     if not names:
         return analysis
-    n = len(analysis.assembled) if analysis.assembled is not None else analysis.n
-    ok = analysis.assembled if analysis.assembled is not None else np.ones(n, dtype=bool)
-    values = compliance_values(layout, layout.mechanism, layout.params(), analysis.q,
-                               analysis.rack, names)
-    for name, v in values.items():
-        full = np.full(n, np.nan)
-        full[ok] = v
-        analysis.values[name] = full
+    analysis.put(compliance_values(layout, layout.mechanism, layout.params(), analysis.q,
+                                   analysis.rack, names))
     return analysis

@@ -149,10 +149,6 @@ def with_load_values(problem: Problem, layout: Layout, analysis: Analysis) -> An
         # corner does not assemble: no load there either).
         _, twist = bar_twist_in_roll(layout, grid.rolls)
         torques[grid.block_size:] = layout.actuation.bar_rate * twist
-    values = load_values(problem, layout.mechanism, layout.params(), analysis.q[:, :int(ok.sum())],
-                         grid.point_racks[ok], torques[ok])
-    for name, v in values.items():
-        full = np.full(n, np.nan)
-        full[ok] = v
-        analysis.values[name] = full
+    analysis.put(load_values(problem, layout.mechanism, layout.params(),
+                             analysis.q[:, :int(ok.sum())], grid.point_racks[ok], torques[ok]), ok)
     return analysis

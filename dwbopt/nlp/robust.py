@@ -123,8 +123,9 @@ def row_values(problem: Problem, mechanism: Mechanism, params: np.ndarray, q: np
         idx = c.selection.indices(grid)
         stack = (stack_values(problem, mechanism, params, q[:, idx], grid.point_racks[idx], c.quantity)
                  if problem.tolerances is not None else np.zeros(len(idx)))
+        rows_of = sides(problem, c)      # the same at every point
         for k, j in enumerate(idx):
-            for side in sides(problem, c):
+            for side in rows_of:
                 out.append(RowValue(i, side, int(j), float(values[side.quantity][j]),
                                     float(stack[k]) if side.sign else 0.0))
     return out

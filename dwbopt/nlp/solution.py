@@ -20,11 +20,12 @@ from .. import interrupts
 from ..analysis.analyze import Analysis
 from ..analysis.axle import analyze_with_axle
 from ..analysis.clearance import packaging_names, packaging_values
+from ..analysis.compliance import compliance_values
 from ..characteristics.catalogue import AXLE_QUANTITY_NAMES, quantity_info
 from ..model.clearance import packaging
 from ..model.layout import Layout
 from ..problem.problem import Problem
-from .compliance import compliance_names, compliance_values
+from .compliance import compliance_names
 from .derived import with_problem_quantities
 from .elastic import INFEASIBLE, ElasticResult, solve_elastic
 from .ipopt import DEFAULT_OPTIONS, STATUS_TEXT, SUCCESS, make_solver
@@ -163,24 +164,22 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     out = np.asarray(tr.values(x))
     axle = problem.axle_points
     reanalysis = with_problem_quantities(problem, layout,
-                                  analyze_with_axle(layout, problem.grid, bool(axle.size)))
+                                         analyze_with_axle(layout, problem.grid, bool(axle.size)))
     row = PointRows.of(tr.mechanism)
     nlp_values = {name: out[row[name]] for name in reanalysis.quantities}
-    if load_names(problem):     # the loads on the NLP's own states
-        nlp_q = tr.split(x)[1][:, :problem.grid.size]
+    # The problem's loads, compliance and packaging on the NLP's own states.
+    nlp_q, racks = tr.split(x)[1][:, :problem.grid.size], problem.grid.point_racks
+    if load_names(problem):
         torques = nlp_torques(problem, tr.mechanism, params, nlp_q, tr.mirror_states(x))
-        nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, problem.grid.point_racks,
-                                  torques)
+        nlp_values |= load_values(problem, tr.mechanism, params, nlp_q, racks, torques)
     compliant = compliance_names(problem)
-    if compliant:               # the compliance on the NLP's own states
-        nlp_values |= compliance_values(problem.start, tr.mechanism, params,
-                                        tr.split(x)[1][:, :problem.grid.size],
-                                        problem.grid.point_racks, compliant)
+    if compliant:
+        nlp_values |= compliance_values(problem.start, tr.mechanism, params, nlp_q, racks,
+                                        compliant)
     packed = packaging_names(problem)
-    if packed:                  # the packaging on the NLP's own states
-        nlp_values |= packaging_values(packaging(problem.start), tr.mechanism, params,
-                                       tr.split(x)[1][:, :problem.grid.size],
-                                       problem.grid.point_racks, packed)
+    if packed:
+        nlp_values |= packaging_values(packaging(problem.start), tr.mechanism, params, nlp_q,
+                                       racks, packed)
     if axle.size:
         axle_out = np.asarray(tr.axle_values(x))
         for i, name in enumerate(AXLE_QUANTITY_NAMES):

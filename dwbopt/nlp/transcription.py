@@ -380,8 +380,9 @@ def row_layout(problem: Problem) -> RowLayout:
     lbg, ubg = [0.0] * len(rows), [0.0] * len(rows)
     for i, c in enumerate(problem.constraints):
         start = len(rows)
+        rows_of = sides(problem, c)      # the same at every point
         for j in c.selection.indices(grid):
-            for side in sides(problem, c):
+            for side in rows_of:
                 constrained.append((len(rows), int(j), side.key))
                 what = side.quantity + {1: " + tolerance stack", -1: " − tolerance stack"}.get(side.sign, "")
                 rows.append(ConstraintRow("characteristic", f"{what} at {grid.label(int(j))}"))

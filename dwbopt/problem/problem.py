@@ -30,7 +30,7 @@ from ..errors import LinkageError, ProblemError, did_you_mean
 from ..model.checks import check_linkage
 from ..model.envelopes import is_packaging_name
 from ..model.layout import Layout
-from ..model.parameters import AXES, BUSHED_PICKUPS, CORNER, POINT_NAMES
+from ..model.parameters import AXES, BUSHED_PICKUPS, CORNER, POINT_NAMES, is_rate
 from ..model.points import allowed_points
 from .grid import Grid, SelectionError
 from .load_cases import LoadSet
@@ -79,11 +79,6 @@ def solver_option_error(key: str, value: object) -> str | None:
         left = "[" if closed else "("
         return f"{value:g} is outside IPOPT's range {left}{lo:g}, {hi:g}]"
     return None
-
-
-def is_rate(name: object) -> bool:
-    """Whether ``name`` is a bushing's rate, ``bushings.PICKUP.radial`` or ``.axial``."""
-    return isinstance(name, str) and name in CORNER and CORNER.field(name).kind == "rate"
 
 
 def coordinate_error(name: str) -> str | None:
@@ -392,8 +387,7 @@ class Problem:
                 raise ProblemError(kp, f"min {f.lower:g} is greater than max {f.upper:g}")
             value0 = self.start.coordinate(f.name)
             if not f.lower - BOUND_SLACK <= value0 <= f.upper + BOUND_SLACK:
-                unit = "N/mm" if is_rate(f.name) else "mm"
-                raise ProblemError(kp, f"the start value {value0:g} {unit} lies outside the bounds "
+                raise ProblemError(kp, f"the start value {value0:g} {f.unit} lies outside the bounds "
                                    f"[{f.lower:g}, {f.upper:g}]")
 
     def _indices(self, keypath: tuple, selection: Selection) -> np.ndarray:
@@ -443,10 +437,11 @@ class Problem:
             raise ProblemError(where, f"{name} is a packaging quantity: the start layout needs "
                                "an 'envelopes:' block (its corner's members, rim, chassis ...)")
         try:
-            known = packaging(self.start).quantities
+            pack = packaging(self.start)
         except ValueError as exc:
             raise ProblemError(("start", "envelopes"), str(exc)) from None
-        if packaging(self.start).canonical(name) not in known:
+        known = pack.quantities
+        if pack.canonical(name) not in known:
             raise ProblemError(where, f"'{name}' is not a packaging quantity of this corner"
                                f"{did_you_mean(name, known)}")
         if self.tolerances is not None:

@@ -16,7 +16,7 @@ from types import MappingProxyType
 import numpy as np
 
 from ..errors import ProblemError
-from ..model.parameters import AXES, CORNER, POINT_NAMES
+from ..model.parameters import AXES, CORNER, POINT_NAMES, is_rate
 
 DISTRIBUTIONS = ("uniform", "normal")
 #: How a robust constraint takes the tolerance stack: the linear worst case over the tolerance
@@ -34,7 +34,7 @@ class Tolerances:
     def __post_init__(self) -> None:
         expanded: dict[str, float] = {}
         for key, value in dict(self.values).items():
-            rate = key in CORNER and CORNER.field(key).kind == "rate"
+            rate = is_rate(key)
             names = [f"{key}.{a}" for a in AXES] if "." not in key else [key]
             point = key.split(".")[0]
             if not rate and (point not in POINT_NAMES

@@ -8,7 +8,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.clearance import DenseResult, PackagingOver, PairClearance, Scene, outlines
+from ..analysis.clearance import (
+    DENSITY,
+    DenseResult,
+    PackagingOver,
+    PairClearance,
+    Scene,
+    outlines,
+)
+from ..characteristics.catalogue import quantity_info
 from ..model.layout import Layout
 from . import render
 from .document import Column, Document, Figure, Paragraph, Section, Table
@@ -30,8 +38,6 @@ def pairs_table(minima: list[PairClearance], labels: list[str]) -> Table:
 
 def packaging_columns(quantities: tuple[str, ...]) -> list[tuple[str, str]]:
     """(CSV column, key) of ``packaging.csv``: the state, then each packaging quantity."""
-    from ..characteristics.catalogue import quantity_info
-
     return ([("wheel_stroke_mm", "wheel_stroke"), ("rack_stroke_mm", "rack_stroke"),
              ("roll_deg", "roll_deg")] + [(quantity_info(q).column, q) for q in quantities])
 
@@ -51,7 +57,7 @@ def over_section(over: PackagingOver, figures: bool = True) -> Section:
         for q in swings:
             v = over.values[q]
             k = int(np.nanargmax(v))
-            unit = "mm" if q == "driveshaft.plunge" else "deg"
+            unit = quantity_info(q).unit
             table.add(q, f"{np.nanmin(v):.3f} {unit}", f"{v[k]:.3f} {unit}", over.labels[k])
         section.blocks += [Paragraph("Rod ends' and joints' swing from design (seen from the body "
                                      "each is mounted on) and the driveshaft:"), table]
@@ -64,8 +70,6 @@ def between_section(doc: Document, dense: list[DenseResult], refined: list[str])
     """The solve report's check of each packaging limit between the grid points."""
     if not dense:
         return
-    from ..analysis.clearance import DENSITY
-
     section = doc.section("Packaging between grid points")
     section.blocks.append(Paragraph(
         f"Each packaging limit re-checked on a sweep {DENSITY} times as fine as the grid over the "
@@ -90,13 +94,13 @@ def between_section(doc: Document, dense: list[DenseResult], refined: list[str])
                                         "state to the grid and solve again, up to N times."))
 
 
-def _draw_envelopes(ax, view: str, scene: Scene, style: str) -> None:
+def _draw_envelopes(ax, view: str, scene: Scene) -> None:
     """The scene's members' capsules and envelopes in grey, the least pair in red."""
     radius = {name: r for name, (_, _, r) in scene.shapes.items()}
     for name, line in outlines(scene):
         seg = project(view, line)
         capsule = line.shape[1] == 2 and scene.kinds.get(name) != "box"
-        ax.plot(seg[0], seg[1], color=ENVELOPE_COLOUR, linestyle=style,
+        ax.plot(seg[0], seg[1], color=ENVELOPE_COLOUR,
                 linewidth=max(1.0, radius[name] / 4) if capsule else 0.8,
                 alpha=0.6 if capsule else 1.0, solid_capstyle="round")
     pa, pb = scene.worst.on_first, scene.worst.on_second
@@ -115,7 +119,7 @@ def clearance_figure(items: list[tuple[str, Layout, Scene]], path: Path) -> None
         for k, view in enumerate(("front", "top")):
             ax = fig.add_subplot(len(items), 2, 2 * row + k + 1)
             draw_view(ax, view, [p], construction=False)
-            _draw_envelopes(ax, view, scene, "-")
+            _draw_envelopes(ax, view, scene)
             w = scene.worst
             ax.set_title(f"{label}, {view}: {w.pair[0]} – {w.pair[1]} {w.clearance:.1f} mm at "
                          f"stroke {scene.stroke:.1f}, rack {scene.rack:.1f}", fontsize=8,

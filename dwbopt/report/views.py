@@ -22,6 +22,7 @@ import numpy as np
 
 from ..characteristics.catalogue import STATE_POINTS
 from ..errors import GeometryError
+from ..model.geometry_numeric import unit_circle
 from ..model.layout import Layout
 from ..problem.grid import Grid
 from . import render
@@ -141,11 +142,7 @@ def pose(layout: Layout, stroke: float = 0.0, rack: float = 0.0, label: str = ""
     points["contact_point"] = contact
     w, wp = points["wheel_centre"], points["spindle_point"]
     s = (w - wp) / np.linalg.norm(w - wp)
-    e1 = np.cross(s, [0.0, 0.0, 1.0])
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(s, e1)
-    t = np.linspace(0, 2 * np.pi, 73)
-    ring = np.outer(e1, np.cos(t)) + np.outer(e2, np.sin(t))
+    ring = unit_circle(s)
     diameter = layout.tire_diameter or 2 * layout.tire_radius
     half = 0.5 * TYRE_WIDTH * diameter * s[:, None]
     rim = 0.5 * RIM * diameter

@@ -116,14 +116,16 @@ def _asked(problem: Problem) -> tuple[tuple[str, ...], tuple[str, ...]]:
 
 
 def complete(solution: Solution, checked: Robustness | None = None,
-             figures: bool = True) -> SolveOutcome:
+             figures: bool = True, dense: list[DenseResult] | None = None) -> SolveOutcome:
     """``solution`` with what its report shows (see the module's text); the figures' sweeps
-    only with ``figures``."""
+    only with ``figures``; ``dense``: its check between the grid points, when already made."""
     problem = solution.problem
     start = with_problem_quantities(problem, problem.start, analyze_with_axle(
         problem.start, problem.grid, bool(problem.axle_points.size)))
     outcome = SolveOutcome(solution, start, None, checked)
-    if not solution.reanalysis.failures:
+    if dense is not None:
+        outcome.dense = dense
+    elif not solution.reanalysis.failures:
         outcome.dense = dense_check(problem, solution.layout, solution.reanalysis.values)
     if problem.start.envelopes is not None:
         for label, layout, analysis in (("start", problem.start, start),
@@ -166,40 +168,49 @@ def solve_problem(problem: Problem, compile: bool, construction: str = "structur
     ``expanded`` baseline) and :func:`complete`.  ``started`` is told the NLP's size before
     IPOPT starts, ``progress`` each iteration, ``robust_started`` when a robust problem's check
     begins."""
-    tr = (transcribe_expanded(problem) if construction == "expanded"
-          else transcribe(problem, compile=compile))
+    tr = _transcription(problem, construction, compile)
     if started is not None:
         started(f"{len(problem.free)} free coordinates, {problem.n_points} grid points, "
                 f"{tr.n_variables} variables, {tr.n_constraints} constraints, {tr.compilation}")
     solution = solve_transcription(tr, progress=progress)
-    solution, refined = _refined(solution, problem, compile, construction, progress)
+    solution, refined, dense = _refined(solution, problem, compile, construction, progress)
     checked = None
     if problem.tolerances is not None:
         if robust_started is not None:
             robust_started()
         checked = robustness(problem, solution, compile=compile)
-    outcome = complete(solution, checked, figures)
+    outcome = complete(solution, checked, figures, dense)
     outcome.refined = refined
     return outcome
 
 
+def _transcription(problem: Problem, construction: str, compile: bool):
+    """The NLP of ``problem`` in ``construction``: ``structured`` (compiled when ``compile``)
+    or the ``expanded`` baseline."""
+    return (transcribe_expanded(problem) if construction == "expanded"
+            else transcribe(problem, compile=compile))
+
+
 def _refined(solution: Solution, problem: Problem, compile: bool, construction: str,
-             progress: Callable | None) -> tuple[Solution, list[str]]:
+             progress: Callable | None
+             ) -> tuple[Solution, list[str], list[DenseResult] | None]:
     """With ``refine_grid`` rounds: while a packaging limit holds at the grid points and fails
     between them, the dense state where it fails worst joins the grid and the problem is
-    solved again; the last solution and each round's added states."""
+    solved again; the last solution, each round's added states and the last solution's check
+    between the grid points (None when none was made)."""
     added: list[str] = []
+    dense = None
     for _ in range(problem.refine_grid):
         if solution.reanalysis.failures:
             break
-        misses = [d for d in dense_check(solution.problem, solution.layout,
-                                         solution.reanalysis.values) if d.missed_between]
+        dense = dense_check(solution.problem, solution.layout, solution.reanalysis.values)
+        misses = [d for d in dense if d.missed_between]
         if not misses:
             break
         current = solution.problem
-        finer = current.replace(grid=refined_grid(current, misses))
         added.append("; ".join(m.where for m in misses))
-        tr = (transcribe_expanded(finer) if construction == "expanded"
-              else transcribe(finer, compile=compile))
-        solution = solve_transcription(tr, progress=progress)
-    return solution, added
+        solution = solve_transcription(_transcription(
+            current.replace(grid=refined_grid(current, misses)), construction, compile),
+            progress=progress)
+        dense = None          # the new solution is not checked yet
+    return solution, added, dense

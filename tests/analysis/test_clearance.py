@@ -230,3 +230,17 @@ def test_ball_joint_and_arm_rod_end_misalignment_from_the_moving_points():
         assert a.values[names[2]][i] == pytest.approx(angle(arm_rotation("lower", i).T @ rod, rod0),
                                                       abs=1e-5)
     assert a.values[names[0]].max() > 1.0
+
+
+def test_dense_check_takes_each_bound_of_a_two_sided_limit(rim_corner):
+    """A limit with a min and a max is checked against both: the least value for the min,
+    the largest for the max, each with where it lies."""
+    name = "misalignment.tie_rod.tie_rod_inner"
+    problem = Problem("both", rim_corner, (FreeCoordinate.around("tie_rod_inner.z", 160.0, 1),),
+                      Grid(np.array([-30.0, 30.0]), np.array([0.0])),
+                      constraints=(Constraint(name, Selection(), 1.0, 100.0),))
+    at_grid = with_values(rim_corner, analyze(rim_corner, problem.grid), (name,)).values
+    low, high = dense_check(problem, rim_corner, at_grid)
+    assert low.missed_between and low.dense_extreme == pytest.approx(0.0, abs=1e-6)
+    assert not high.missed_between and high.met_dense
+    assert high.dense_extreme >= high.grid_extreme == pytest.approx(np.max(at_grid[name]))

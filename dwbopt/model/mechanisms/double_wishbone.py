@@ -41,6 +41,7 @@ from ..geometry import (
     unit,
 )
 from ..kinematics import (
+    arm_axis,
     contact_offset,
     design_spindle,
     design_wheel_centre,
@@ -108,8 +109,7 @@ class CornerState(UprightState):
         """The arms turn by θ_L and θ_U about their pivot axes (right-handed, front → rear)."""
         if body in ("lower_arm", "upper_arm"):
             arm = body.removesuffix("_arm")
-            axis = unit(hardpoint(self.p, f"{arm}_rear_pivot") - hardpoint(self.p, f"{arm}_front_pivot"))
-            return axis_rotation(axis, self.theta_l if arm == "lower" else self.theta_u)
+            return arm_rotation(self.p, arm, self.theta_l if arm == "lower" else self.theta_u)
         return super().body_rotation(body)
 
     def on_member(self, name: str, prefix: str, rocker: Expr | None = None) -> Expr:
@@ -181,9 +181,10 @@ def closed_form_angles(p: Expr, theta_l: Expr, rack: Expr):
 
 
 
-def _arm_axis(p: Expr, arm: str) -> Expr:
-    """An arm's pivot axis, front pivot to rear pivot."""
-    return hardpoint(p, f"{arm}_rear_pivot") - hardpoint(p, f"{arm}_front_pivot")
+def arm_rotation(p: Expr, arm: str, angle: Expr) -> Expr:
+    """An arm's rotation from design when it has turned by ``angle`` about its pivot axis
+    (right-handed, front → rear): what carries the points on it (``point_on_circle``)."""
+    return axis_rotation(unit(arm_axis(p, arm)), angle)
 
 
 KINGPIN_LOOP = Closure("kingpin_loop", "kingpin loop", "upper_closure",
@@ -254,5 +255,5 @@ class DoubleWishbone(Mechanism):
     def side_view_lines(self, state: CornerState) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
         """Through each ball joint, along its arm's pivot axis."""
         p = state.p
-        return ((state.lower_ball_joint, _arm_axis(p, "lower")),
-                (state.upper_ball_joint, _arm_axis(p, "upper")))
+        return ((state.lower_ball_joint, arm_axis(p, "lower")),
+                (state.upper_ball_joint, arm_axis(p, "upper")))

@@ -40,7 +40,7 @@ from typing import ClassVar
 
 import casadi as ca
 
-from ..geometry import axis_rotation, point_on_circle, unit
+from ..geometry import point_on_circle, unit
 from ..kinematics import (
     contact_offset,
     design_spindle,
@@ -55,7 +55,7 @@ from ..kinematics import (
 from ..points import LOWER_LINKS, MACPHERSON_POINTS
 from ..statics import BODY, Carriers, Connection, Joint, Link, parts, tie_rod, wishbone
 from . import Closure, Mechanism
-from .double_wishbone import TIE_ROD_LOOP, lower_arm_circle, tie_rod_length
+from .double_wishbone import TIE_ROD_LOOP, arm_rotation, lower_arm_circle, tie_rod_length
 from .five_link import STATES as FIVE_LINK_STATES
 from .five_link import link_length, nearest_point, pose_rotation, upright_pose
 from .screw import link_row, zero_pitch_axis
@@ -114,9 +114,7 @@ class StrutState(UprightState):
     def body_rotation(self, body: str) -> Expr | None:
         """An A-arm turns by θ_L about its pivot axis (right-handed, front → rear)."""
         if body == "lower_arm" and not self.links:
-            p = self.p
-            axis = unit(hardpoint(p, "lower_rear_pivot") - hardpoint(p, "lower_front_pivot"))
-            return axis_rotation(axis, self.theta_l)
+            return arm_rotation(self.p, "lower", self.theta_l)
         return super().body_rotation(body)
 
     def carried(self, design_point: Expr) -> Expr:
