@@ -78,15 +78,16 @@ def axle_exprs(left: dict, right: dict, rack: ca.SX, parameters: dict) -> dict[s
             "steering_wheel_angle": 360.0 * rack / travel, "steering_ratio": ratio,
             # The bar's twist: the left lever's turn less the right's, about the left's axis.
             "arb_twist": left["arb_lever_angle"] - parameters["bar_axes"] * right["arb_lever_angle"],
-            **_roll_centre(left, right),
+            **roll_centre(left, right),
             "wheel_stroke_left": left["wheel_stroke"], "wheel_stroke_right": right["wheel_stroke"],
             "ground_camber_left": left["roll_ground_camber"],
             "ground_camber_right": right["roll_ground_camber"]}
 
 
-def _roll_centre(left: dict, right: dict) -> dict[str, ca.SX]:
+def roll_centre(left: dict, right: dict) -> dict[str, ca.SX]:
     """The axle's kinematic roll centre (see the module's text): the two lines by Cramer's
-    rule, its height above the ground line through both contact points."""
+    rule, its height above the ground line through both contact points.  Of CasADi
+    expressions or numpy arrays alike."""
     a, b = left["contact_x_rate"], left["contact_z_rate"]
     c, d = right["contact_x_rate"], right["contact_z_rate"]
     xl, zl = left["contact_point_x"], left["contact_point_z"]
@@ -94,6 +95,6 @@ def _roll_centre(left: dict, right: dict) -> dict[str, ca.SX]:
     e, f = a * xl + b * zl, c * xr + d * zr
     det = a * d - b * c
     x, z = (e * d - b * f) / det, (a * f - e * c) / det
-    span = ca.sqrt((xl - xr) ** 2 + (zl - zr) ** 2)       # the ground line, right to left
+    span = ((xl - xr) ** 2 + (zl - zr) ** 2) ** 0.5       # the ground line, right to left
     return {"axle_roll_centre_x": x,
             "axle_roll_centre_height": ((xl - xr) * (z - zl) - (zl - zr) * (x - xl)) / span}

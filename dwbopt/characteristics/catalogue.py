@@ -24,7 +24,8 @@ class Quantity:
         suffix = {"deg": "_deg", "mm": "_mm", "deg/mm": "_deg_per_mm", "-": "", "%": "_pct",
                   "deg/deg": "_deg_per_deg", "1/mm": "_per_mm", "N/mm": "_N_per_mm", "N": "_N",
                   "N·mm": "_Nmm", "mm/kN": "_mm_per_kN", "deg/kN": "_deg_per_kN",
-                  "deg/(N·m)": "_deg_per_Nm"}[self.unit]
+                  "deg/(N·m)": "_deg_per_Nm", "Hz": "_Hz", "N·m/deg": "_Nm_per_deg",
+                  "deg/g": "_deg_per_g", "N/g": "_N_per_g"}[self.unit]
         return self.name + suffix
 
     @property
@@ -204,6 +205,70 @@ COMPLIANCE_QUANTITIES: tuple[Quantity, ...] = (
 )
 COMPLIANCE_NAMES: tuple[str, ...] = tuple(q.name for q in COMPLIANCE_QUANTITIES)
 
+#: Quantities of the whole car at its design attitude (:mod:`dwbopt.characteristics.car`, where
+#: each formula is): ``dwbopt analyze CAR``'s car.md and the car problems' targets.
+
+
+def _per_axle(name: str, unit: str, what: str, typical: float) -> tuple[Quantity, ...]:
+    return tuple(Quantity(f"{a}_{name}", unit, f"{a} axle: {what}", "car", typical, "car")
+                 for a in ("front", "rear"))
+
+
+CAR_QUANTITIES: tuple[Quantity, ...] = (
+    *_per_axle("roll_centre_height", "mm", "kinematic roll centre above the ground", 5),
+    *_per_axle("wheel_rate", "N/mm", "spring rate × spring motion ratio²", 1),
+    *_per_axle("ride_rate", "N/mm", "wheel rate and tyre rate in series", 1),
+    *_per_axle("ride_frequency", "Hz", "√(ride rate / sprung mass on one corner)/(2π)", 0.05),
+    *_per_axle("roll_stiffness_springs", "N·m/deg", "the springs' roll stiffness, "
+               "(180/π)·2·k_w/r_φ²", 10),
+    *_per_axle("roll_stiffness_bar", "N·m/deg", "the anti-roll bar's roll stiffness, "
+               "k_b·(2·r_b/r_φ)²", 10),
+    *_per_axle("roll_stiffness", "N·m/deg", "roll stiffness at the wheels, springs and bar", 10),
+    *_per_axle("roll_stiffness_with_tyres", "N·m/deg", "the roll stiffness in series with the "
+               "tyres' k_t·T²/2", 10),
+    *_per_axle("load_transfer", "N/g", "lateral load transfer per g (elastic + geometric + "
+               "unsprung)", 20),
+    *_per_axle("load_transfer_elastic", "N/g", "through the springs and bar, "
+               "K'·(dφ/dA_y)/T", 20),
+    *_per_axle("load_transfer_geometric", "N/g", "through the links at the roll centre, "
+               "m_s·g·(b/WB)·z_rc/T", 20),
+    *_per_axle("load_transfer_unsprung", "N/g", "of the unsprung masses, 2·m_u·g·h_u/T", 20),
+    *_per_axle("roll_steer", "deg/deg", "mean steer (to the left) per degree of roll (left up)",
+               0.01),
+    *_per_axle("roll_camber", "deg/deg", "the outer wheel's ground camber per degree of roll",
+               0.05),
+    Quantity("roll_axis_height_at_cg", "mm", "the roll axis (front to rear roll centre) under "
+             "the sprung centre of gravity, z_f + (z_r − z_f)·a/WB", "car", 5, "car"),
+    Quantity("roll_moment_arm", "mm", "h₁: the sprung centre of gravity above the roll axis",
+             "car", 5, "car"),
+    Quantity("roll_axis_inclination", "deg", "atan((z_r − z_f)/WB), positive with the rear roll "
+             "centre higher", "car", 0.1, "car"),
+    Quantity("roll_gradient", "deg/g", "body roll per g of lateral acceleration, "
+             "m_s·g·h₁/(K'_f + K'_r − m_s·g·h₁·π/180)", "car", 0.05, "car"),
+    Quantity("roll_stiffness_distribution", "%", "the front's share of the roll stiffness "
+             "with tyres, 100·K'_f/(K'_f + K'_r)", "car", 1, "car"),
+    Quantity("lltd_front", "%", "lateral load transfer distribution: the front's share of the "
+             "lateral load transfer, 100·ΔW_f/(ΔW_f + ΔW_r)", "car", 1, "car"),
+    Quantity("lltd_front_elastic", "%", "the front's elastic transfer as a share of the whole "
+             "transfer", "car", 1, "car"),
+    Quantity("lltd_front_geometric", "%", "the front's geometric transfer as a share of the "
+             "whole transfer", "car", 1, "car"),
+    Quantity("lltd_front_unsprung", "%", "the front's unsprung transfer as a share of the "
+             "whole transfer", "car", 1, "car"),
+    Quantity("understeer_roll_steer", "deg/g", "roll steer's part of the understeer gradient, "
+             "(ε_r − ε_f)·dφ/dA_y", "car", 0.05, "car"),
+    Quantity("front_anti_dive", "%", "front axle anti-dive under braking", "car", 5, "car"),
+    Quantity("front_anti_lift", "%", "front axle anti-lift under drive (0 without front drive)",
+             "car", 5, "car"),
+    Quantity("rear_anti_squat", "%", "rear axle anti-squat under drive", "car", 5, "car"),
+    Quantity("rear_anti_lift", "%", "rear axle anti-lift under braking", "car", 5, "car"),
+    Quantity("pitch_centre_y", "mm", "pitch centre behind the front axle: where the side-view "
+             "lines through the contact points normal to their paths meet", "car", 50, "car"),
+    Quantity("pitch_centre_height", "mm", "pitch centre above the ground", "car", 20, "car"),
+)
+CAR_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in CAR_QUANTITIES)
+CAR_BY_NAME = {q.name: q for q in CAR_QUANTITIES}
+
 #: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)
 AXLE_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in AXLE_QUANTITIES)
@@ -267,6 +332,8 @@ def quantity_info(name: str) -> Quantity:
         return BY_NAME[name]
     if name in COMPLIANCE_BY_NAME:
         return COMPLIANCE_BY_NAME[name]
+    if name in CAR_BY_NAME:
+        return CAR_BY_NAME[name]
     packed = packaging_info(name)
     if packed is not None:
         return packed
@@ -295,7 +362,8 @@ STATE_POINT_GROUPS = {"damper_arm": "damper", "spring_arm": "spring", "rod_outbo
 
 #: Reported with each state beside the characteristics: stroke, dZ_W/dθ_L, the contact
 #: point's and the roll angle's rates per mm of stroke, closure residuals.
-STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_z_rate",
+STATE_EXTRAS = ("wheel_stroke", "dstroke_dtheta", "contact_x_rate", "contact_y_rate",
+                "contact_z_rate",
                 "roll_rate", "upper_closure", "tie_rod_closure")
 #: The rocker's and the drop link's loop cosines (magnitude above 1: the loop cannot close),
 #: checked by the analysis where the layout has them.

@@ -397,6 +397,7 @@ def state_report(c: StateContext) -> dict[str, ca.SX]:
     rt = c.rates
     out = {"wheel_stroke": c.stroke, "dstroke_dtheta": rt["stroke"],
            "contact_x_rate": rt["contact_x"] / rt["stroke"],
+           "contact_y_rate": rt["contact_y"] / rt["stroke"],
            "contact_z_rate": rt["contact_z"] / rt["stroke"],
            "roll_rate": c.roll[1] * DEG / rt["stroke"]}
     out |= {closure.column: closures[closure.name] for closure in c.mechanism.closures

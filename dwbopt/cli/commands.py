@@ -115,6 +115,46 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
     return 0
 
 
+def run_analyze_car(path: Path, given: dict[str, list[float] | None], out: str | None,
+                    force: bool = False, plots: bool = True) -> int:
+    """``dwbopt analyze CAR``: the car quantities at design and every wheel at the car states
+    (``given``: heave, pitch, roll, rack from the command line; None takes the file's)."""
+    import numpy as np
+
+    from ..analysis.car import analyze_car_states, car_grid, car_parameters, car_values
+    from ..io.car_file import STATE_KEYS, read_car
+    from ..report.car import write_car_analysis
+
+    car, states = read_car(path)
+    for key, values in given.items():
+        if values is None:
+            continue
+        unit, span = STATE_KEYS[key]
+        if not values or max(abs(v) for v in values) > span:
+            raise InputError("command line", f"--{key}", f"needs {key} values ({unit}) within "
+                             f"±{span:g}")
+        states[key] = np.array(values, float)
+    grid = car_grid(states)
+    values = car_values(car)
+    result = analyze_car_states(car, grid)
+    folder = _folder(out, car.name)
+    with OutputFolder(folder, "analyze", (path,), force) as output, output.writing() as tmp:
+        write_car_analysis(car, values, car_parameters(car), result, tmp, plots)
+    print(f"{car.name}: the car at its design attitude")
+    for key in ("front_roll_centre_height", "rear_roll_centre_height", "front_ride_frequency",
+                "rear_ride_frequency", "roll_gradient", "lltd_front", "understeer_roll_steer"):
+        print(f"  {key:<28s} {values[key]:>12.4f} {quantity_unit(key)}")
+    print(f"wrote {folder}/ ({result.n} car states)")
+    for failure in result.failures[:10]:
+        print(f"dwbopt: error: {path}: {failure}", file=sys.stderr)
+    return 1 if result.failures else 0
+
+
+def quantity_unit(name: str) -> str:
+    from ..characteristics.catalogue import quantity_info
+    return quantity_info(name).unit_text
+
+
 def run_sensitivity(path: Path, strokes: list[float], racks: list[float],
                     quantities: list[str] | None, out: str | None, force: bool = False) -> int:
     from ..analysis.sensitivity import sensitivity
@@ -323,6 +363,68 @@ def run_solve(path: Path, out: str | None, force: bool = False, quiet: bool = Fa
     return 0
 
 
+def run_solve_car(path: Path, out: str | None, force: bool = False, quiet: bool = False,
+                  no_compile: bool = False, plots: bool = True,
+                  construction: str = "structured") -> int:
+    """``dwbopt solve`` of a car problem: both axles and the car's rates in one NLP."""
+    from ..io.car_file import read_car_problem
+    from ..report.car import write_car_solution
+    from ..studies.car import solve_car_problem
+
+    problem = read_car_problem(path)
+    with OutputFolder(_folder(out, problem.name), "solve", (path,), force) as output:
+        folder = output.given
+        progress = _progress(quiet)
+        outcome = solve_car_problem(
+            problem, _compiling(no_compile), construction,
+            started=lambda size: print(f"dwbopt solve {problem.name}: {size}; IPOPT ...", flush=True),
+            progress=progress, figures=plots)
+        if progress:
+            print(file=sys.stderr)
+        with output.writing() as tmp:
+            write_car_solution(outcome, tmp, plots)
+    print(f"  {outcome.message}; {outcome.iterations} iterations, {outcome.solver_seconds:.3f} s "
+          f"solver, objective {outcome.objective:.4g}, car re-check "
+          + (f"{outcome.recheck_difference:.2g}" if not outcome.recheck_failure
+             else outcome.recheck_failure))
+    print(f"wrote {folder}/")
+    if not outcome.verified:
+        print(f"dwbopt: error: {path}: {outcome.message}" + ("" if outcome.success else "")
+              + ("; the solved car does not re-verify (see report.md)" if outcome.success else ""),
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def run_explore_car(path: Path, starts: int, seed: int, workers: int | None,
+                    scheduler: str | None, out: str | None, force: bool = False,
+                    plots: bool = True) -> int:
+    """``dwbopt explore`` of a car problem: a multistart over both axles and the car's rates."""
+    from ..io.car_file import read_car_problem
+    from ..report.car import write_car_exploration
+    from ..studies.car import explore_car, free_names
+
+    problem = read_car_problem(path)
+    folder = _folder(out, f"{problem.name}-explore")
+    with OutputFolder(folder, "explore", (path,), force) as output:
+        print(f"dwbopt explore {problem.name}: {starts + 1} starts ({len(free_names(problem))} "
+              f"free values) on {scheduler or 'a local Dask cluster'} ...", flush=True)
+        result = explore_car(problem, starts, seed, workers, scheduler, figures=plots)
+        with output.writing() as tmp:
+            write_car_exploration(result, tmp, plots)
+    n = len(result.outcomes)
+    print(f"  {n} starts in {result.seconds:.2f} s; {len(result.optima)} distinct optim"
+          f"{'um' if len(result.optima) == 1 else 'a'}"
+          + (f", best objective {result.best.objective:.9g}" if result.best else ""))
+    for status, count in result.failures().items():
+        print(f"  {count} start{'s' if count > 1 else ''}: {status}")
+    print(f"wrote {folder}/")
+    if result.best is None:
+        print(f"dwbopt: error: {path}: no start reached a verified optimum", file=sys.stderr)
+        return 1
+    return 0
+
+
 def run_explore(path: Path, starts: int, seed: int, workers: int | None, scheduler: str | None,
                 out: str | None, force: bool = False, plots: bool = True) -> int:
     from ..io.problem_file import read_problem
@@ -349,6 +451,37 @@ def run_explore(path: Path, starts: int, seed: int, workers: int | None, schedul
     if result.best is None:
         print(f"dwbopt: error: {path}: no start reached a verified optimum", file=sys.stderr)
         return 1
+    return 0
+
+
+def run_pareto_car(path: Path, points: int | None, out: str | None, force: bool = False,
+                   plots: bool = True) -> int:
+    """``dwbopt pareto`` of a car problem (one process: a car's point is a tenth of a second)."""
+    from ..io.car_file import read_car_problem
+    from ..report.car import write_car_front
+    from ..studies.car import trace_car
+
+    problem = read_car_problem(path)
+    if problem.pareto is None:
+        raise InputError(str(path), "pareto", "the car problem has no 'pareto:' block with the "
+                         "two target groups")
+    folder = _folder(out, f"{problem.name}-pareto")
+    with OutputFolder(folder, "pareto", (path,), force) as output:
+        a, b = problem.pareto.between
+        print(f"dwbopt pareto {problem.name}: {points or problem.pareto.points} points between "
+              f"{a} and {b} ...", flush=True)
+        front = trace_car(problem, points)
+        with output.writing() as tmp:
+            write_car_front(front, tmp, plots)
+    kept = front.kept
+    print(f"  {len(kept)} of {len(front.points)} points kept in {front.seconds:.2f} s")
+    print(f"wrote {folder}/")
+    if len(kept) < len(front.points):
+        failed = [p for p in front.points if not p.verified]
+        if failed:
+            print(f"dwbopt: error: {path}: {len(failed)} points did not verify "
+                  f"(first: {failed[0].message})", file=sys.stderr)
+            return 1
     return 0
 
 

@@ -37,6 +37,17 @@ def _rolls(args: argparse.Namespace) -> list[float] | None:
 
 
 def _analyze(args: argparse.Namespace) -> int:
+    from ..io.car_file import is_car_file
+    if is_car_file(args.file):
+        given = {key: None if value is None else parse_range(value, f"--{key}")
+                 for key, value in (("heave", args.heave), ("pitch", args.pitch),
+                                    ("roll", args.roll), ("rack", args.rack))}
+        return commands.run_analyze_car(Path(args.file), given, args.out, args.force,
+                                        not args.no_plots)
+    if args.heave is not None or args.pitch is not None:
+        raise InputError("command line", "--heave" if args.heave is not None else "--pitch",
+                         "is a car state: give a car file (one with a 'car:' block)")
+    args.rack = "0" if args.rack is None else args.rack
     strokes = parse_range(args.stroke, "--stroke") if args.arm_angle is None else None
     arm = parse_range(args.arm_angle, "--arm-angle") if args.arm_angle is not None else None
     racks = parse_range(args.rack, "--rack")
@@ -51,6 +62,10 @@ def _analyze(args: argparse.Namespace) -> int:
 
 
 def _solve(args: argparse.Namespace) -> int:
+    from ..io.car_file import is_car_problem_file
+    if is_car_problem_file(args.file):
+        return commands.run_solve_car(Path(args.file), args.out, args.force, args.quiet,
+                                      args.no_compile, not args.no_plots, args.construction)
     return commands.run_solve(Path(args.file), args.out, args.force, args.quiet, args.no_compile,
                               not args.no_plots, args.construction)
 
@@ -108,6 +123,10 @@ def _explore(args: argparse.Namespace) -> int:
                          f"one solve), got {args.starts}; split it into runs with other --seed")
     _check_seed(args)
     _check_workers(args)
+    from ..io.car_file import is_car_problem_file
+    if is_car_problem_file(args.file):
+        return commands.run_explore_car(Path(args.file), args.starts, args.seed, args.workers,
+                                        args.scheduler, args.out, args.force, not args.no_plots)
     return commands.run_explore(Path(args.file), args.starts, args.seed, args.workers,
                                 args.scheduler, args.out, args.force, not args.no_plots)
 
@@ -116,6 +135,10 @@ def _pareto(args: argparse.Namespace) -> int:
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("command line", "--points", f"between 2 and 200, got {args.points}")
     _check_workers(args)
+    from ..io.car_file import is_car_problem_file
+    if is_car_problem_file(args.file):
+        return commands.run_pareto_car(Path(args.file), args.points, args.out, args.force,
+                                       not args.no_plots)
     return commands.run_pareto(Path(args.file), args.points, args.workers, args.scheduler,
                                args.out, args.force, not args.no_plots)
 
@@ -203,13 +226,17 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     a = sub.add_parser("analyze", help="all kinematic characteristics of a fixed layout")
-    a.add_argument("file", help="layout (or solution) YAML file")
+    a.add_argument("file", help="layout (or solution) YAML file, or a car file")
     group = a.add_mutually_exclusive_group()
     group.add_argument("--stroke", default="-60:60:5",
                        help="wheel strokes in mm, START:STOP:STEP or a list (default -60:60:5)")
     group.add_argument("--arm-angle", default=None,
                        help="sweep the lower-arm angle θ_L in degrees instead (paper's parameter)")
-    a.add_argument("--rack", default="0", help="rack strokes in mm, a list (default 0)")
+    a.add_argument("--rack", default=None, help="rack strokes in mm, a list (default 0; of a "
+                   "car, its file's states)")
+    a.add_argument("--heave", default=None, help="a car file's heaves in mm (bump +), "
+                   "START:STOP:STEP or a list (default the file's states)")
+    a.add_argument("--pitch", default=None, help="a car file's pitch angles in deg (nose down +)")
     a.add_argument("--roll", default=None,
                    help="body roll angles in degrees, START:STOP:STEP or a list: both wheels on "
                    "the rolled ground (writes roll.csv and roll.png)")

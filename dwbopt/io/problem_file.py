@@ -279,7 +279,7 @@ def _movement(doc: Document, value: object) -> float:
     return schema.number(doc, ("minimise_movement",), value)
 
 
-def _pareto(doc: Document, block: object) -> Pareto:
+def parse_pareto(doc: Document, block: object) -> Pareto:
     """``pareto: {between: [A, B], points: N, show: [{layout: FILE} | {solution_of: FILE}, ...]}``
     (each show item with an optional ``label``)."""
     kp = ("pareto",)
@@ -293,7 +293,7 @@ def _pareto(doc: Document, block: object) -> Pareto:
     if isinstance(points, bool) or not isinstance(points, int):
         raise doc.error(kp + ("points",), f"expected a whole number, got {schema.describe(points)}")
     show = []
-    for i, item in enumerate(_list(doc, kp + ("show",), block.get("show"))):
+    for i, item in enumerate(listed(doc, kp + ("show",), block.get("show"))):
         ik = kp + ("show", i)
         if not isinstance(item, dict) or ("layout" in item) == ("solution_of" in item):
             raise doc.error(ik, "expected {layout: FILE} or {solution_of: PROBLEM_FILE}, with an "
@@ -309,7 +309,7 @@ def _pareto(doc: Document, block: object) -> Pareto:
     return Pareto(names, points, tuple(show))
 
 
-def _list(doc: Document, keypath: tuple, value: object) -> list:
+def listed(doc: Document, keypath: tuple, value: object) -> list:
     if value is None:
         return []
     if not isinstance(value, list):
@@ -317,7 +317,7 @@ def _list(doc: Document, keypath: tuple, value: object) -> list:
     return value
 
 
-def _solver_options(doc: Document, block: object) -> dict:
+def solver_options(doc: Document, block: object) -> dict:
     """IPOPT options from the ``solver:`` block, checked by type (names by the Problem)."""
     if not isinstance(block, dict):
         raise doc.error(("solver",), f"expected a mapping of IPOPT options, got {schema.describe(block)}")
@@ -455,7 +455,7 @@ def _read_problem(path: Path, text: str | None = None) -> Problem:
     # the problem: ``origin`` takes a problem's index back to the file's.
     origin: dict[str, list[int]] = {"targets": [], "constraints": []}
     targets = []
-    for i, item in enumerate(_list(doc, ("targets",), data.get("targets"))):
+    for i, item in enumerate(listed(doc, ("targets",), data.get("targets"))):
         kp = ("targets", i)
         schema.check_keys(doc, kp, item, ("target",), ("quantity", *LOAD_KEYS, "stroke", "rack",
                           "roll", "weight", "normalise", "group"))
@@ -468,7 +468,7 @@ def _read_problem(path: Path, text: str | None = None) -> Problem:
             origin["targets"].append(i)
 
     constraints = []
-    for i, item in enumerate(_list(doc, ("constraints",), data.get("constraints"))):
+    for i, item in enumerate(listed(doc, ("constraints",), data.get("constraints"))):
         kp = ("constraints", i)
         schema.check_keys(doc, kp, item, (), ("quantity", *LOAD_KEYS, "stroke", "rack", "roll",
                                               "min", "max"))
@@ -478,7 +478,7 @@ def _read_problem(path: Path, text: str | None = None) -> Problem:
             constraints.append(Constraint(quantity, _selection(doc, kp, item), lo, hi))
             origin["constraints"].append(i)
 
-    pareto = _pareto(doc, data["pareto"]) if "pareto" in data else None
+    pareto = parse_pareto(doc, data["pareto"]) if "pareto" in data else None
     tolerances = _tolerances(doc, data["tolerances"], start) if "tolerances" in data else None
     if "robust" in data and tolerances is None:
         raise doc.error(("robust",), "says how the tolerance stack is taken, and the problem "
@@ -486,7 +486,7 @@ def _read_problem(path: Path, text: str | None = None) -> Problem:
     try:
         normalise = schema.text(doc, ("normalise",), data["normalise"]) if "normalise" in data else "sum"
         return Problem(name, start, tuple(free), Grid(strokes, racks, rolls=rolls), tuple(targets),
-                       tuple(constraints), _solver_options(doc, data.get("solver") or {}), fixed,
+                       tuple(constraints), solver_options(doc, data.get("solver") or {}), fixed,
                        str(data.get("description", "")), str(path), normalise, pareto,
                        tolerances, str(data.get("robust", "worst_case")),
                        _movement(doc, data.get("minimise_movement", False)), load_set,

@@ -147,10 +147,19 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     status = stats.get("return_status", "unknown")
     if status == "User_Requested_Stop":  # CasADi's own Ctrl-C check: an interrupt, not a result
         raise KeyboardInterrupt
-    x = np.asarray(sol["x"]).ravel()
-    g = np.asarray(sol["g"]).ravel()
-    lam_x = np.asarray(sol["lam_x"]).ravel()
-    lam_g = np.asarray(sol["lam_g"]).ravel()
+    answer = {k: np.asarray(sol[k]).ravel() for k in ("x", "g", "lam_x", "lam_g")}
+    return solution_from(tr, answer, float(sol["f"]), status, int(stats.get("iter_count", -1)),
+                         solver_seconds, wall0, solver if confirm else None, elastic)
+
+
+def solution_from(tr: Transcription, answer: dict[str, np.ndarray], objective: float,
+                  status: str, iterations: int, solver_seconds: float, wall0: float,
+                  solver: ca.Function | None = None, elastic: bool = True) -> Solution:
+    """IPOPT's ``answer`` (x, g, lam_x, lam_g) for ``tr`` re-checked by the analysis path: a
+    :class:`Solution`.  With ``solver`` (the one that found it) each active limit is confirmed
+    by a re-solve with it relaxed; with ``elastic``, an infeasible problem's closest layout is
+    looked for.  A car's solve makes one of each axle from its part of the car's answer."""
+    x, g, lam_x, lam_g = (answer[k] for k in ("x", "g", "lam_x", "lam_g"))
     violation = float(max(np.max(np.maximum(tr.lbg - g, 0), initial=0),
                           np.max(np.maximum(g - tr.ubg, 0), initial=0),
                           np.max(np.maximum(tr.lbx - x, 0), initial=0),
@@ -189,15 +198,15 @@ def solve_transcription(tr: Transcription, solver: ca.Function | None = None,
     closure = float(np.abs(out[[row[name] for name in tr.mechanism.closure_names]]).max())
     diff = recheck_difference(reanalysis, nlp_values)
     result = Solution(tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
-                      int(stats.get("iter_count", -1)), solver_seconds,
-                      time.perf_counter() - wall0, float(sol["f"]), violation, x, layout,
+                      iterations, solver_seconds,
+                      time.perf_counter() - wall0, objective, violation, x, layout,
                       nlp_values, closure, diff, reanalysis, lam_x, lam_g,
                       start_objective=tr.start_objective)
     # The states of the values' source: the closed form's, or the NLP's own.
     states, whose = ((reanalysis.q, layout.mechanism) if not reanalysis.failures
                      else (tr.split(x)[1], tr.mechanism))
     result.constraint_rows = row_values(problem, whose, params, states, result.values)
-    result.limits = confirmed(result, solver, limits(result)) if confirm else limits(result)
+    result.limits = confirmed(result, solver, limits(result)) if solver is not None else limits(result)
     result.binding = binding(result, g)
     if elastic and not result.success and status in INFEASIBLE and problem.constraints:
         result.elastic = solve_elastic(tr)

@@ -64,6 +64,17 @@ def axis_label(name: str) -> str:
 AXES_BOX = {"left": 0.075, "right": 0.655, "bottom": 0.115, "top": 0.87}
 
 
+def plain_log_ticks(ax) -> None:
+    """Plain numbers on an axis in log scale: with mathtext off (:func:`render._plain_text`)
+    matplotlib's own log labels would show as their TeX source."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() in ("log", "symlog"):
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+            axis.set_minor_formatter(NullFormatter())
+
+
 def _new(title: str) -> tuple[Figure, object]:
     fig = render.figure(figsize=(9.0, 4.8), dpi=110)
     fig.subplots_adjust(**AXES_BOX)
@@ -339,6 +350,7 @@ def front_figure(front, path: Path) -> Figure:
 
     ax.set_xlabel(label(b))
     ax.set_ylabel(label(a))
+    plain_log_ticks(ax)
     _save(fig, ax, path)
     return fig
 

@@ -184,7 +184,7 @@ class Front:
         return self.problem.start.with_coordinates(values).replace(name=name, source="")
 
 
-def _beats(a: tuple[float, float], b: tuple[float, float]) -> bool:
+def dominates(a: tuple[float, float], b: tuple[float, float]) -> bool:
     """a dominates b: no worse in both goals, better in one (beyond rounding)."""
     tol = [DOMINANCE_RTOL * max(1.0, abs(v)) for v in b]
     no_worse = a[0] <= b[0] + tol[0] and a[1] <= b[1] + tol[1]
@@ -200,7 +200,7 @@ def _mark_layout(problem: Problem, layout: Layout, label: str, target_values, be
         return Mark(label, np.nan, np.nan, None, f"cannot assemble at {analysis.failures[0].describe()}")
     a = goal(problem, analysis.values, target_values, between[0])
     b = goal(problem, analysis.values, target_values, between[1])
-    beaten = next((p.index for p in front if _beats((p.goal_a, p.goal_b), (a, b))), None)
+    beaten = next((p.index for p in front if dominates((p.goal_a, p.goal_b), (a, b))), None)
     return Mark(label, a, b, beaten, rms_a=goal_rms(problem, analysis.values, target_values, between[0]),
                 rms_b=goal_rms(problem, analysis.values, target_values, between[1]))
 
@@ -248,7 +248,7 @@ def trace(problem: Problem, points: int | None = None, workers: int | None = Non
     found = sorted((p for chain in run.results for p in chain), key=lambda p: p.index)
     good = [p for p in found if p.verified]
     for p in good:
-        p.dominated = any(_beats((q.goal_a, q.goal_b), (p.goal_a, p.goal_b)) for q in good if q is not p)
+        p.dominated = any(dominates((q.goal_a, q.goal_b), (p.goal_a, p.goal_b)) for q in good if q is not p)
     kept = [p for p in good if not p.dominated]
     marks = [_mark_layout(problem, problem.start, "start", tv, between, kept)]
     referenced = {t.target.label or t.target.layout.name: t.target for t in problem.targets
