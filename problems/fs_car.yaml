@@ -3,7 +3,8 @@
 # are a typical FS car's with its driver: 215 kg sprung with its centre of gravity 290 mm up and
 # 47 % of the wheelbase behind the front axle, 11 kg unsprung at each front corner and 12 kg at
 # each rear one; 13-inch tyres of about 120 N/mm.  Rear-wheel drive, 65 % of the braking at the
-# front.
+# front.  The tyres' cornering and camber stiffnesses are of an FS slick's order (dwbopt's own
+# round numbers, for the understeer gradient's parts).
 name: fs-car
 description: Formula Student car, pushrod front and rear with anti-roll bars (dwbopt example)
 car:
@@ -19,6 +20,9 @@ car:
   tyre_rate: {front: 120, rear: 120}    # N/mm, one tyre
   front_brake_fraction: 0.65
   front_drive_fraction: 0.0
+  tyres:                        # one tyre at its static load, N/deg (a 13-inch FS slick's order)
+    cornering_stiffness: {front: 450, rear: 500}
+    camber_stiffness: {front: 40, rear: 40}
 states:                         # dwbopt analyze's default car states (every combination)
   heave: [-20, 0, 20]           # mm, bump positive
   pitch: [-1, 0, 1]             # deg, nose down positive

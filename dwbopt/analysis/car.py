@@ -22,11 +22,12 @@ import numpy as np
 
 from ..characteristics.axle import roll_centre
 from ..characteristics.car import CAR_INPUTS, CAR_PARAMETERS, car_exprs
-from ..characteristics.catalogue import CAR_QUANTITY_NAMES
+from ..characteristics.catalogue import CAR_QUANTITY_NAMES, car_unavailable
 from ..model.axle import axle_of
 from ..model.car import CAR_AXLES, Car, ground_height
 from ..model.layout import Layout
 from .analyze import MAX_NEWTON, Analysis, analyze_points, require_assembled
+from .compliance import compliance_values
 
 #: The wheels: (axle, side) and the short name of each in car.csv's columns.
 WHEELS: tuple[tuple[str, str, str], ...] = (
@@ -70,26 +71,38 @@ def car_parameters(car: Car, rates: dict[str, float] | None = None) -> dict[str,
                 f"{axle}_tyre_rate": car.tyre_rate(axle),
                 f"{axle}_unsprung_mass": car.masses.unsprung(axle),
                 f"{axle}_unsprung_height": car.unsprung_height(axle),
-                f"{axle}_offset_y": dy, f"{axle}_offset_z": dz}
+                f"{axle}_offset_y": dy, f"{axle}_offset_z": dz,
+                f"{axle}_axle_load": car.axle_load(axle),
+                # Stand-ins without tyre data: what needs them is absent (car_unavailable).
+                **{f"{axle}_{key}": (getattr(car, key)[CAR_AXLES.index(axle)] if car.has_tyres
+                                     else 1.0)
+                   for key in ("cornering_stiffness", "camber_stiffness")}}
     m = car.masses
     return out | {"wheelbase": car.wheelbase, "sprung_mass": m.sprung, "cg_height": m.cg_height,
                   "cg_to_front_axle": m.cg_to_front_axle, "ground_z": ground_height(car.front)}
 
 
 def design_inputs(layout: Layout) -> dict[str, float]:
-    """An axle's :data:`CAR_INPUTS`: its design corner's values at design."""
+    """An axle's :data:`CAR_INPUTS`: its design corner's values at design (a corner without a
+    compliance block is rigid: no compliance steer)."""
     design = analyze_points(layout, np.zeros(1), strokes=np.zeros(1))
     require_assembled(design)
-    return {n: float(design.values[n][0]) if n in design.values else float("nan")
-            for n in CAR_INPUTS}
+    values = dict(design.values)
+    values["lateral_compliance_steer"] = np.zeros(1)
+    if layout.compliance is not None:
+        values |= compliance_values(layout, layout.mechanism, layout.params(), design.q,
+                                    design.rack, ("lateral_compliance_steer",))
+    return {n: float(values[n][0]) if n in values else float("nan") for n in CAR_INPUTS}
 
 
 def car_values(car: Car, rates: dict[str, float] | None = None) -> dict[str, float]:
-    """Every car quantity at the design attitude (:mod:`dwbopt.characteristics.car`)."""
+    """Every car quantity at the design attitude (:mod:`dwbopt.characteristics.car`) that the
+    car's data give (:func:`~dwbopt.characteristics.catalogue.car_unavailable`)."""
     params = car_parameters(car, rates)
     out = car_function()(*(list(design_inputs(car.axle(a)).values()) for a in CAR_AXLES),
                          [params[n] for n in CAR_PARAMETERS])
-    return dict(zip(CAR_QUANTITY_NAMES, np.asarray(out).ravel().tolist(), strict=True))
+    values = dict(zip(CAR_QUANTITY_NAMES, np.asarray(out).ravel().tolist(), strict=True))
+    return {n: v for n, v in values.items() if car_unavailable(n, car) is None}
 
 
 def car_grid(states: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -30,10 +30,21 @@ per mm of one wheel's stroke (the corner's ``arb_ratio``):
   distribution LLTD = 100·ΔW_f/(ΔW_f + ΔW_r) %, and each part's share of ΔW_f + ΔW_r.
 * pitch centre: where the side-view lines through the front and rear contact points normal to
   their paths (dY_R/ds, dZ_R/ds) meet, its Y behind the front axle and height above the ground.
-* roll steer ε_i: the axle's mean steer (positive to the left) per degree of roll (positive
-  with the left side up, as in a left turn), at design the corner's ``roll_steer``; its part of
-  the understeer gradient (ε_r − ε_f)·dφ/dA_y (deg/g: front wheels steered into the turn by the
-  roll, or rear wheels out of it, are oversteer).
+* the understeer gradient K = dδ/dA_y − L/R·d/dA_y (deg/g), positive understeer, as the sum of
+  its parts (Gillespie, ch. 6; left turn, A_y > 0, the body rolling φ = dφ/dA_y·A_y):
+  - the tyres: W_f/C_αf − W_r/C_αr, W_i the axle's static load (N), C_αi its two tyres'
+    cornering stiffness (N/deg);
+  - roll camber: (C_γf/C_αf·ε_γf − C_γr/C_αr·ε_γr)·dφ/dA_y, ε_γ the outer wheel's camber to
+    the ground per degree of roll (the corner's ``roll_camber``, top outward +), C_γ the camber
+    stiffness: a wheel leaning out of the turn loses camber thrust;
+  - roll steer: (ε_r − ε_f)·dφ/dA_y, ε_i the axle's mean steer (to the left +) per degree of
+    roll (left side up +), at design the corner's ``roll_steer``: front wheels steered into the
+    turn by the roll, or rear wheels out of it, are oversteer;
+  - lateral-force compliance steer: (ε_cr − ε_cf), ε_ci = c_i·W_i/2000 the axle's mean steer
+    per g, c_i the corner's ``lateral_compliance_steer`` (deg/kN of inboard force at the contact
+    patch: the outer wheel's force is inboard, the inner's outboard, so the mean is c·W/2);
+    0 for an axle without a compliance block (rigid).
+  The tyres' and roll camber's parts need the tyres' stiffnesses (``tyres:`` of the car file).
 """
 
 from __future__ import annotations
@@ -47,10 +58,11 @@ DEG = 180.0 / ca.pi
 #: Each axle's design-corner characteristics the car quantities are made of.
 CAR_INPUTS = ("half_track", "roll_rate", "roll_centre_height", "spring_motion_ratio",
               "arb_ratio", "roll_steer", "roll_camber", "contact_point_y", "contact_point_z",
-              "contact_y_rate", "contact_z_rate", "anti_dive", "anti_lift", "anti_squat")
+              "contact_y_rate", "contact_z_rate", "anti_dive", "anti_lift", "anti_squat",
+              "lateral_compliance_steer")
 #: Each axle's data (prefixed front_/rear_), then the car's.
 AXLE_DATA = ("spring_rate", "bar_rate", "tyre_rate", "unsprung_mass", "unsprung_height",
-             "offset_y", "offset_z")
+             "offset_y", "offset_z", "axle_load", "cornering_stiffness", "camber_stiffness")
 CAR_DATA = ("wheelbase", "sprung_mass", "cg_height", "cg_to_front_axle", "ground_z")
 CAR_PARAMETERS = tuple(f"{a}_{d}" for a in ("front", "rear") for d in AXLE_DATA) + CAR_DATA
 
@@ -113,11 +125,29 @@ def car_exprs(front: dict, rear: dict, parameters: dict) -> dict[str, ca.SX]:
             "lltd_front": 100 * out["front_load_transfer"] / total,
             **{f"lltd_front_{p}": 100 * transfer["front"][p] / total
                for p in ("elastic", "geometric", "unsprung")},
-            "understeer_roll_steer": (rear["roll_steer"] - front["roll_steer"]) * roll_gradient,
+            **_understeer(axles, data, roll_gradient),
             "front_anti_dive": front["anti_dive"], "front_anti_lift": front["anti_lift"],
             "rear_anti_squat": rear["anti_squat"], "rear_anti_lift": rear["anti_lift"],
             **_pitch_centre(front, rear, data, parameters["ground_z"])}
     return out
+
+
+def _understeer(axles: dict, data: dict, roll_gradient: ca.SX) -> dict[str, ca.SX]:
+    """The understeer gradient's parts (deg/g; see the module's text)."""
+    def part(per_axle) -> ca.SX:
+        return per_axle("front") - per_axle("rear")
+    # Each axle's slip angle per g: its load on its two tyres' cornering stiffness.
+    tyres = part(lambda k: data[k]["axle_load"] / (2 * data[k]["cornering_stiffness"]))
+    camber = part(lambda k: data[k]["camber_stiffness"] / data[k]["cornering_stiffness"]
+                  * axles[k]["roll_camber"]) * roll_gradient
+    roll_steer = -part(lambda k: axles[k]["roll_steer"]) * roll_gradient
+    # Each wheel's toe change under its share of the axle's load per g, inboard on the outer
+    # wheel and outboard on the inner: the mean steer c·W/2 (c per kN).
+    compliance = -part(lambda k: axles[k]["lateral_compliance_steer"] * data[k]["axle_load"]
+                       / 2000)
+    return {"understeer_tyres": tyres, "understeer_roll_camber": camber,
+            "understeer_roll_steer": roll_steer, "understeer_compliance_steer": compliance,
+            "understeer_gradient": tyres + camber + roll_steer + compliance}
 
 
 def _pitch_centre(front: dict, rear: dict, data: dict, ground_z: ca.SX) -> dict[str, ca.SX]:

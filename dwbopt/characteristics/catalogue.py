@@ -257,6 +257,15 @@ CAR_QUANTITIES: tuple[Quantity, ...] = (
              "whole transfer", "car", 1, "car"),
     Quantity("understeer_roll_steer", "deg/g", "roll steer's part of the understeer gradient, "
              "(ε_r − ε_f)·dφ/dA_y", "car", 0.05, "car"),
+    Quantity("understeer_compliance_steer", "deg/g", "lateral-force compliance steer's part of "
+             "the understeer gradient, ε_cr − ε_cf (ε_c = c·W/2000)", "car", 0.05, "car",
+             needs=("compliance",)),
+    Quantity("understeer_tyres", "deg/g", "the tyres' part of the understeer gradient, "
+             "W_f/C_αf − W_r/C_αr", "car", 0.05, "car", needs=("tyres",)),
+    Quantity("understeer_roll_camber", "deg/g", "roll camber's part of the understeer gradient, "
+             "(C_γf/C_αf·ε_γf − C_γr/C_αr·ε_γr)·dφ/dA_y", "car", 0.05, "car", needs=("tyres",)),
+    Quantity("understeer_gradient", "deg/g", "the understeer gradient: tyres, roll camber, roll "
+             "steer and compliance steer", "car", 0.05, "car", needs=("tyres",)),
     Quantity("front_anti_dive", "%", "front axle anti-dive under braking", "car", 5, "car"),
     Quantity("front_anti_lift", "%", "front axle anti-lift under drive (0 without front drive)",
              "car", 5, "car"),
@@ -268,6 +277,18 @@ CAR_QUANTITIES: tuple[Quantity, ...] = (
 )
 CAR_QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in CAR_QUANTITIES)
 CAR_BY_NAME = {q.name: q for q in CAR_QUANTITIES}
+
+
+def car_unavailable(quantity: str, car: object) -> str | None:
+    """Why the car quantity cannot be computed for ``car`` (a
+    :class:`~dwbopt.model.car.Car`), or None when it can."""
+    for need in CAR_BY_NAME[quantity].needs:
+        if need == "tyres" and not car.has_tyres:
+            return ("the car file gives no tyre stiffnesses ('tyres:' with cornering_stiffness "
+                    "and camber_stiffness)")
+        if need == "compliance" and car.front.compliance is None and car.rear.compliance is None:
+            return "neither axle's layout has a compliance block (its bushings)"
+    return None
 
 #: The corner quantities: one wheel's state; CSV columns of ``characteristics.csv``.
 QUANTITY_NAMES: tuple[str, ...] = tuple(q.name for q in QUANTITIES)

@@ -40,7 +40,8 @@ from .problem_file import (
 from .yamlio import Document, load_yaml
 
 CAR_REQUIRED = ("front", "rear", "wheelbase", "masses", "tyre_rate")
-CAR_OPTIONAL = ("front_brake_fraction", "front_drive_fraction", "rear_steer")
+CAR_OPTIONAL = ("front_brake_fraction", "front_drive_fraction", "rear_steer", "tyres")
+TYRE_KEYS = ("cornering_stiffness", "camber_stiffness")
 MASS_REQUIRED = ("sprung", "cg_height", "cg_to_front_axle", "unsprung_front", "unsprung_rear")
 MASS_OPTIONAL = ("unsprung_height_front", "unsprung_height_rear")
 #: The car states' names, their units, and the range each may span.
@@ -89,7 +90,15 @@ def parse_car(doc: Document, keypath: tuple, block: object, name: str, descripti
                    for k, v in masses.items()}
     tk = keypath + ("tyre_rate",)
     tyres = schema.check_keys(doc, tk, data["tyre_rate"], CAR_AXLES)
-    values = {k: schema.number(doc, keypath + (k,), data[k]) for k in CAR_OPTIONAL if k in data}
+    values: dict = {k: schema.number(doc, keypath + (k,), data[k]) for k in CAR_OPTIONAL
+                    if k in data and k != "tyres"}
+    if "tyres" in data:
+        yk = keypath + ("tyres",)
+        tyres_block = schema.check_keys(doc, yk, data["tyres"], TYRE_KEYS)
+        for key in TYRE_KEYS:
+            per_axle = schema.check_keys(doc, yk + (key,), tyres_block[key], CAR_AXLES)
+            values[key] = tuple(schema.number(doc, yk + (key, a), per_axle[a], positive=True)
+                                for a in CAR_AXLES)
     try:
         car = Car(name, axles["front"], axles["rear"],
                   schema.number(doc, keypath + ("wheelbase",), data["wheelbase"], positive=True),
@@ -210,6 +219,10 @@ def car_yaml(car: Car, front: str, rear: str, header: str = "") -> str:
              "front_drive_fraction": schema.tidy(car.front_drive_fraction)}
     if car.rear_steer:
         block["rear_steer"] = schema.tidy(car.rear_steer)
+    if car.has_tyres:
+        block["tyres"] = {key: {a: schema.tidy(v) for a, v in zip(CAR_AXLES, getattr(car, key),
+                                                                  strict=True)}
+                          for key in TYRE_KEYS}
     data = {"name": car.name, **({"description": car.description} if car.description else {}),
             "car": block}
     return header + yaml_text(data)

@@ -81,6 +81,10 @@ class Car:
     rear_steer: float = 0.0
     description: str = ""
     source: str = ""
+    #: One tyre's cornering and camber stiffness at its static load (N/deg), per axle: for the
+    #: tyres' and the roll camber's parts of the understeer gradient (None: not given).
+    cornering_stiffness: tuple[float, float] | None = None
+    camber_stiffness: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         for key in ("wheelbase", "tyre_rate_front", "tyre_rate_rear"):
@@ -94,6 +98,28 @@ class Car:
             raise ValueError(f"masses.cg_to_front_axle: must lie between the axles (0 to "
                              f"{self.wheelbase:g} mm), got {self.masses.cg_to_front_axle:g}")
         object.__setattr__(self, "rear_steer", float(self.rear_steer))
+        for key in ("cornering_stiffness", "camber_stiffness"):
+            value = getattr(self, key)
+            if value is not None:
+                value = tuple(float(v) for v in value)
+                if len(value) != 2 or not all(math.isfinite(v) and v > 0 for v in value):
+                    raise ValueError(f"tyres.{key}: front and rear must be positive N/deg, got "
+                                     f"{value}")
+                object.__setattr__(self, key, value)
+        if (self.cornering_stiffness is None) != (self.camber_stiffness is None):
+            raise ValueError("tyres: give both the cornering and the camber stiffness")
+
+    @property
+    def has_tyres(self) -> bool:
+        """Whether the tyres' cornering and camber stiffnesses are given."""
+        return self.cornering_stiffness is not None
+
+    def axle_load(self, axle: str) -> float:
+        """The axle's static load (N): its share of the sprung mass and its unsprung masses."""
+        m = self.masses
+        share = ((self.wheelbase - m.cg_to_front_axle) if axle == "front"
+                 else m.cg_to_front_axle) / self.wheelbase
+        return (m.sprung * share + 2 * m.unsprung(axle)) * GRAVITY
 
     def axle(self, axle: str) -> Layout:
         """An axle's design corner as the car sees it: with the car's vehicle data."""

@@ -29,6 +29,7 @@ from ..characteristics.corner import characteristic_exprs
 from ..model.car import CAR_AXLES
 from ..model.parameters import CORNER
 from ..problem.car_problem import CarProblem, design_point
+from .compliance import compliance_exprs
 from .expanded import transcribe_expanded
 from .structured import transcribe
 from .transcription import Transcription, free_map, nlp_mechanism
@@ -51,6 +52,10 @@ def car_model(problem: CarProblem, between: tuple[str, str] | None = None) -> ca
         keep, select = free_map(sub)
         p = base * ca.DM(keep) + ca.DM(select) @ pf
         exprs = characteristic_exprs(mech, p, q, ca.SX(0), CAR_INPUTS)
+        # A corner without a compliance block is rigid: no compliance steer.
+        exprs["lateral_compliance_steer"] = ca.SX(0)
+        if sub.start.compliance is not None:
+            exprs |= compliance_exprs(sub, mech, p, q, ca.SX(0), ("lateral_compliance_steer",))
         inputs[axle] = {n: exprs[n] for n in CAR_INPUTS}
         parts += [pf, q]
         bases.append(base)

@@ -16,7 +16,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..characteristics.catalogue import CAR_QUANTITY_NAMES
+from ..characteristics.catalogue import CAR_QUANTITY_NAMES, car_unavailable
 from ..errors import ProblemError, did_you_mean
 from ..model.car import CAR_AXLES, Car
 from .problem import Constraint, Pareto, Problem, Target, _rebuild
@@ -114,6 +114,9 @@ class CarProblem:
                 if item.quantity not in CAR_QUANTITY_NAMES:
                     raise ProblemError((key, i, "quantity"), f"'{item.quantity}' is not a car "
                                        f"quantity{did_you_mean(item.quantity, CAR_QUANTITY_NAMES)}")
+                why = car_unavailable(item.quantity, self.car)
+                if why:
+                    raise ProblemError((key, i, "quantity"), f"{item.quantity}: {why}")
         for i, t in enumerate(self.targets):
             if isinstance(t.target, tuple) or not isinstance(t.target, float):
                 raise ProblemError(("targets", i, "target"), "a car quantity's target is one "

@@ -14,7 +14,6 @@ from ..io import tables
 from ..model.car import CAR_AXLES, Car
 from ..studies.car import CarExploration, CarFront, CarOutcome, free_names, free_vector
 from . import render
-from .plots import plain_log_ticks
 from .document import (
     Bullets,
     Column,
@@ -26,6 +25,7 @@ from .document import (
     render_markdown,
 )
 from .html import write_html
+from .plots import plain_log_ticks
 
 UNITS = {"heave": "mm", "pitch": "deg", "roll": "deg", "rack": "mm"}
 

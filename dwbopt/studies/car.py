@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import compiled, interrupts
 from ..analysis.car import car_values
-from ..characteristics.catalogue import CAR_QUANTITY_NAMES
+from ..characteristics.catalogue import CAR_QUANTITY_NAMES, car_unavailable
 from ..errors import GeometryError
 from ..model.car import CAR_AXLES, Car
 from ..model.layout import Layout
@@ -79,7 +79,7 @@ def with_rates(layout: Layout, spring: float | None, bar: float | None) -> Layou
 
 def _recheck(nlp: dict[str, float], analysed: dict[str, float], asked: set[str]) -> float:
     """The largest relative difference of the asked car quantities (all, without any)."""
-    names = asked or set(CAR_QUANTITY_NAMES)
+    names = asked or set(nlp)
     out = 0.0
     for n in names:
         a, b = nlp[n], analysed[n]
@@ -180,8 +180,9 @@ def solve_car(tr: CarTranscription, solver: ca.Function, start: tuple | None = N
     nlp_raw = np.asarray(tr.values(x, tr.p0 if tr.p0 is not None else ca.DM(0, 1))).ravel()
     outcome = CarOutcome(problem, tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                          iterations, solver_seconds, 0.0, float(sol["f"]), rates, car, axles,
-                         car_values(problem.car), dict(zip(CAR_QUANTITY_NAMES, nlp_raw.tolist(),
-                                                           strict=True)))
+                         car_values(problem.car),
+                         {n: v for n, v in zip(CAR_QUANTITY_NAMES, nlp_raw.tolist(), strict=True)
+                          if car_unavailable(n, problem.car) is None})
     outcome.x, outcome.lam_g = x, answer["lam_g"]
     try:
         outcome.values = car_values(car)

@@ -214,3 +214,62 @@ def test_a_bad_car_file_is_one_line(tmp_path):
     code, _, err = run_cli(["analyze", str(path), "--out", str(tmp_path / "o")])
     assert code == 2
     assert err.count("\n") == 1 and "cg_to_front_axle" in err and "between the axles" in err
+
+
+def test_understeer_parts_from_the_tyres_and_the_car_states(car, values):
+    """The tyres' part from the masses alone; roll steer's and roll camber's from each axle's
+    steer and the outer wheels' ground camber over the car's own roll states (finite
+    differences, not the corners' roll_steer and roll_camber)."""
+    m = car.masses
+    share = (car.wheelbase - m.cg_to_front_axle) / car.wheelbase
+    load = {"front": (m.sprung * share + 2 * m.unsprung_front) * GRAVITY,
+            "rear": (m.sprung * (1 - share) + 2 * m.unsprung_rear) * GRAVITY}
+    c_alpha = dict(zip(("front", "rear"), car.cornering_stiffness, strict=True))
+    c_gamma = dict(zip(("front", "rear"), car.camber_stiffness, strict=True))
+    tyres = load["front"] / (2 * c_alpha["front"]) - load["rear"] / (2 * c_alpha["rear"])
+    assert values["understeer_tyres"] == pytest.approx(tyres, rel=1e-12)
+    result = analyze_car_states(car, _states(roll=DELTA))
+    steer = {a: (result.axles[a]["steer_angle"][0] - result.axles[a]["steer_angle"][1])
+             / (2 * DELTA) for a in ("front", "rear")}
+    # Positive roll: the right wheel is the outer one.
+    camber = {a: (result.wheels[w]["ground_camber"][0] - result.wheels[w]["ground_camber"][1])
+              / (2 * DELTA) for a, w in (("front", "fr"), ("rear", "rr"))}
+    gradient = values["roll_gradient"]
+    assert values["understeer_roll_steer"] == pytest.approx(
+        (steer["rear"] - steer["front"]) * gradient, abs=1e-6)
+    assert values["understeer_roll_camber"] == pytest.approx(
+        (c_gamma["front"] / c_alpha["front"] * camber["front"]
+         - c_gamma["rear"] / c_alpha["rear"] * camber["rear"]) * gradient, abs=1e-7)
+    assert "understeer_compliance_steer" not in values       # no axle has bushings
+    assert values["understeer_gradient"] == pytest.approx(
+        tyres + values["understeer_roll_steer"] + values["understeer_roll_camber"], rel=1e-12)
+
+
+def test_compliance_steer_part_is_the_mean_toe_under_the_axle_load(car, tmp_path):
+    """A rear axle on bushings: its wheels' toe under the lateral load per g, the outer
+    wheel's force inboard and the inner's outboard, from the corner's compliance matrix at
+    design; toe-in of the outer rear wheel is understeer."""
+    from dwbopt.analysis.compliance import compliance_values
+    from dwbopt.io.layout_file import read_layout
+
+    text = (ROOT / "problems" / "fs_rear_corner.yaml").read_text().replace(
+        "  anti_roll_bar: {droplink_on: rocker, rate: 4000}\n",
+        "  anti_roll_bar: {droplink_on: rocker, rate: 4000}\n  compliance:\n    bushings:\n"
+        + "".join(f"      {p}: {{radial: 3000, axial: 600}}\n" for p in
+                  ("lower_front_pivot", "lower_rear_pivot", "upper_front_pivot",
+                   "upper_rear_pivot"))
+        + "      tie_rod_inner: {radial: 2000, axial: 2000, axis: [1, 0, 0]}\n")
+    rear = read_layout(write_file(tmp_path, text, "rear.yaml"))
+    bushed = car.with_axles(car.front, rear)
+    values = car_values(bushed)
+    corner = bushed.rear
+    from dwbopt.analysis.analyze import analyze_points
+    design = analyze_points(corner, np.zeros(1), strokes=np.zeros(1))
+    c = compliance_values(corner, corner.mechanism, corner.params(), design.q, design.rack,
+                          ("lateral_compliance_steer",))["lateral_compliance_steer"][0]
+    load = bushed.axle_load("rear")
+    # Outer (right) wheel: inboard force F_o, toe change c·F_o, heading +c·F_o; inner (left):
+    # outboard force F_i, toe change −c·F_i, heading +c·F_i: the mean c·(F_o + F_i)/2.
+    mean_rear = c * load / 1000 / 2
+    assert values["understeer_compliance_steer"] == pytest.approx(mean_rear, rel=1e-12)
+    assert np.sign(values["understeer_compliance_steer"]) == np.sign(c)

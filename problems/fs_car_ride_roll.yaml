@@ -3,7 +3,7 @@
 # bump steer and camber and the load-transfer split.  The springs set both the ride and most
 # of the roll stiffness, so the goals conflict; the front between them (dwbopt pareto) says
 # what each Hz of ride costs in roll.
-name: fs-car-pareto
+name: fs-car-ride-roll
 description: >
   Ride frequencies against roll gradient, lateral load transfer distribution and both axles'
   kinematics on a Formula Student car (dwbopt's own example).
