@@ -45,6 +45,7 @@ from ..nlp.structured import transcribe
 from ..problem.problem import Problem
 from .baselines import PaperNewton, root_solve_state
 from .blackbox import BlackBoxObjective
+from .car import bench_car, car_markdown
 from .compliance import bench_compliance, compliance_markdown
 from .timing import median_time
 
@@ -1050,6 +1051,8 @@ def bench_markdown(data: dict) -> str:
                   f"**{pr[FIRST_SOLVE] / pr['structured, --no-compile']:.2f}×**. It is solved "
                   "uncompiled while the compiler builds the cache in the background for the next "
                   "solve: no solve waits for a compiler."]
+    if "car" in data:
+        lines += [""] + car_markdown(data["car"])
     mem = data["memory"]
     lines += ["", "## Peak memory of one solve (a process each, flagship problem × 3 rack strokes)", "",
               "| wheel strokes | grid points | structured [MB] | expanded baseline [MB] |",
@@ -1126,7 +1129,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         print("dwbopt bench: design solve, IPOPT versus black-box search ...", flush=True)
         design = bench_design(budget, compiled=not quick)
         print("dwbopt bench: dwbopt pareto against NSGA-II ...", flush=True)
-        pareto = bench_pareto(budget_factor=1 if quick else 100, max_budget_s=5 if quick else 300)
+        pareto = bench_pareto(budget_factor=1 if quick else 100, max_budget_s=5 if quick else 600)
         print(f"dwbopt bench: scaling over {sizes} wheel strokes ...", flush=True)
         scaling = bench_scaling(sizes, compiled=not quick)
         print("dwbopt bench: multistart with one built solver ...", flush=True)
@@ -1141,6 +1144,8 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
         two_optima = bench_two_optima(16 if quick else 32, budget if quick else 60.0)
         print("dwbopt bench: dwbopt solve as whole processes ...", flush=True)
         process = bench_process(1 if quick else 3, quick)
+        print("dwbopt bench: the whole car's solve as whole processes ...", flush=True)
+        car = bench_car(1 if quick else 3)
         print("dwbopt bench: peak memory ...", flush=True)
         memory = bench_memory([13] if quick else [13, 193, 501, 769])
         print("dwbopt bench: CasADi options ...", flush=True)
@@ -1150,7 +1155,7 @@ def run_bench(output: OutputFolder, quick: bool, states: int | None = None,
                 "web": web, "design": design,
                 "pareto": pareto, "scaling": scaling, "multistart": multistart,
                 "explore": explored, "two_optima": two_optima, "tolerance": tolerance,
-                "process": process,
+                "process": process, "car": car,
                 "memory": memory, "options": options}
         (tmp / "bench.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
         (tmp / "bench.md").write_text(bench_markdown(data), encoding="utf-8")

@@ -71,7 +71,7 @@ class CarOutcome:
         return v, ok
 
 
-def with_rates(layout: Layout, spring: float | None, bar: float | None) -> Layout:
+def with_car_rates(layout: Layout, spring: float | None, bar: float | None) -> Layout:
     """``layout`` with its spring and bar rates replaced where given."""
     changes = {k: v for k, v in (("spring_rate", spring), ("bar_rate", bar)) if v is not None}
     return layout.replace(actuation=dataclasses.replace(layout.actuation, **changes))
@@ -171,7 +171,7 @@ def solve_car(tr: CarTranscription, solver: ca.Function, start: tuple | None = N
                "lam_g": answer["lam_g"][rows]}
         solution: Solution = solution_from(part, own, part.objective(own["x"]), status,
                                            iterations, solver_seconds, wall0, None, False)
-        solved = with_rates(solution.layout, rates.get(f"{axle}.spring_rate"),
+        solved = with_car_rates(solution.layout, rates.get(f"{axle}.spring_rate"),
                             rates.get(f"{axle}.bar_rate"))
         solution.layout = solved
         layouts[axle] = solved
