@@ -84,11 +84,13 @@ def car_parameters(car: Car, rates: dict[str, float] | None = None) -> dict[str,
 
 def design_inputs(layout: Layout) -> dict[str, float]:
     """An axle's :data:`CAR_INPUTS`: its design corner's values at design (a corner without a
-    compliance block is rigid: no compliance steer)."""
+    compliance block is rigid: no compliance steer; one without a bar twists none)."""
     design = analyze_points(layout, np.zeros(1), strokes=np.zeros(1))
     require_assembled(design)
     values = dict(design.values)
     values["lateral_compliance_steer"] = np.zeros(1)
+    if not layout.has("anti_roll_bar"):       # no bar: nothing twists
+        values["arb_ratio"] = np.zeros(1)
     if layout.compliance is not None:
         values |= compliance_values(layout, layout.mechanism, layout.params(), design.q,
                                     design.rack, ("lateral_compliance_steer",))

@@ -116,7 +116,7 @@ def run_analyze(path: Path, strokes: list[float] | None, arm_angles: list[float]
 
 
 def run_analyze_car(path: Path, given: dict[str, list[float] | None], out: str | None,
-                    force: bool = False, plots: bool = True) -> int:
+                    force: bool = False, plots: bool = True, max_states: int = MAX_STATES) -> int:
     """``dwbopt analyze CAR``: the car quantities at design and every wheel at the car states
     (``given``: heave, pitch, roll, rack from the command line; None takes the file's)."""
     import numpy as np
@@ -134,6 +134,11 @@ def run_analyze_car(path: Path, given: dict[str, list[float] | None], out: str |
             raise InputError("command line", f"--{key}", f"needs {key} values ({unit}) within "
                              f"±{span:g}")
         states[key] = np.array(values, float)
+    count = int(np.prod([len(v) for v in states.values()]))
+    if 4 * count > max_states:
+        raise InputError("command line", "--heave/--pitch/--roll/--rack", f"{count:,} car states "
+                         f"of four wheels to compute; at most {max_states // 4:,} (raise it with "
+                         "--max-states)")
     grid = car_grid(states)
     values = car_values(car)
     result = analyze_car_states(car, grid)

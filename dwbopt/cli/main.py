@@ -39,15 +39,21 @@ def _rolls(args: argparse.Namespace) -> list[float] | None:
 def _analyze(args: argparse.Namespace) -> int:
     from ..io.car_file import is_car_file
     if is_car_file(args.file):
+        for flag, value in (("--stroke", args.stroke), ("--arm-angle", args.arm_angle),
+                            ("--cases", args.cases)):
+            if value is not None:
+                raise InputError("command line", flag, "a car is analysed at car states: "
+                                 "--heave, --pitch, --roll and --rack")
         given = {key: None if value is None else parse_range(value, f"--{key}")
                  for key, value in (("heave", args.heave), ("pitch", args.pitch),
                                     ("roll", args.roll), ("rack", args.rack))}
         return commands.run_analyze_car(Path(args.file), given, args.out, args.force,
-                                        not args.no_plots)
+                                        not args.no_plots, args.max_states)
     if args.heave is not None or args.pitch is not None:
         raise InputError("command line", "--heave" if args.heave is not None else "--pitch",
                          "is a car state: give a car file (one with a 'car:' block)")
     args.rack = "0" if args.rack is None else args.rack
+    args.stroke = "-60:60:5" if args.stroke is None else args.stroke
     strokes = parse_range(args.stroke, "--stroke") if args.arm_angle is None else None
     arm = parse_range(args.arm_angle, "--arm-angle") if args.arm_angle is not None else None
     racks = parse_range(args.rack, "--rack")
@@ -228,7 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     a = sub.add_parser("analyze", help="all kinematic characteristics of a fixed layout")
     a.add_argument("file", help="layout (or solution) YAML file, or a car file")
     group = a.add_mutually_exclusive_group()
-    group.add_argument("--stroke", default="-60:60:5",
+    group.add_argument("--stroke", default=None,
                        help="wheel strokes in mm, START:STOP:STEP or a list (default -60:60:5)")
     group.add_argument("--arm-angle", default=None,
                        help="sweep the lower-arm angle θ_L in degrees instead (paper's parameter)")
@@ -248,7 +254,7 @@ def build_parser() -> argparse.ArgumentParser:
     a.set_defaults(func=_analyze)
 
     s = sub.add_parser("solve", help="find the hardpoints that meet a design problem's targets")
-    s.add_argument("file", help="problem YAML file")
+    s.add_argument("file", help="problem YAML file, or a car problem (car: FILE)")
     s.add_argument("--quiet", action="store_true", help="no progress on a terminal")
     s.add_argument("--construction", choices=("structured", "expanded"), default="structured",
                    help="the NLP's construction: structured derivatives (default) or the whole "
@@ -269,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     ex = sub.add_parser("explore", help="a design problem from many starts: its distinct optima, "
                         "on Dask")
-    ex.add_argument("file", help="problem YAML file")
+    ex.add_argument("file", help="problem YAML file, or a car problem")
     ex.add_argument("--starts", type=int, default=64,
                     help="scrambled-Sobol starts in the packaging box, besides the problem's own "
                     "(default 64)")
@@ -279,7 +285,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pa = sub.add_parser("pareto", help="the Pareto front between a problem's two target groups, "
                         "on Dask")
-    pa.add_argument("file", help="problem YAML file with a 'pareto:' block")
+    pa.add_argument("file", help="problem YAML file (or a car problem) with a 'pareto:' block")
     pa.add_argument("--points", type=int, default=None,
                     help="points on the front (default: the problem's pareto.points)")
     _cluster_options(pa)

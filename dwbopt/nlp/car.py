@@ -52,8 +52,11 @@ def car_model(problem: CarProblem, between: tuple[str, str] | None = None) -> ca
         keep, select = free_map(sub)
         p = base * ca.DM(keep) + ca.DM(select) @ pf
         exprs = characteristic_exprs(mech, p, q, ca.SX(0), CAR_INPUTS)
-        # A corner without a compliance block is rigid: no compliance steer.
+        # A corner without a compliance block is rigid: no compliance steer; without a bar,
+        # nothing twists (its stand-in points' twist would meet a rate of 0).
         exprs["lateral_compliance_steer"] = ca.SX(0)
+        if not sub.start.has("anti_roll_bar"):
+            exprs["arb_ratio"] = ca.SX(0)
         if sub.start.compliance is not None:
             exprs |= compliance_exprs(sub, mech, p, q, ca.SX(0), ("lateral_compliance_steer",))
         inputs[axle] = {n: exprs[n] for n in CAR_INPUTS}

@@ -83,7 +83,9 @@ def _recheck(nlp: dict[str, float], analysed: dict[str, float], asked: set[str])
     out = 0.0
     for n in names:
         a, b = nlp[n], analysed[n]
-        if np.isfinite(a) or np.isfinite(b):
+        if np.isfinite(a) != np.isfinite(b):
+            return float("inf")        # one a number and the other not: no agreement
+        if np.isfinite(a):
             out = max(out, abs(a - b) / max(1.0, abs(b)))
     return out
 

@@ -117,3 +117,74 @@ def test_car_problem_faults_are_one_line(tmp_path, replace, axle, field, words):
     code, _, err = run_cli(["solve", str(path), "--out", str(tmp_path / "out")])
     assert code == 2, err
     assert err.count("\n") == 1 and field in err and words in err
+
+
+def test_solve_writes_a_car_that_analyses_to_the_solution(tmp_path):
+    """``dwbopt solve`` of the car problem writes the solved car (car.yaml and its two layouts)
+    that ``read_car`` takes back: its car quantities are the solve's, to the rounding of the
+    written coordinates."""
+    import csv
+
+    from dwbopt.io.car_file import read_car
+
+    code, out, err = run_cli(["solve", str(PROBLEM), "--no-plots", "--out", str(tmp_path / "s")])
+    assert code == 0, err
+    assert "car re-check" in out
+    solved, _ = read_car(tmp_path / "s" / "car.yaml")
+    again = car_values(solved)
+    with open(tmp_path / "s" / "car_quantities.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["quantity"] for r in rows} == set(again)
+    for r in rows:
+        assert again[r["quantity"]] == pytest.approx(float(r["solution"]), rel=1e-4, abs=1e-4), r
+    assert (tmp_path / "s" / "front" / "report.md").is_file()
+    assert (tmp_path / "s" / "rear" / "solution.yaml").is_file()
+
+
+ROAD_CAR = """name: road-car
+car:
+  front: macpherson_front.yaml
+  rear: five_link_rear_bushed.yaml
+  wheelbase: 2700
+  masses: {sprung: 1300, cg_height: 520, cg_to_front_axle: 1150, unsprung_front: 40,
+           unsprung_rear: 45}
+  tyre_rate: {front: 230, rear: 230}
+  front_brake_fraction: 0.7
+  front_drive_fraction: 1.0
+  tyres:
+    cornering_stiffness: {front: 1200, rear: 1300}
+    camber_stiffness: {front: 60, rear: 60}
+"""
+ROAD_PROBLEM = """name: road-car-design
+car: car.yaml
+front: macpherson_front_design.yaml
+rear: five_link_rear_compliance_design.yaml
+design:
+  front.spring_rate: [10, 80]
+  rear.spring_rate: [10, 80]
+targets:
+  - {quantity: front_ride_frequency, target: 1.3, weight: 100}
+  - {quantity: rear_ride_frequency, target: 1.45, weight: 100}
+  - {quantity: understeer_gradient, target: 1.5, weight: 10}
+"""
+
+
+def test_a_car_of_other_mechanisms_solves_and_re_verifies(tmp_path):
+    """A MacPherson front with a bar and a bushed five-link rear without one (Newton's method
+    for both, the rear's compliance steer in the understeer gradient): every car quantity is a
+    number, and the car problem solves, its targets met where they can be."""
+    for name in ("macpherson_front.yaml", "macpherson_front_design.yaml",
+                 "five_link_rear_bushed.yaml", "five_link_rear_compliance_design.yaml"):
+        text = (ROOT / "problems" / name).read_text()
+        write_file(tmp_path, text.replace("anti_roll_bar: {droplink_on: upright}",
+                                          "anti_roll_bar: {droplink_on: upright, rate: 20000}"),
+                   name)
+    write_file(tmp_path, ROAD_CAR, "car.yaml")
+    problem = read_car_problem(write_file(tmp_path, ROAD_PROBLEM, "p.yaml"))
+    start = car_values(problem.car)
+    assert all(np.isfinite(v) for v in start.values()), start
+    assert start["understeer_compliance_steer"] != 0
+    outcome = solve_car_problem(problem, figures=False)
+    assert outcome.verified, outcome.message
+    assert outcome.values["front_ride_frequency"] == pytest.approx(1.3, abs=1e-3)
+    assert outcome.values["rear_ride_frequency"] == pytest.approx(1.45, abs=1e-3)
