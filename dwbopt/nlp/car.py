@@ -2,9 +2,11 @@
 quantities as rows and targets.
 
 ``x = [x_front; x_rear; z]``: each axle problem's own variables (its free coordinates and states,
-:mod:`dwbopt.nlp.transcription`) and ``z`` the car's free rates (:data:`CAR_RATES`).  The rows of
-g are the front's, the rear's, then one per car constraint; the objective is both axles' plus
-Σ weight·(value − target)² over the car targets.  The car quantities
+:mod:`dwbopt.nlp.transcription`) and ``z`` the car's free rates
+(:data:`~dwbopt.problem.car_problem.CAR_RATES`).  The rows of g are the front's, the rear's,
+then one per car constraint, and with a Pareto pair the ε row last (each axle's own ε row is
+gathered into it); the objective is both axles' plus Σ weight·(value − target)² over the car
+targets.  The car quantities
 (:func:`dwbopt.characteristics.car.car_exprs`, the analysis' own expressions) are taken at each
 axle's design point from that point's states, so they couple only the two axles' free
 coordinates, their design states and ``z``: one small SX function, :func:`car_model`.
