@@ -172,9 +172,9 @@ def car_solution_document(outcome: CarOutcome) -> Document:
         doc.blocks.append(Paragraph(problem.description))
     verdict = "verified" if outcome.verified else "NOT verified"
     doc.blocks.append(Paragraph(
-        f"{outcome.message}; {outcome.iterations} iterations, {outcome.solver_seconds:.3f} s in "
-        f"the solver, {outcome.wall_seconds:.2f} s in all; objective {outcome.objective:.6g} "
-        f"(both axles' targets and the car's). {verdict}: each axle re-analysed on its grid "
+        f"{outcome.message}; {outcome.iterations} iterations; objective "
+        f"{outcome.objective:.6g} (both axles' targets and the car's). {verdict}: each axle "
+        "re-analysed on its grid "
         f"(front {outcome.axles['front'].solution.recheck_difference:.2g}, rear "
         f"{outcome.axles['rear'].solution.recheck_difference:.2g}) and the car quantities of the "
         "solved car recomputed by the analysis path: largest relative difference "
