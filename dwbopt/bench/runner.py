@@ -406,7 +406,8 @@ def bench_pareto(budget_factor: float = 100.0, max_budget_s: float = 600.0) -> d
         pymoo_minimize(Wrapped(), NSGA2(pop_size=40), ("n_gen", 10**9), seed=0, verbose=False)
     pts = np.array([[a, b] for _, a, b in found]) if found else np.zeros((0, 2))
     hv_theirs = hypervolume(pts, reference) if len(pts) else 0.0
-    return {"dwbopt_s": dwbopt_s, "dwbopt_points": len(ours), "dwbopt_hypervolume": hv_ours,
+    return {"dwbopt_s": dwbopt_s, "dwbopt_where": front.workers, "dwbopt_points": len(ours),
+            "dwbopt_hypervolume": hv_ours,
             "reference": reference.tolist(), "nsga2_budget_s": budget,
             "nsga2_evaluations": calls[0], "nsga2_feasible": len(found),
             "nsga2_hypervolume": hv_theirs, "nsga2_reached": bool(reached),
@@ -872,8 +873,9 @@ def pareto_markdown(p: dict) -> list[str]:
                    f"**{100 * p['hypervolume_share']:.1f} %** of the front's hypervolume")
     return ["", f"## Two goals: `dwbopt pareto` against NSGA-II (problems/{PARETO_PROBLEM})", "",
             f"dwbopt's ε-constraint front ({p['dwbopt_points']} verified points, each point "
-            f"IPOPT's optimum re-checked by the closed form) took {p['dwbopt_s']:.1f} s with "
-            f"its Dask cluster; its hypervolume is {_fmt(p['dwbopt_hypervolume'], 4)} (reference "
+            f"IPOPT's optimum re-checked by the closed form) took {p['dwbopt_s']:.1f} s on "
+            f"{p.get('dwbopt_where', 'its Dask cluster')}; its hypervolume is "
+            f"{_fmt(p['dwbopt_hypervolume'], 4)} (reference "
             f"point 1.1 × its worst goals, {_fmt(p['reference'][0], 4)}, "
             f"{_fmt(p['reference'][1], 4)}). pymoo's NSGA-II (population 40, the same goals and "
             f"limits through the same analysis, the violation as its constraint) made "

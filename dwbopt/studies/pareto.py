@@ -4,9 +4,10 @@ Minimise the targets of group A subject to those of group B ≤ ε, for ε from 
 B at A's minimum (:func:`epsilon_values`).  One NLP is built, with structured derivatives
 (:func:`dwbopt.nlp.structured.transcribe` with its ``epsilon`` row, its point functions from
 the compile cache where a compiler is installed); ε is that row's upper bound, so every point
-reuses the built solver.  The points run in chains of :data:`CHAIN` neighbours on Dask, each
-point warm-started from its neighbour and each chain from the nearer of the two end
-solutions, so the front does not depend on how many workers trace it.  Every point is
+reuses the built solver.  The points run in chains of :data:`CHAIN` neighbours on Dask (in this
+process for a front of at most :data:`IN_PROCESS_POINTS` points when no cluster is asked for),
+each point warm-started from its neighbour and each chain from the nearer of the two end
+solutions, so the front does not depend on how many workers trace it, or on whether any do.  Every point is
 re-verified by the closed-form re-analysis; dominated and failed points are dropped and
 reported.
 """
@@ -34,6 +35,9 @@ from .explore import start_from
 
 #: Points per task: neighbours warm-start each other within a chain.
 CHAIN = 4
+#: Up to this many points (and no ``workers`` or ``scheduler`` asked for), the chains run in
+#: this process: a local cluster's start and its workers' builds cost more than the points.
+IN_PROCESS_POINTS = 16
 #: A point is dominated when another is at least this much better in one goal and no worse in
 #: the other (relative to max(1, |goal|)).
 DOMINANCE_RTOL = 1e-9
@@ -243,9 +247,18 @@ def trace(problem: Problem, points: int | None = None, workers: int | None = Non
         order = idx if near_b else idx[::-1]       # walk away from the nearer end
         tasks.append((order, [float(epsilons[i]) for i in order], "B" if near_b else "A"))
     anchors = {name: solution.x for name, solution in ends.items()}
-    run = run_tasks(chain_task, tasks, shared=(problem, between, anchors), workers=workers,
-                    scheduler=scheduler, label="front points", progress=progress)
-    found = sorted((p for chain in run.results for p in chain), key=lambda p: p.index)
+    shared = (problem, between, anchors)
+    if workers is None and scheduler is None and n <= IN_PROCESS_POINTS:
+        # A few points of a few tens of ms each: the chains here, on the solver the ends were
+        # solved with, rather than a cluster whose start and workers' builds take longer.
+        chains = [chain_task(shared, task) for task in tasks]
+        where = "one process (no cluster for so few points)"
+    else:
+        run = run_tasks(chain_task, tasks, shared=shared, workers=workers,
+                        scheduler=scheduler, label="front points", progress=progress)
+        chains = run.results
+        where = scheduler or f"{workers or default_workers()} local workers"
+    found = sorted((p for chain in chains for p in chain), key=lambda p: p.index)
     good = [p for p in found if p.verified]
     for p in good:
         p.dominated = any(dominates((q.goal_a, q.goal_b), (p.goal_a, p.goal_b)) for q in good if q is not p)
@@ -264,5 +277,4 @@ def trace(problem: Problem, points: int | None = None, workers: int | None = Non
                 marks.append(Mark(item.label, np.nan, np.nan, None, f"not solved: {solved.message}"))
                 continue
             marks.append(_mark_layout(problem, solved.layout, item.label, tv, between, kept))
-    where = scheduler or f"{workers or default_workers()} local workers"
     return Front(problem, between, found, marks, time.perf_counter() - t0, where)

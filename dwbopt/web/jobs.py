@@ -150,7 +150,7 @@ def _pareto(problem, path: Path, out: Path, plots: bool, options: dict, events) 
 
         raise InputError(str(path), "pareto", "the problem has no 'pareto:' block (between: [A, B])")
     a, b = problem.pareto.between
-    events.put(("log", f"{problem.name}: the front between {a} and {b} on a local Dask cluster ..."))
+    events.put(("log", f"{problem.name}: the front between {a} and {b} ..."))
     front = trace(problem, options.get("points"), progress=True)
     _written(path, out, "pareto", lambda tmp: write_front(front, tmp, plots))
     kept = front.kept

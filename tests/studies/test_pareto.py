@@ -30,6 +30,17 @@ def test_every_point_is_verified_non_dominated_and_meets_its_epsilon(front):
     assert front.points[0].epsilon == pytest.approx(min(b), abs=1e-7)
 
 
+def test_a_small_front_in_one_process_is_the_clusters_front(front):
+    """Without workers asked for, a front of few points runs its chains in this process: the
+    same chains, so the same points as on the 2-worker cluster."""
+    here = trace(front.problem, points=5, progress=False)
+    assert here.workers.startswith("one process")
+    for p, q in zip(here.points, front.points, strict=True):
+        assert (p.index, p.verified) == (q.index, q.verified)
+        np.testing.assert_allclose(p.free, q.free, rtol=0, atol=1e-9)
+        assert p.goal_a == pytest.approx(q.goal_a, rel=1e-9)
+
+
 def test_the_goals_are_the_objective_split_by_group(front):
     problem = front.problem
     from dwbopt.nlp.solution import solve
