@@ -67,8 +67,17 @@ def _analyze(args: argparse.Namespace) -> int:
                                 Path(args.cases) if args.cases else None)
 
 
+def _not_a_car_file(path: str) -> None:
+    """A car file given where a design problem is wanted: say what to do with it."""
+    from ..io.car_file import is_car_file
+    if is_car_file(path):
+        raise InputError(path, None, "is a car file, not a design problem: analyze it (dwbopt "
+                         "analyze), or name it in a car problem's 'car:'")
+
+
 def _solve(args: argparse.Namespace) -> int:
     from ..io.car_file import is_car_problem_file
+    _not_a_car_file(args.file)
     if is_car_problem_file(args.file):
         return commands.run_solve_car(Path(args.file), args.out, args.force, args.quiet,
                                       args.no_compile, not args.no_plots, args.construction)
@@ -130,6 +139,7 @@ def _explore(args: argparse.Namespace) -> int:
     _check_seed(args)
     _check_workers(args)
     from ..io.car_file import is_car_problem_file
+    _not_a_car_file(args.file)
     if is_car_problem_file(args.file):
         return commands.run_explore_car(Path(args.file), args.starts, args.seed, args.workers,
                                         args.scheduler, args.out, args.force, not args.no_plots)
@@ -142,6 +152,7 @@ def _pareto(args: argparse.Namespace) -> int:
         raise InputError("command line", "--points", f"between 2 and 200, got {args.points}")
     _check_workers(args)
     from ..io.car_file import is_car_problem_file
+    _not_a_car_file(args.file)
     if is_car_problem_file(args.file):
         return commands.run_pareto_car(Path(args.file), args.points, args.out, args.force,
                                        not args.no_plots)

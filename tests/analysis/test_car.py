@@ -273,3 +273,20 @@ def test_compliance_steer_part_is_the_mean_toe_under_the_axle_load(car, tmp_path
     mean_rear = c * load / 1000 / 2
     assert values["understeer_compliance_steer"] == pytest.approx(mean_rear, rel=1e-12)
     assert np.sign(values["understeer_compliance_steer"]) == np.sign(c)
+
+
+@pytest.mark.parametrize("command", ["solve", "explore", "pareto"])
+def test_a_car_file_given_for_a_design_problem_says_what_to_do(command, tmp_path):
+    code, _, err = run_cli([command, str(CAR_FILE), "--out", str(tmp_path / "o")])
+    assert code == 2 and err.count("\n") == 1
+    assert "is a car file, not a design problem" in err and "dwbopt analyze" in err
+
+
+def test_a_missing_axle_file_is_one_line(tmp_path):
+    write_file(tmp_path, (ROOT / "problems" / "fs_pushrod_corner.yaml").read_text(),
+               "fs_pushrod_corner.yaml")
+    path = write_file(tmp_path, CAR_FILE.read_text().replace("rear: fs_rear_corner.yaml",
+                                                             "rear: nothere.yaml"), "car.yaml")
+    code, _, err = run_cli(["analyze", str(path), "--out", str(tmp_path / "o")])
+    assert code == 2 and err.count("\n") == 1
+    assert "car.rear" in err and "nothere.yaml" in err and "not found" in err
