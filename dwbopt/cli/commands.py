@@ -394,7 +394,7 @@ def run_solve_car(path: Path, out: str | None, force: bool = False, quiet: bool 
              else outcome.recheck_failure))
     print(f"wrote {folder}/")
     if not outcome.verified:
-        print(f"dwbopt: error: {path}: {outcome.message}" + ("" if outcome.success else "")
+        print(f"dwbopt: error: {path}: {outcome.message}"
               + ("; the solved car does not re-verify (see report.md)" if outcome.success else ""),
               file=sys.stderr)
         return 1

@@ -37,8 +37,8 @@ def _rolls(args: argparse.Namespace) -> list[float] | None:
 
 
 def _analyze(args: argparse.Namespace) -> int:
-    from ..io.car_file import is_car_file
-    if is_car_file(args.file):
+    from ..io.car_file import car_kind
+    if car_kind(args.file) == "car":
         for flag, value in (("--stroke", args.stroke), ("--arm-angle", args.arm_angle),
                             ("--cases", args.cases)):
             if value is not None:
@@ -67,18 +67,19 @@ def _analyze(args: argparse.Namespace) -> int:
                                 Path(args.cases) if args.cases else None)
 
 
-def _not_a_car_file(path: str) -> None:
-    """A car file given where a design problem is wanted: say what to do with it."""
-    from ..io.car_file import is_car_file
-    if is_car_file(path):
+def _is_car_problem(path: str) -> bool:
+    """Whether a design problem's file is a car problem; a car file given where a design
+    problem is wanted says what to do with it."""
+    from ..io.car_file import car_kind
+    kind = car_kind(path)
+    if kind == "car":
         raise InputError(path, None, "is a car file, not a design problem: analyze it (dwbopt "
                          "analyze), or name it in a car problem's 'car:'")
+    return kind == "car_problem"
 
 
 def _solve(args: argparse.Namespace) -> int:
-    from ..io.car_file import is_car_problem_file
-    _not_a_car_file(args.file)
-    if is_car_problem_file(args.file):
+    if _is_car_problem(args.file):
         return commands.run_solve_car(Path(args.file), args.out, args.force, args.quiet,
                                       args.no_compile, not args.no_plots, args.construction)
     return commands.run_solve(Path(args.file), args.out, args.force, args.quiet, args.no_compile,
@@ -138,9 +139,7 @@ def _explore(args: argparse.Namespace) -> int:
                          f"one solve), got {args.starts}; split it into runs with other --seed")
     _check_seed(args)
     _check_workers(args)
-    from ..io.car_file import is_car_problem_file
-    _not_a_car_file(args.file)
-    if is_car_problem_file(args.file):
+    if _is_car_problem(args.file):
         return commands.run_explore_car(Path(args.file), args.starts, args.seed, args.workers,
                                         args.scheduler, args.out, args.force, not args.no_plots)
     return commands.run_explore(Path(args.file), args.starts, args.seed, args.workers,
@@ -151,9 +150,7 @@ def _pareto(args: argparse.Namespace) -> int:
     if args.points is not None and not 2 <= args.points <= 200:
         raise InputError("command line", "--points", f"between 2 and 200, got {args.points}")
     _check_workers(args)
-    from ..io.car_file import is_car_problem_file
-    _not_a_car_file(args.file)
-    if is_car_problem_file(args.file):
+    if _is_car_problem(args.file):
         return commands.run_pareto_car(Path(args.file), args.points, args.out, args.force,
                                        not args.no_plots)
     return commands.run_pareto(Path(args.file), args.points, args.workers, args.scheduler,

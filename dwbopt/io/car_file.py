@@ -49,22 +49,16 @@ STATE_KEYS = {"heave": ("mm", 150.0), "pitch": ("deg", 10.0), "roll": ("deg", 10
               "rack": ("mm", 200.0)}
 
 
-def _car_key(path: str | Path) -> object:
+def car_kind(path: str | Path) -> str | None:
+    """What ``path`` reads as, from one reading: ``"car"`` (a top-level ``car:`` block),
+    ``"car_problem"`` (``car: FILE``, a car file's name) or None (neither, or unreadable: the
+    command's own reader says why)."""
     try:
         data = load_yaml(path).data
     except InputError:
         return None
-    return data.get("car") if isinstance(data, dict) else None
-
-
-def is_car_file(path: str | Path) -> bool:
-    """Whether ``path`` reads as a car file (a top-level ``car:`` block)."""
-    return isinstance(_car_key(path), dict)
-
-
-def is_car_problem_file(path: str | Path) -> bool:
-    """Whether ``path`` reads as a car problem (``car: FILE``, a car file's name)."""
-    return isinstance(_car_key(path), str)
+    key = data.get("car") if isinstance(data, dict) else None
+    return "car" if isinstance(key, dict) else "car_problem" if isinstance(key, str) else None
 
 
 def _axle(doc: Document, keypath: tuple, value: object, axle: str) -> Layout:

@@ -20,11 +20,12 @@ once over the few variables it reads.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
 
-from ..analysis.car import car_parameters
+from ..analysis.car import car_parameters, car_values
 from ..characteristics.car import CAR_INPUTS, CAR_PARAMETERS, car_exprs
 from ..characteristics.catalogue import CAR_QUANTITY_NAMES
 from ..characteristics.corner import characteristic_exprs
@@ -98,6 +99,7 @@ class CarTranscription:
     ubg: np.ndarray
     values: ca.Function               # (x, p) → every car quantity, catalogue order
     row_map: dict[str, np.ndarray]    # each axle's rows of g → the car's rows
+    axle_nlps: dict[str, ca.Function]  # each axle's (x[, p]) → (f, g)
     p0: np.ndarray | None = None
     derivatives: dict | None = None
     compilation: str = "uncompiled"
@@ -108,8 +110,7 @@ class CarTranscription:
 
     def columns(self, axle: str) -> slice:
         """The axle's variables in x."""
-        nf = self.front.n_variables
-        return slice(0, nf) if axle == "front" else slice(nf, nf + self.rear.n_variables)
+        return slice(*_span({"front": self.front, "rear": self.rear}, axle))
 
     def rows(self, axle: str) -> np.ndarray:
         """The car's rows of the axle's rows of g (an axle's ε row is the car's)."""
@@ -117,10 +118,14 @@ class CarTranscription:
 
     def axle_g(self, axle: str, x: np.ndarray) -> np.ndarray:
         """The axle's own rows of g at the car's ``x`` (its ε row its own share)."""
-        tr = self.axle(axle)
-        args = [x[self.columns(axle)]] + ([tr.p0] if tr.p0 is not None else [])
-        return np.asarray(ca.Function("g", [tr.nlp["x"]] + ([tr.nlp["p"]] if tr.p0 is not None
-                                                           else []), [tr.nlp["g"]])(*args)).ravel()
+        p0 = self.axle(axle).p0
+        args = [x[self.columns(axle)]] + ([p0] if p0 is not None else [])
+        return np.asarray(self.axle_nlps[axle](*args)[1]).ravel()
+
+    @cached_property
+    def start_values(self) -> dict[str, float]:
+        """The car quantities of the problem's start, by the analysis path (once)."""
+        return car_values(self.problem.car)
 
     @property
     def rates(self) -> slice:
@@ -196,11 +201,12 @@ def transcribe_car(problem: CarProblem, construction: str = "structured",
     ps = ({"front": p[:len(front.p0)], "rear": p[len(front.p0):]} if structured
           else {"front": None, "rear": None})
 
+    axle_nlps = {a: ca.Function(f"{a}_nlp", [parts[a].nlp["x"]]
+                                + ([parts[a].nlp["p"]] if structured else []),
+                                [parts[a].nlp["f"], parts[a].nlp["g"]]) for a in CAR_AXLES}
+
     def axle_nlp(a: str) -> tuple[ca.MX, ca.MX]:
-        tr = parts[a]
-        inputs = [tr.nlp["x"]] + ([tr.nlp["p"]] if structured else [])
-        fn = ca.Function(f"{a}_nlp", inputs, [tr.nlp["f"], tr.nlp["g"]])
-        return fn(xs[a], *([ps[a]] if structured else []))
+        return axle_nlps[a](xs[a], *([ps[a]] if structured else []))
 
     model = car_model(problem, between)
     m_model = model.size_out(0)[0]
@@ -238,8 +244,8 @@ def transcribe_car(problem: CarProblem, construction: str = "structured",
         problem, front, rear, nlp,
         np.concatenate([front.x0, rear.x0, np.clip(rates0, lower, upper)]),
         np.concatenate([front.lbx, rear.lbx, lower]), np.concatenate([front.ubx, rear.ubx, upper]),
-        lbg, ubg, ca.Function("car_values", [x, p], [values]), row_map, p0, derivatives,
-        compilation, between)
+        lbg, ubg, ca.Function("car_values", [x, p], [values]), row_map, axle_nlps, p0,
+        derivatives, compilation, between)
 
 
 def _span(parts: dict[str, Transcription], axle: str) -> tuple[int, int]:

@@ -14,12 +14,11 @@ import dataclasses
 from dataclasses import dataclass
 from types import MappingProxyType
 
-import numpy as np
-
 from ..characteristics.catalogue import CAR_QUANTITY_NAMES, car_unavailable
 from ..errors import ProblemError, did_you_mean
 from ..model.car import CAR_AXLES, Car
-from .problem import Constraint, Pareto, Problem, Target, _rebuild
+from .grid import SelectionError
+from .problem import Constraint, Pareto, Problem, Target, _rebuild, check_pareto
 
 #: The car's rates a car problem may free: each axle's spring rate (N/mm) and its bar's torsional
 #: rate (N·mm per degree of twist).
@@ -53,10 +52,10 @@ class FreeRate:
 
 def design_point(problem: Problem) -> int:
     """The index of an axle problem's design point (wheel stroke 0 at rack 0), or −1."""
-    grid = problem.grid
-    n = grid.block_size
-    hits = np.flatnonzero((grid.point_strokes[:n] == 0) & (grid.point_racks[:n] == 0))
-    return int(hits[0]) if hits.size else -1
+    try:
+        return int(problem.grid.select([0.0], [0.0])[0])
+    except SelectionError:
+        return -1
 
 
 @dataclass(frozen=True)
@@ -134,22 +133,8 @@ class CarProblem:
 
     def _check_pareto(self, pareto: Pareto) -> None:
         """Both groups name targets (of either axle or the car), and every target is in one."""
-        groups = {t.group for t in self.every_target()}
-        if len(pareto.between) != 2 or pareto.between[0] == pareto.between[1]:
-            raise ProblemError(("pareto", "between"), "names two different target groups")
-        for i, name in enumerate(pareto.between):
-            if name not in groups:
-                raise ProblemError(("pareto", "between", i), f"no target of the axles or the "
-                                   f"car is in group '{name}'{did_you_mean(name, sorted(groups))}")
-        others = sorted(groups - set(pareto.between))
-        if others:
-            raise ProblemError(("pareto", "between"), f"the targets of group '{others[0]}' would "
-                               "belong to neither side of the front: put every target of the "
-                               "axles and the car in one of the two groups")
-        if pareto.show:
-            raise ProblemError(("pareto", "show"), "a car's front shows no other layouts")
-        if not 2 <= pareto.points <= 200:
-            raise ProblemError(("pareto", "points"), f"between 2 and 200 points, got {pareto.points}")
+        check_pareto(pareto, {t.group for t in self.every_target()}, " of the axles or the car",
+                     shows=False)
 
     def every_target(self) -> tuple[Target, ...]:
         """The axles' targets and the car's."""

@@ -238,6 +238,29 @@ class Pareto:
         object.__setattr__(self, "show", tuple(self.show))
 
 
+def check_pareto(pareto: Pareto, groups: set[str], whose: str = "",
+                 shows: bool = True) -> None:
+    """A Pareto block against the target ``groups`` of its problem (``whose``: which targets
+    those are, for the messages, " of the axles or the car"): two different groups that name
+    targets and hold every target, other layouts shown only where ``shows``, 2–200 points."""
+    if len(pareto.between) != 2 or pareto.between[0] == pareto.between[1]:
+        raise ProblemError(("pareto", "between"), "names two different target groups")
+    for i, name in enumerate(pareto.between):
+        if name not in groups:
+            raise ProblemError(("pareto", "between", i), f"no target{whose} is in group '{name}'"
+                               f"{did_you_mean(name, sorted(groups))}")
+    others = sorted(groups - set(pareto.between))
+    if others:
+        every = whose.replace(" or ", " and ")
+        raise ProblemError(("pareto", "between"), f"the targets of group '{others[0]}' would "
+                           f"belong to neither side of the front: put every target{every} in "
+                           "one of the two groups")
+    if pareto.show and not shows:
+        raise ProblemError(("pareto", "show"), "a car's front shows no other layouts")
+    if not 2 <= pareto.points <= 200:
+        raise ProblemError(("pareto", "points"), f"between 2 and 200 points, got {pareto.points}")
+
+
 @dataclass(frozen=True)
 class Constraint:
     """A hard bound lower ≤ value ≤ upper at every selected point (None: no bound there)."""
@@ -498,20 +521,7 @@ class Problem:
                                f"lists {len(t.target)} values for {n} selected grid points")
 
     def _check_pareto(self, pareto: Pareto) -> None:
-        groups = {t.group for t in self.targets}
-        if len(pareto.between) != 2 or pareto.between[0] == pareto.between[1]:
-            raise ProblemError(("pareto", "between"), "names two different target groups")
-        for i, name in enumerate(pareto.between):
-            if name not in groups:
-                raise ProblemError(("pareto", "between", i), f"no target is in group '{name}'"
-                                   f"{did_you_mean(name, sorted(groups))}")
-        others = sorted(groups - set(pareto.between))
-        if others:
-            raise ProblemError(("pareto", "between"), f"the targets of group '{others[0]}' would "
-                               "belong to neither side of the front: put every target in one of "
-                               "the two groups")
-        if not 2 <= pareto.points <= 200:
-            raise ProblemError(("pareto", "points"), f"between 2 and 200 points, got {pareto.points}")
+        check_pareto(pareto, {t.group for t in self.targets})
 
     def _check_constraint(self, kp: tuple, c: Constraint) -> None:
         self._check_quantity(kp, c.quantity, c.selection)

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import dataclasses
 import time
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -26,7 +25,15 @@ from ..nlp.limits import limit, objective_scale
 from ..nlp.solution import RECHECK_TOL, Solution, active_set, solution_from
 from ..problem.car_problem import CarProblem
 from .engine import built_once, run_tasks
-from .explore import Optimum, Outcome, cluster, start_from
+from .explore import (
+    Optimum,
+    Outcome,
+    cluster,
+    failure_counts,
+    sobol_box,
+    start_from,
+    verified_first,
+)
 from .outcome import SolveOutcome, complete
 from .pareto import dominates, epsilon_values, goal
 
@@ -182,7 +189,7 @@ def solve_car(tr: CarTranscription, solver: ca.Function, start: tuple | None = N
     nlp_raw = np.asarray(tr.values(x, tr.p0 if tr.p0 is not None else ca.DM(0, 1))).ravel()
     outcome = CarOutcome(problem, tr, status, STATUS_TEXT.get(status, status), status in SUCCESS,
                          iterations, solver_seconds, 0.0, float(sol["f"]), rates, car, axles,
-                         car_values(problem.car),
+                         tr.start_values,
                          {n: v for n, v in zip(CAR_QUANTITY_NAMES, nlp_raw.tolist(), strict=True)
                           if car_unavailable(n, problem.car) is None})
     outcome.x, outcome.lam_g = x, answer["lam_g"]
@@ -270,11 +277,8 @@ class CarExploration:
     best: CarOutcome | None = None    # the best optimum solved again, completed and re-checked
 
     def failures(self) -> dict[str, int]:
-        out: dict[str, int] = {}
-        for o in self.outcomes:
-            if not o.success:
-                out[o.status] = out.get(o.status, 0) + 1
-        return out
+        """Starts whose solve did not converge, counted by status."""
+        return failure_counts(self.outcomes)
 
 
 def free_names(problem: CarProblem) -> list[str]:
@@ -289,17 +293,9 @@ def explore_car(problem: CarProblem, n_starts: int = 16, seed: int = 0,
     """Solve ``problem`` from its own start and ``n_starts`` scrambled-Sobol starts in the box
     of every free coordinate and rate, on Dask; the converged starts clustered into distinct
     optima (:func:`dwbopt.studies.explore.cluster`), each solved again here and re-checked."""
-    from scipy.stats import qmc
-
     from .engine import default_workers
 
-    own, lower, upper = free_vector(problem)
-    starts = own[None, :]
-    if n_starts:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)
-            points = qmc.Sobol(len(own), scramble=True, seed=seed).random(n_starts)
-        starts = np.vstack([starts, qmc.scale(points, lower, upper)])
+    starts = sobol_box(*free_vector(problem), n_starts, seed)
     run = run_tasks(car_start_task, list(enumerate(starts)), shared=problem, workers=workers,
                     scheduler=scheduler, label="starts", progress=progress)
     tol = float(problem.front.solver.get("tol", DEFAULT_OPTIONS["tol"]))
@@ -313,10 +309,7 @@ def explore_car(problem: CarProblem, n_starts: int = 16, seed: int = 0,
         opt.check = start if outcome is None else outcome.message
         if opt.verified and best is None:
             best = outcome
-    order = sorted(range(len(optima)), key=lambda k: (not optima[k].verified, optima[k].objective))
-    renumber = {old: new for new, old in enumerate(order)}
-    optima = [optima[k] for k in order]
-    which = {i: renumber[k] for i, k in which.items()}
+    optima, which = verified_first(optima, which)
     where = scheduler or f"{workers or default_workers()} local workers"
     return CarExploration(problem, seed, starts, run.results, optima, run.run_seconds,
                           run.startup_seconds, where, which, best)

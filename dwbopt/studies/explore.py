@@ -43,17 +43,21 @@ OPTIMUM_MM = 0.05
 
 def sobol_starts(problem: Problem, n: int, seed: int) -> np.ndarray:
     """(n + 1) × free: the problem's own start, then n scrambled-Sobol points in the box."""
+    return sobol_box(problem.start_values(), np.array([f.lower for f in problem.free]),
+                     np.array([f.upper for f in problem.free]), n, seed)
+
+
+def sobol_box(own: np.ndarray, lower: np.ndarray, upper: np.ndarray, n: int, seed: int
+              ) -> np.ndarray:
+    """``own`` as the first row, then n scrambled-Sobol points in the box [lower, upper]."""
     from scipy.stats import qmc
 
-    lo = np.array([f.lower for f in problem.free])
-    hi = np.array([f.upper for f in problem.free])
-    own = problem.start_values()[None, :]
     if n == 0:
-        return own
+        return np.asarray(own, float)[None, :]
     with warnings.catch_warnings():   # any n: the first n points of the sequence
         warnings.simplefilter("ignore", UserWarning)
-        points = qmc.Sobol(len(problem.free), scramble=True, seed=seed).random(n)
-    return np.vstack([own, qmc.scale(points, lo, hi)])
+        points = qmc.Sobol(len(own), scramble=True, seed=seed).random(n)
+    return np.vstack([np.asarray(own, float)[None, :], qmc.scale(points, lower, upper)])
 
 
 def starting_at(problem: Problem, values: np.ndarray) -> Problem:
@@ -182,11 +186,16 @@ class Exploration:
 
     def failures(self) -> dict[str, int]:
         """Starts whose solve did not converge, counted by status."""
-        out: dict[str, int] = {}
-        for o in self.outcomes:
-            if not o.success:
-                out[o.status] = out.get(o.status, 0) + 1
-        return out
+        return failure_counts(self.outcomes)
+
+
+def failure_counts(outcomes: list[Outcome]) -> dict[str, int]:
+    """The outcomes whose solve did not converge, counted by status."""
+    out: dict[str, int] = {}
+    for o in outcomes:
+        if not o.success:
+            out[o.status] = out.get(o.status, 0) + 1
+    return out
 
 
 def cluster(outcomes: list[Outcome], tol: float = DEFAULT_OPTIONS["tol"]
@@ -214,6 +223,15 @@ def cluster(outcomes: list[Outcome], tol: float = DEFAULT_OPTIONS["tol"]
     return optima, which
 
 
+def verified_first(optima: list[Optimum], which: dict[int, int]
+                   ) -> tuple[list[Optimum], dict[int, int]]:
+    """The optima renumbered: the verified ones first, each kind by objective; and each start's
+    optimum by the new numbers."""
+    order = sorted(range(len(optima)), key=lambda k: (not optima[k].verified, optima[k].objective))
+    renumber = {old: new for new, old in enumerate(order)}
+    return [optima[k] for k in order], {i: renumber[k] for i, k in which.items()}
+
+
 def explore(problem: Problem, n_starts: int = 64, seed: int = 0, workers: int | None = None,
             scheduler: str | None = None, progress: bool | None = None) -> Exploration:
     """Solve ``problem`` from its own start and ``n_starts`` Sobol starts, on Dask."""
@@ -230,10 +248,7 @@ def explore(problem: Problem, n_starts: int = 64, seed: int = 0, workers: int | 
         opt.check = why if solution is None else solution.message
         if opt.verified and best_solution is None:
             best_solution = solution
-    order = sorted(range(len(optima)), key=lambda k: (not optima[k].verified, optima[k].objective))
-    renumber = {old: new for new, old in enumerate(order)}
-    optima = [optima[k] for k in order]
-    which = {i: renumber[k] for i, k in which.items()}
+    optima, which = verified_first(optima, which)
     where = scheduler or f"{workers or default_workers()} local workers"
     return Exploration(problem, seed, starts, run.results, optima, run.run_seconds,
                        run.startup_seconds, where, which, best_solution,
